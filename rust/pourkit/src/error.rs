@@ -1,0 +1,109 @@
+//! The one error type of the core: every variant names the argument at fault and its value, so
+//! the bindings can turn it into a Python exception without adding context.
+
+use crate::handles::TapId;
+
+/// Why a call into the world was refused. A refused call has changed nothing.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum PourError {
+    /// A number was NaN or infinite.
+    #[error("{argument} must be finite, got {value}")]
+    NotFinite {
+        /// The argument's name, as the Python keyword spells it.
+        argument: &'static str,
+        /// The offending value (a vector reports its first non-finite component).
+        value: f64,
+    },
+    /// A number had to be strictly positive.
+    #[error("{argument} must be greater than 0, got {value}")]
+    NotPositive {
+        /// The argument's name.
+        argument: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A number must not be negative.
+    #[error("{argument} must not be negative, got {value}")]
+    Negative {
+        /// The argument's name.
+        argument: &'static str,
+        /// The offending value.
+        value: f64,
+    },
+    /// A number lay outside its allowed closed range.
+    #[error("{argument} must lie in [{min}, {max}], got {value}")]
+    OutOfRange {
+        /// The argument's name.
+        argument: &'static str,
+        /// The offending value.
+        value: f64,
+        /// Smallest allowed value.
+        min: f64,
+        /// Largest allowed value.
+        max: f64,
+    },
+    /// A direction had zero length, so it points nowhere.
+    #[error("{argument} must be a non-zero vector, got [{}, {}, {}]", value[0], value[1], value[2])]
+    ZeroVector {
+        /// The argument's name.
+        argument: &'static str,
+        /// The offending vector.
+        value: [f32; 3],
+    },
+    /// The tap id does not name a tap of this world (never made here, or removed).
+    #[error("unknown tap {0}")]
+    UnknownTap(TapId),
+}
+
+/// Checks a scalar is finite.
+pub(crate) fn finite(argument: &'static str, value: f64) -> Result<f64, PourError> {
+    if value.is_finite() {
+        Ok(value)
+    } else {
+        Err(PourError::NotFinite { argument, value })
+    }
+}
+
+/// Checks a scalar is finite and strictly positive.
+pub(crate) fn positive(argument: &'static str, value: f64) -> Result<f64, PourError> {
+    if finite(argument, value)? > 0.0 {
+        Ok(value)
+    } else {
+        Err(PourError::NotPositive { argument, value })
+    }
+}
+
+/// Checks a scalar is finite and not negative.
+pub(crate) fn non_negative(argument: &'static str, value: f64) -> Result<f64, PourError> {
+    if finite(argument, value)? >= 0.0 {
+        Ok(value)
+    } else {
+        Err(PourError::Negative { argument, value })
+    }
+}
+
+/// Checks every component of a vector is finite.
+pub(crate) fn finite_vec(argument: &'static str, value: &[f32]) -> Result<(), PourError> {
+    match value.iter().find(|c| !c.is_finite()) {
+        Some(&bad) => Err(PourError::NotFinite {
+            argument,
+            value: f64::from(bad),
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Checks every component lies in `[0, 1]` (colours).
+pub(crate) fn unit_interval(argument: &'static str, value: &[f32]) -> Result<(), PourError> {
+    finite_vec(argument, value)?;
+    match value.iter().find(|c| !(0.0..=1.0).contains(*c)) {
+        Some(&bad) => Err(PourError::OutOfRange {
+            argument,
+            value: f64::from(bad),
+            min: 0.0,
+            max: 1.0,
+        }),
+        None => Ok(()),
+    }
+}

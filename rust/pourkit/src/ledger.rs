@@ -1,0 +1,89 @@
+//! Where every drop is. `initial + emitted = held + falling + spilled` at every step, to
+//! rounding: volumes are f64 and the running totals are compensated sums, so an hour of
+//! 60 Hz steps adds no drift that a plain sum would.
+
+/// A snapshot of where the world's liquid is, m³.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Ledger {
+    /// Put into containers when the scene was set up.
+    pub initial: f64,
+    /// Emitted by taps since the start.
+    pub emitted: f64,
+    /// Held in containers now.
+    pub held: f64,
+    /// Falling now (key particles or dense particles, and dense volume still in an outlet
+    /// that is less than one particle).
+    pub falling: f64,
+    /// Reached the ground (or left the scene) since the start.
+    pub spilled: f64,
+}
+
+impl Ledger {
+    /// `(initial + emitted) - (held + falling + spilled)`: zero to rounding.
+    #[must_use]
+    pub fn imbalance(&self) -> f64 {
+        (self.initial + self.emitted) - (self.held + self.falling + self.spilled)
+    }
+
+    /// [`Ledger::imbalance`] over the volume that entered the world (0 when none did).
+    #[must_use]
+    pub fn relative_imbalance(&self) -> f64 {
+        let total = self.initial + self.emitted;
+        if total > 0.0 {
+            self.imbalance().abs() / total
+        } else {
+            self.imbalance().abs()
+        }
+    }
+}
+
+/// A running sum with Neumaier's compensation: the error stays at one rounding of the total
+/// instead of growing with the number of terms.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct Total {
+    sum: f64,
+    compensation: f64,
+}
+
+impl Total {
+    pub fn add(&mut self, x: f64) {
+        let t = self.sum + x;
+        self.compensation += if self.sum.abs() >= x.abs() {
+            (self.sum - t) + x
+        } else {
+            (x - t) + self.sum
+        };
+        self.sum = t;
+    }
+
+    pub fn value(&self) -> f64 {
+        self.sum + self.compensation
+    }
+}
+
+/// The compensated sum of `values`.
+pub(crate) fn sum(values: impl IntoIterator<Item = f64>) -> f64 {
+    let mut t = Total::default();
+    values.into_iter().for_each(|v| t.add(v));
+    t.value()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn compensated_total_does_not_drift() {
+        let mut t = Total::default();
+        let mut plain = 0.0_f64;
+        for _ in 0..1_000_000 {
+            t.add(0.1);
+            plain += 0.1;
+        }
+        assert!((t.value() - 100_000.0).abs() < 1e-9);
+        assert!(
+            (plain - 100_000.0).abs() > 1e-7,
+            "the plain sum drifts: {plain}"
+        );
+    }
+}

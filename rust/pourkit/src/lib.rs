@@ -1,0 +1,45 @@
+//! pourkit: liquid poured by hand, cheaply enough for every frame.
+//!
+//! Liquid is held or falling. Held liquid (in containers, a later capability) is a volume under
+//! a plane. Falling liquid, from taps, is a few *key particles* per *segment* (one unbroken
+//! piece of stream), each standing for a volume: a new key particle is made only when the
+//! newest one has moved `D` from its outlet (the seed paper's generation rule). The seed's old
+//! dense particle cloud is kept as a baseline behind the same [`World`].
+//!
+//! Particles move under gravity by time-corrected position Verlet, so a trajectory does not
+//! depend on the frame timing. Volumes are f64 and the [`Ledger`] balances at every step:
+//! emitted = held + falling + spilled. The same calls give the same state, bit for bit.
+//!
+//! ```
+//! use pourkit::{FallingModel, TapParams, World, WorldParams};
+//! let params = WorldParams { model: FallingModel::KeyParticles, join_distance: 0.05, ..Default::default() };
+//! let mut world = World::new(params)?;
+//! let tap = world.add_tap(TapParams { flow_rate: 30e-6, ..Default::default() })?;
+//! for _ in 0..120 {
+//!     world.step(1.0 / 60.0)?;
+//! }
+//! world.set_tap_open(tap, false)?;
+//! assert!(world.ledger().spilled > 0.0);
+//! # Ok::<(), pourkit::PourError>(())
+//! ```
+
+mod collide;
+mod dense;
+mod error;
+mod handles;
+mod integrate;
+mod ledger;
+mod params;
+pub mod spread;
+mod stream;
+mod tap;
+mod world;
+
+pub use error::PourError;
+pub use glam;
+pub use handles::{SegmentId, TapId};
+pub use ledger::Ledger;
+pub use params::{FallingModel, TapParams, WorldParams};
+pub use stream::{KeyParticle, Segment};
+pub use tap::Tap;
+pub use world::{StepStats, World};

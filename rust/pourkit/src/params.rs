@@ -1,0 +1,136 @@
+//! Parameters of a world and of a tap: plain structs with `Default`, SI units in each field's
+//! doc, and a `validate` that runs before anything is changed.
+
+use glam::{Vec3, Vec4};
+
+use crate::error::{self, PourError};
+
+/// How falling liquid is represented. Both give the same ledger; they differ in cost and look.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FallingModel {
+    /// The seed's new model: a few key particles per segment, each carrying a volume.
+    #[default]
+    KeyParticles,
+    /// The seed's old model: many particles, each carrying a fixed small volume.
+    DenseParticles,
+}
+
+/// Parameters of a [`World`](crate::World).
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorldParams {
+    /// Gravity, m/s². Default `(0, -9.81, 0)` (Y up).
+    pub gravity: Vec3,
+    /// Height of the ground plane, m. Liquid that reaches it is spilled. Default 0.
+    pub ground_height: f32,
+    /// Which representation falling liquid uses. Default key particles.
+    pub model: FallingModel,
+    /// D, m: while the newest key particle of a flowing outlet is within this distance of the
+    /// outlet it takes the new volume; beyond it a new key particle is made. Default 0.02.
+    pub join_distance: f32,
+    /// Dense model only: particles per millilitre of liquid. Default 250 (a 30 mL/s tap
+    /// falling 0.35 m then keeps about 2000 particles in flight).
+    pub particles_per_ml: f64,
+    /// Random spread of falling liquid, m/s per √s (velocity diffusion; see
+    /// [`spread`](crate::spread)). Default 0: off.
+    pub spread: f32,
+    /// Seed of the world's random stream (spread, dense-particle jitter). Default 0.
+    pub seed: u64,
+}
+
+impl Default for WorldParams {
+    fn default() -> Self {
+        Self {
+            gravity: Vec3::new(0.0, -9.81, 0.0),
+            ground_height: 0.0,
+            model: FallingModel::KeyParticles,
+            join_distance: 0.02,
+            particles_per_ml: 250.0,
+            spread: 0.0,
+            seed: 0,
+        }
+    }
+}
+
+impl WorldParams {
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// Non-finite numbers, `join_distance <= 0`, `particles_per_ml <= 0`, `spread < 0`.
+    pub fn validate(&self) -> Result<(), PourError> {
+        error::finite_vec("gravity", &self.gravity.to_array())?;
+        error::finite("ground_height", f64::from(self.ground_height))?;
+        error::positive("join_distance", f64::from(self.join_distance))?;
+        error::positive("particles_per_ml", self.particles_per_ml)?;
+        error::non_negative("spread", f64::from(self.spread))?;
+        Ok(())
+    }
+
+    /// Volume of one dense particle, m³.
+    #[must_use]
+    pub fn dense_particle_volume(&self) -> f64 {
+        1e-6 / self.particles_per_ml
+    }
+}
+
+/// Parameters of a tap: a source that emits at a set rate, speed and direction, forever.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TapParams {
+    /// Position of the outlet, m.
+    pub position: Vec3,
+    /// Direction of the outflow; any non-zero length (it is normalised). Default straight down.
+    pub direction: Vec3,
+    /// Exit speed, m/s. Default 0.5.
+    pub speed: f32,
+    /// Flow rate, m³/s. Default 30 mL/s.
+    pub flow_rate: f64,
+    /// Colour of the liquid, linear RGBA in `[0, 1]`. Default pale blue, alpha 0.5.
+    pub color: Vec4,
+    /// Whether it flows. Default true.
+    pub open: bool,
+}
+
+impl Default for TapParams {
+    fn default() -> Self {
+        Self {
+            position: Vec3::new(0.0, 0.35, 0.0),
+            direction: Vec3::NEG_Y,
+            speed: 0.5,
+            flow_rate: 30e-6,
+            color: Vec4::new(0.55, 0.75, 0.95, 0.5),
+            open: true,
+        }
+    }
+}
+
+impl TapParams {
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// Non-finite numbers, a zero direction, a negative speed or flow rate, a colour outside
+    /// `[0, 1]`.
+    pub fn validate(&self) -> Result<(), PourError> {
+        error::finite_vec("position", &self.position.to_array())?;
+        unit_direction("direction", self.direction)?;
+        error::non_negative("speed", f64::from(self.speed))?;
+        error::non_negative("flow_rate", self.flow_rate)?;
+        error::unit_interval("color", &self.color.to_array())?;
+        Ok(())
+    }
+}
+
+/// `value` scaled to unit length; scaling by the largest component first keeps tiny and huge
+/// (but finite) vectors from under- or overflowing.
+///
+/// # Errors
+/// A non-finite component or a zero vector.
+pub(crate) fn unit_direction(argument: &'static str, value: Vec3) -> Result<Vec3, PourError> {
+    error::finite_vec(argument, &value.to_array())?;
+    let largest = value.abs().max_element();
+    (value / largest)
+        .try_normalize()
+        .filter(|_| largest > 0.0)
+        .ok_or(PourError::ZeroVector {
+            argument,
+            value: value.to_array(),
+        })
+}

@@ -1,0 +1,68 @@
+//! The seed's generation rule: how liquid leaving an outlet becomes key particles.
+//!
+//! Each frame, with `f` the volume that left a flowing outlet and `p` the newest key particle
+//! of the outlet's segment: if `p` is within `D` of the outlet it takes `f`; otherwise a new key
+//! particle of volume `f` is made at the outlet, appended to the segment. An outlet that did
+//! not flow during the previous frame starts a new segment: a broken stream is two pieces.
+
+use glam::{Vec3, Vec4};
+
+use super::{KeyParticle, Segment, Streams};
+use crate::integrate::Motion;
+use crate::tap::OutletState;
+
+/// Liquid that left an outlet during one frame.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Emission {
+    /// The outlet, m.
+    pub position: Vec3,
+    /// Velocity of the liquid as it leaves, m/s.
+    pub velocity: Vec3,
+    /// Volume that left during the frame, m³ (`f`).
+    pub volume: f64,
+    /// Its colour.
+    pub color: Vec4,
+}
+
+impl Streams {
+    /// Applies the generation rule for one outlet and frame of length `step`.
+    pub fn emit(
+        &mut self,
+        outlet: &mut OutletState,
+        emission: &Emission,
+        join_distance: f32,
+        gravity: Vec3,
+        step: f32,
+    ) {
+        let continuing = if outlet.flowed_last_step {
+            outlet.segment
+        } else {
+            None
+        };
+        let new_particle = || KeyParticle {
+            motion: Motion::launch(emission.position, emission.velocity, gravity, step),
+            volume: emission.volume,
+            color: emission.color,
+        };
+        match continuing.and_then(|id| self.segment_mut(id)) {
+            Some(segment) => {
+                let newest = segment.particles.last_mut();
+                match newest {
+                    Some(p) if p.position().distance(emission.position) <= join_distance => {
+                        p.absorb(emission.volume, emission.color);
+                    }
+                    _ => segment.particles.push(new_particle()),
+                }
+            }
+            None => {
+                let id = self.fresh_id();
+                self.segments.push(Segment {
+                    id,
+                    particles: vec![new_particle()],
+                });
+                outlet.segment = Some(id);
+            }
+        }
+        outlet.flowed_last_step = true;
+    }
+}

@@ -1,0 +1,121 @@
+//! Falling liquid as key particles grouped in segments (the seed's new model).
+//!
+//! A segment is one unbroken piece of falling liquid, its key particles ordered from the head
+//! (oldest, furthest from the outlet) to the tail (newest, at the outlet).
+
+mod generate;
+mod split;
+
+pub(crate) use generate::Emission;
+
+use glam::{Vec3, Vec4};
+
+use crate::handles::SegmentId;
+use crate::integrate::Motion;
+
+/// One key particle: a point that stands for a volume of liquid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KeyParticle {
+    pub(crate) motion: Motion,
+    volume: f64,
+    color: Vec4,
+}
+
+impl KeyParticle {
+    /// Position, m.
+    #[must_use]
+    pub fn position(&self) -> Vec3 {
+        self.motion.position
+    }
+
+    /// Position one step ago, m.
+    #[must_use]
+    pub fn previous_position(&self) -> Vec3 {
+        self.motion.previous
+    }
+
+    /// Volume of liquid it stands for, m³.
+    #[must_use]
+    pub fn volume(&self) -> f64 {
+        self.volume
+    }
+
+    /// Colour, linear RGBA: the volume-weighted mix of what joined it.
+    #[must_use]
+    pub fn color(&self) -> Vec4 {
+        self.color
+    }
+
+    /// Adds `volume` of liquid of `color`, mixing colours by volume.
+    fn absorb(&mut self, volume: f64, color: Vec4) {
+        let total = self.volume + volume;
+        if total > 0.0 {
+            let w = (volume / total) as f32;
+            self.color = self.color.lerp(color, w);
+        }
+        self.volume = total;
+    }
+}
+
+/// One unbroken piece of falling liquid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    id: SegmentId,
+    particles: Vec<KeyParticle>,
+}
+
+impl Segment {
+    /// Stable id.
+    #[must_use]
+    pub fn id(&self) -> SegmentId {
+        self.id
+    }
+
+    /// Key particles, head (oldest) first, tail (newest) last. Never empty.
+    #[must_use]
+    pub fn particles(&self) -> &[KeyParticle] {
+        &self.particles
+    }
+}
+
+/// Every segment of a world.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct Streams {
+    segments: Vec<Segment>,
+    next_id: u64,
+}
+
+impl Streams {
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    pub fn particle_count(&self) -> usize {
+        self.segments.iter().map(|s| s.particles.len()).sum()
+    }
+
+    pub fn volume(&self) -> f64 {
+        crate::ledger::sum(self.particles().map(KeyParticle::volume))
+    }
+
+    pub fn particles(&self) -> impl Iterator<Item = &KeyParticle> {
+        self.segments.iter().flat_map(|s| s.particles.iter())
+    }
+
+    pub fn particles_mut(&mut self) -> impl Iterator<Item = &mut KeyParticle> {
+        self.segments
+            .iter_mut()
+            .flat_map(|s| s.particles.iter_mut())
+    }
+
+    fn fresh_id(&mut self) -> SegmentId {
+        let id = SegmentId(self.next_id);
+        self.next_id += 1;
+        id
+    }
+
+    /// The segment with `id`; outlets feed recent segments, so the search starts at the end.
+    fn segment_mut(&mut self, id: SegmentId) -> Option<&mut Segment> {
+        self.segments.iter_mut().rev().find(|s| s.id == id)
+    }
+}

@@ -1,0 +1,51 @@
+//! Removing key particles (spilled, or later caught) and the segment splits that follow: a
+//! segment that loses a key particle from its middle is two pieces of liquid.
+
+use super::{KeyParticle, Segment, Streams};
+
+impl Streams {
+    /// Removes every key particle for which `remove` is true and returns them in order.
+    ///
+    /// A segment broken into runs keeps its id on its last run (the one nearest its outlet);
+    /// the runs before it get fresh ids. `remove` must give the same answer when asked twice.
+    pub fn remove_where(
+        &mut self,
+        mut remove: impl FnMut(&KeyParticle) -> bool,
+        removed: &mut Vec<KeyParticle>,
+    ) {
+        if !self.particles().any(&mut remove) {
+            return; // Nearly every step: nothing lands.
+        }
+        let old = core::mem::take(&mut self.segments);
+        for segment in old {
+            if !segment.particles.iter().any(&mut remove) {
+                self.segments.push(segment);
+                continue;
+            }
+            let mut runs: Vec<Vec<KeyParticle>> = Vec::new();
+            let mut run = Vec::new();
+            for p in segment.particles {
+                if remove(&p) {
+                    removed.push(p);
+                    if !run.is_empty() {
+                        runs.push(core::mem::take(&mut run));
+                    }
+                } else {
+                    run.push(p);
+                }
+            }
+            if !run.is_empty() {
+                runs.push(run);
+            }
+            let last = runs.len().saturating_sub(1);
+            for (i, particles) in runs.into_iter().enumerate() {
+                let id = if i == last {
+                    segment.id
+                } else {
+                    self.fresh_id()
+                };
+                self.segments.push(Segment { id, particles });
+            }
+        }
+    }
+}

@@ -1,0 +1,68 @@
+//! A tap: a source of liquid at a fixed place that runs until it is closed.
+
+use glam::Vec3;
+
+use crate::error::PourError;
+use crate::handles::SegmentId;
+use crate::params::{self, TapParams};
+
+/// Below this exit speed the outlet's stream radius (from continuity) is taken at this speed,
+/// m/s, so a dripping tap still has a finite mouth.
+const MIN_SPEED_FOR_RADIUS: f32 = 0.1;
+
+/// What an outlet remembers between frames for the generation rule.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct OutletState {
+    /// Whether liquid left the outlet during the previous frame.
+    pub flowed_last_step: bool,
+    /// The segment the outlet is feeding, while it flows.
+    pub segment: Option<SegmentId>,
+    /// Dense model: volume that has left but is less than one particle, m³.
+    pub pending: f64,
+}
+
+/// A tap as the world keeps it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tap {
+    params: TapParams,
+    pub(crate) outlet: OutletState,
+}
+
+impl Tap {
+    /// Validates `params` and normalises the direction.
+    pub(crate) fn new(mut params: TapParams) -> Result<Self, PourError> {
+        params.validate()?;
+        params.direction = params::unit_direction("direction", params.direction)?;
+        Ok(Self {
+            params,
+            outlet: OutletState::default(),
+        })
+    }
+
+    /// The tap's parameters (direction of unit length).
+    #[must_use]
+    pub fn params(&self) -> &TapParams {
+        &self.params
+    }
+
+    pub(crate) fn set_open(&mut self, open: bool) {
+        self.params.open = open;
+    }
+
+    pub(crate) fn set_flow_rate(&mut self, flow_rate: f64) {
+        self.params.flow_rate = flow_rate;
+    }
+
+    /// Velocity of the liquid leaving the outlet, m/s.
+    #[must_use]
+    pub fn exit_velocity(&self) -> Vec3 {
+        self.params.direction * self.params.speed
+    }
+
+    /// Radius of the stream at the outlet, m, from continuity: `π r² v = Q`.
+    #[must_use]
+    pub fn mouth_radius(&self) -> f32 {
+        let speed = f64::from(self.params.speed.max(MIN_SPEED_FOR_RADIUS));
+        (self.params.flow_rate / (core::f64::consts::PI * speed)).sqrt() as f32
+    }
+}

@@ -1,0 +1,42 @@
+//! Integration tests of the core, as one binary. References come from outside the code under
+//! test: closed-form ballistics, the generation rule worked out by hand, conservation.
+
+mod determinism;
+mod generation;
+mod ledger;
+mod trajectory;
+mod validation;
+
+use pourkit::glam::Vec3;
+use pourkit::{FallingModel, TapParams, World, WorldParams};
+use rand::{Rng, SeedableRng};
+
+/// Gravity along y, m/s².
+pub const G: f64 = -9.81;
+
+/// A world with the ground far away, so only gravity acts.
+pub fn free_fall_world(model: FallingModel) -> World {
+    World::new(WorldParams {
+        model,
+        ground_height: -1000.0,
+        ..WorldParams::default()
+    })
+    .expect("valid params")
+}
+
+/// `n` seeded random frame times between `lo` and `hi` seconds.
+pub fn random_frames(seed: u64, n: usize, lo: f64, hi: f64) -> Vec<f64> {
+    let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(seed);
+    (0..n).map(|_| rng.random_range(lo..hi)).collect()
+}
+
+/// A tap pointing `direction` at `position`.
+pub fn tap(position: Vec3, direction: Vec3, speed: f32, flow_rate: f64) -> TapParams {
+    TapParams {
+        position,
+        direction,
+        speed,
+        flow_rate,
+        ..TapParams::default()
+    }
+}
