@@ -1,1 +1,25 @@
-//! placeholder
+//! Python bindings of pourkit: the module `pourkit._core`. Bindings only convert; all state
+//! and rules live in the core crate.
+
+mod convert;
+mod errors;
+mod ledger;
+mod world;
+
+use pyo3::prelude::*;
+
+/// The compiled core of pourkit. Import from `pourkit`, not from here.
+#[pymodule]
+mod _core {
+    use pyo3::prelude::*;
+
+    #[pymodule_export]
+    use crate::ledger::PyLedger;
+    #[pymodule_export]
+    use crate::world::{PyTapId, PyWorld};
+
+    #[pymodule_init]
+    fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add("__version__", env!("CARGO_PKG_VERSION"))
+    }
+}

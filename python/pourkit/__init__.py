@@ -1,0 +1,23 @@
+"""pourkit: liquid poured by hand, cheap enough for every frame.
+
+Liquid falls from taps as a few *key particles* per unbroken *segment* of stream (the seed
+paper's model), or as the old dense particle cloud for comparison; every drop is on the
+ledger. SI units throughout (m, s, m³); :data:`ML` converts millilitres.
+
+>>> import pourkit
+>>> world = pourkit.World()
+>>> tap = world.add_tap((0.0, 0.35, 0.0), flow_rate=30 * pourkit.ML)
+>>> for _ in range(60):
+...     world.step(1 / 60)
+>>> world.ledger().relative_imbalance < 1e-12
+True
+"""
+
+from typing import Final
+
+from pourkit._core import Ledger, TapId, World, __version__
+
+#: One millilitre in cubic metres.
+ML: Final = 1e-6
+
+__all__ = ["ML", "Ledger", "TapId", "World", "__version__"]

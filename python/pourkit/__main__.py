@@ -1,0 +1,27 @@
+"""Command line: ``python -m pourkit demo`` runs the demo scene (see :mod:`pourkit.demo`)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="pourkit", description=__doc__)
+    commands = parser.add_subparsers(dest="command", required=True)
+    demo = commands.add_parser("demo", help="pour from a tap with both models and print the figures")
+    demo.add_argument("--seconds", type=float, default=2.0, help="simulated time (default 2)")
+    demo.add_argument("--hz", type=float, default=60.0, help="frames per second (default 60)")
+    demo.add_argument("--out", type=Path, default=Path("out"), help="folder for the figures (default out/)")
+    args = parser.parse_args(argv)
+    if args.seconds <= 0 or args.hz <= 0:
+        parser.error("--seconds and --hz must be positive")
+    from pourkit import demo as demo_module
+
+    demo_module.run(args.out, seconds=args.seconds, hz=args.hz)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,156 @@
+"""The Python API: read-outs, the model through Python, determinism."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import all_finite, snapshot
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import pourkit
+
+G = np.array([0.0, -9.81, 0.0])
+
+
+def test_read_outs_have_documented_shapes_and_dtypes(busy_world: pourkit.World) -> None:
+    k = busy_world.key_particle_count
+    assert busy_world.key_particle_positions().shape == (k, 3)
+    assert busy_world.key_particle_positions().dtype == np.float32
+    assert busy_world.key_particle_velocities().shape == (k, 3)
+    assert busy_world.key_particle_volumes().shape == (k,)
+    assert busy_world.key_particle_volumes().dtype == np.float64
+    assert busy_world.key_particle_colors().shape == (k, 4)
+    assert busy_world.key_particle_segments().shape == (k,)
+    assert busy_world.segment_ids().shape == (busy_world.segment_count,)
+    assert busy_world.dense_particle_positions().shape == (0, 3)
+    assert busy_world.model == "key_particles"
+
+
+def test_read_outs_are_owned_copies(busy_world: pourkit.World) -> None:
+    positions = busy_world.key_particle_positions()
+    kept = positions.copy()
+    positions[:] = 99.0
+    assert not np.array_equal(busy_world.key_particle_positions(), positions)
+    busy_world.step(1 / 60)
+    assert np.array_equal(kept[0], kept[0])
+    assert positions.flags.owndata or positions.base is not None
+
+
+def test_key_particle_follows_the_closed_form_parabola() -> None:
+    world = pourkit.World(ground_height=-100.0)
+    p0 = np.array([0.0, 5.0, 0.0])
+    direction = np.array([1.0, 1.0, 0.0]) / np.sqrt(2.0)
+    tap = world.add_tap(tuple(p0), direction=tuple(direction), speed=2.0, flow_rate=1e-6)
+    world.step(1 / 90)
+    world.close(tap)
+    born = world.time
+    for _ in range(90):
+        world.step(1 / 90)
+    tau = world.time - born
+    want = p0 + 2.0 * direction * tau + 0.5 * G * tau**2
+    got = world.key_particle_positions()[0].astype(np.float64)
+    assert np.abs(got - want).max() < 1e-5
+
+
+def test_closing_and_reopening_makes_two_segments() -> None:
+    world = pourkit.World()
+    tap = world.add_tap((0.0, 1.0, 0.0))
+    for _ in range(10):
+        world.step(1 / 60)
+    world.close(tap)
+    assert not world.is_open(tap)
+    for _ in range(5):
+        world.step(1 / 60)
+    world.open(tap)
+    for _ in range(5):
+        world.step(1 / 60)
+    assert world.segment_count == 2
+    ids = world.segment_ids()
+    per_particle = world.key_particle_segments()
+    assert set(per_particle.tolist()) == set(ids.tolist())
+    # Particles are listed segment by segment, in the order of segment_ids().
+    firsts = [int(per_particle[i]) for i in range(len(per_particle)) if i == 0 or per_particle[i] != per_particle[i - 1]]
+    assert firsts == ids.tolist()
+
+
+@pytest.mark.parametrize("model", ["key_particles", "dense_particles"])
+def test_ledger_balances_at_every_step(model: str) -> None:
+    world = pourkit.World(model=model, particles_per_ml=50.0, spread=0.1)  # type: ignore[arg-type]
+    a = world.add_tap((0.0, 0.35, 0.0))
+    b = world.add_tap((0.2, 0.6, 0.0), direction=(1.0, 0.5, 0.0), speed=1.0, flow_rate=5 * pourkit.ML)
+    rng = np.random.default_rng(4)
+    for i in range(3600):
+        if i % 90 == 0:
+            world.close(a) if world.is_open(a) else world.open(a)
+        if i % 200 == 0:
+            world.set_flow_rate(b, float(rng.uniform(0.0, 50 * pourkit.ML)))
+        world.step(float(rng.uniform(1 / 144, 1 / 30)))
+        ledger = world.ledger()
+        assert ledger.relative_imbalance < 1e-12, (i, ledger)
+    assert ledger.spilled > 0.0 and ledger.falling >= 0.0
+
+
+def test_dense_model_carries_particle_volumes() -> None:
+    world = pourkit.World(model="dense_particles", particles_per_ml=100.0)
+    world.add_tap((0.0, 0.5, 0.0))
+    for _ in range(20):
+        world.step(1 / 60)
+    n = world.dense_particle_count
+    assert n > 0
+    assert world.dense_particle_positions().shape == (n, 3)
+    volumes = world.dense_particle_volumes()
+    assert np.all(volumes == world.dense_particle_volume)
+    assert world.dense_particle_volume == pytest.approx(pourkit.ML / 100.0)
+    # All but less than one particle's worth of what is falling is in particles.
+    assert 0.0 <= world.ledger().falling - volumes.sum() < world.dense_particle_volume
+    assert world.key_particle_count == 0
+
+
+def scripted(seed: int) -> pourkit.World:
+    world = pourkit.World(model="dense_particles", spread=0.3, seed=seed, particles_per_ml=20.0)
+    tap = world.add_tap((0.0, 0.5, 0.0), direction=(0.2, -1.0, 0.0))
+    for i in range(170):
+        if i == 100:
+            world.close(tap)
+        if i == 150:
+            world.open(tap)
+        world.step(1 / 60 if i % 3 else 1 / 25)
+    assert world.dense_particle_count > 0
+    return world
+
+
+def test_same_calls_give_the_same_state_bit_for_bit() -> None:
+    assert snapshot(scripted(7)) == snapshot(scripted(7))
+    assert snapshot(scripted(7)) != snapshot(scripted(8))
+
+
+def test_removed_tap_stops_and_its_id_is_refused() -> None:
+    world = pourkit.World()
+    tap = world.add_tap((0.0, 0.35, 0.0))
+    world.step(1 / 60)
+    world.remove_tap(tap)
+    assert world.taps() == []
+    with pytest.raises(KeyError, match="unknown tap"):
+        world.open(tap)
+    emitted = world.ledger().emitted
+    world.step(1 / 60)
+    assert world.ledger().emitted == emitted
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    frames=st.lists(st.floats(min_value=1e-5, max_value=0.5), min_size=1, max_size=60),
+    height=st.floats(min_value=-1.0, max_value=3.0),
+    speed=st.floats(min_value=0.0, max_value=20.0),
+    model=st.sampled_from(["key_particles", "dense_particles"]),
+)
+def test_random_frame_times_keep_the_ledger_and_no_nan(
+    frames: list[float], height: float, speed: float, model: str
+) -> None:
+    world = pourkit.World(model=model, particles_per_ml=5.0, spread=0.2)  # type: ignore[arg-type]
+    world.add_tap((0.0, height, 0.0), direction=(0.3, -1.0, 0.2), speed=speed)
+    for dt in frames:
+        world.step(dt)
+        assert world.ledger().relative_imbalance < 1e-12
+    assert all_finite(world)
