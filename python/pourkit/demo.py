@@ -77,7 +77,7 @@ def format_table(results: list[DemoResult]) -> str:
     rule = "|---|---|---|---|---|---|---|---|"
     rows = [
         f"| {r.model} | {r.in_flight_end} / {r.in_flight_mean:.1f} / {r.in_flight_max} "
-        f"| {r.segments_end} | {r.step_us_median:.2f} / {r.step_us_mean:.2f} "
+        f"| {r.segments_end if r.model == 'key_particles' else '-'} | {r.step_us_median:.2f} / {r.step_us_mean:.2f} "
         f"| {r.emitted_ml:.3f} | {r.falling_ml:.3f} | {r.spilled_ml:.3f} | {r.relative_imbalance:.1e} |"
         for r in results
     ]
