@@ -8,7 +8,9 @@ use pyo3::exceptions::{PyKeyError, PyValueError};
 /// (`ValueError`). The message is the core's, which already names the argument.
 pub(crate) fn to_py(error: PourError) -> PyErr {
     match error {
-        PourError::UnknownTap(_) => PyKeyError::new_err(error.to_string()),
+        PourError::UnknownTap(_) | PourError::UnknownContainer(_) => {
+            PyKeyError::new_err(error.to_string())
+        }
         _ => PyValueError::new_err(error.to_string()),
     }
 }

@@ -1,7 +1,7 @@
 //! The one error type of the core: every variant names the argument at fault and its value, so
 //! the bindings can turn it into a Python exception without adding context.
 
-use crate::handles::TapId;
+use crate::handles::{ContainerId, TapId};
 
 /// Why a call into the world was refused. A refused call has changed nothing.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -54,6 +54,42 @@ pub enum PourError {
     /// The tap id does not name a tap of this world (never made here, or removed).
     #[error("unknown tap {0}")]
     UnknownTap(TapId),
+    /// The container id does not name a container of this world.
+    #[error("unknown container {0}")]
+    UnknownContainer(ContainerId),
+    /// A cavity mesh was refused: not watertight, inconsistently oriented, degenerate, or
+    /// without an opening. `reason` says which and where (a vertex, edge or face index).
+    #[error("bad cavity mesh: {reason}")]
+    BadMesh {
+        /// What is wrong, with the indices involved.
+        reason: String,
+    },
+    /// A rotation quaternion was zero (or too small to normalise), so it names no rotation.
+    #[error("{argument} must be a non-zero quaternion, got [{}, {}, {}, {}]", value[0], value[1], value[2], value[3])]
+    ZeroQuaternion {
+        /// The argument's name.
+        argument: &'static str,
+        /// The offending quaternion (x, y, z, w).
+        value: [f32; 4],
+    },
+    /// A pose sample's time was earlier than the last sample already fed.
+    #[error(
+        "pose time {time} s is before the last sample's {last} s: tracks must not go back in time"
+    )]
+    TimeBackwards {
+        /// The offending sample's time, s.
+        time: f64,
+        /// The last accepted sample's time, s.
+        last: f64,
+    },
+    /// A row of a recorded track was refused; nothing of the track was applied.
+    #[error("track row {row}: {error}")]
+    InTrack {
+        /// The 0-based row.
+        row: usize,
+        /// Why it was refused.
+        error: Box<PourError>,
+    },
 }
 
 /// Checks a scalar is finite.

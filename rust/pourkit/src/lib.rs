@@ -37,7 +37,7 @@ mod world;
 
 pub use error::PourError;
 pub use glam;
-pub use handles::{SegmentId, TapId};
+pub use handles::{ContainerId, SegmentId, TapId};
 pub use ledger::Ledger;
 pub use params::{FallingModel, TapParams, WorldParams};
 pub use stream::{KeyParticle, Segment};
