@@ -15,9 +15,34 @@ True
 
 from typing import Final
 
-from pourkit._core import Ledger, TapId, World, __version__
+from pourkit._core import (
+    Container,
+    ContainerId,
+    Ledger,
+    OneEuroFilter,
+    TapId,
+    World,
+    __version__,
+)
+from pourkit.shapes import Beaker, Box, Cone, Cup
+from pourkit.tracking import load_track_csv, save_track_csv
 
 #: One millilitre in cubic metres.
 ML: Final = 1e-6
 
-__all__ = ["ML", "Ledger", "TapId", "World", "__version__"]
+__all__ = [
+    "ML",
+    "Beaker",
+    "Box",
+    "Cone",
+    "Container",
+    "ContainerId",
+    "Cup",
+    "Ledger",
+    "OneEuroFilter",
+    "TapId",
+    "World",
+    "__version__",
+    "load_track_csv",
+    "save_track_csv",
+]

@@ -10,8 +10,8 @@ from pathlib import Path
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="pourkit", description=__doc__)
     commands = parser.add_subparsers(dest="command", required=True)
-    demo = commands.add_parser("demo", help="pour from a tap with both models and print the figures")
-    demo.add_argument("--seconds", type=float, default=2.0, help="simulated time (default 2)")
+    demo = commands.add_parser("demo", help="run the lab scene with both models and print the figures")
+    demo.add_argument("--seconds", type=float, default=10.0, help="simulated time (default 10)")
     demo.add_argument("--hz", type=float, default=60.0, help="frames per second (default 60)")
     demo.add_argument("--out", type=Path, default=Path("out"), help="folder for the figures (default out/)")
     args = parser.parse_args(argv)

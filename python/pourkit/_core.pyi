@@ -5,11 +5,62 @@ from typing import Literal, final
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Ledger", "TapId", "World", "__version__"]
+__all__ = ["Container", "ContainerId", "Ledger", "OneEuroFilter", "TapId", "World", "__version__"]
 __version__: str
 
 _Vec3 = tuple[float, float, float] | list[float] | NDArray[np.floating]
 _Rgba = tuple[float, float, float, float] | list[float] | NDArray[np.floating]
+_Quat = tuple[float, float, float, float] | list[float] | NDArray[np.floating]
+_Array = NDArray[np.floating] | NDArray[np.integer] | list[list[float]] | list[list[int]]
+
+@final
+class ContainerId:
+    """A handle to a container of a world; valid until the container is removed."""
+
+    def __eq__(self, value: object, /) -> bool: ...
+    def __hash__(self) -> int: ...
+
+@final
+class Container:
+    """The shape of a container's cavity: a closed, watertight mesh (container frame, Y up
+    when upright, bottom at y = 0) whose top faces are the opening."""
+
+    @staticmethod
+    def cup(radius: float, height: float, segments: int = 64) -> Container: ...
+    @staticmethod
+    def beaker(radius: float, height: float, spout_depth: float = 0.005, segments: int = 64) -> Container: ...
+    @staticmethod
+    def cone(bottom_radius: float, top_radius: float, height: float, segments: int = 64) -> Container: ...
+    @staticmethod
+    def box(size: _Vec3) -> Container: ...
+    @staticmethod
+    def from_mesh(vertices: _Array, faces: _Array, opening: list[int] | None = None) -> Container:
+        """Any closed, watertight, consistently oriented mesh; ``opening`` lists the faces of
+        the opening (None: the faces at the top that face up). A bad mesh raises ValueError."""
+    @staticmethod
+    def from_trimesh(mesh: object, opening: list[int] | None = None) -> Container:
+        """The same from a ``trimesh.Trimesh``."""
+    @property
+    def volume(self) -> float:
+        """Volume of the cavity, m³."""
+    def vertices(self) -> NDArray[np.float32]: ...
+    def faces(self) -> NDArray[np.uint32]: ...
+    def opening_faces(self) -> NDArray[np.uint32]: ...
+    def rim(self) -> NDArray[np.float32]: ...
+
+@final
+class OneEuroFilter:
+    """The One Euro filter for tracker jitter (Casiez et al., CHI 2012)."""
+
+    def __new__(
+        cls, min_cutoff: float | None = None, beta: float | None = None, derivative_cutoff: float | None = None
+    ) -> OneEuroFilter: ...
+    @property
+    def min_cutoff(self) -> float: ...
+    @property
+    def beta(self) -> float: ...
+    @property
+    def derivative_cutoff(self) -> float: ...
 
 @final
 class TapId:
@@ -36,6 +87,9 @@ class Ledger:
     def imbalance(self) -> float: ...
     @property
     def relative_imbalance(self) -> float: ...
+    @property
+    def held_by(self) -> dict[ContainerId, float]:
+        """Volume held by each container, m³."""
     def __eq__(self, value: object, /) -> bool: ...
 
 @final
@@ -116,3 +170,40 @@ class World:
     def dense_particle_colors(self) -> NDArray[np.float32]:
         """(N, 4) linear RGBA."""
     def ledger(self) -> Ledger: ...
+    def add_container(
+        self,
+        container: Container,
+        *,
+        position: _Vec3 = ...,
+        rotation: _Quat = ...,
+        volume: float = 0.0,
+        color: _Rgba = ...,
+        name: str | None = None,
+        filter: OneEuroFilter | None = None,
+        max_extrapolation: float | None = None,
+    ) -> ContainerId:
+        """Adds a container at ``position`` (m) and ``rotation`` (quaternion x, y, z, w; default
+        identity) holding ``volume`` m³ of liquid of ``color``. ``filter`` smooths fed poses;
+        ``max_extrapolation`` (s, default 0.05) is how long a late track is extrapolated."""
+    def remove_container(self, container: ContainerId) -> None:
+        """Removes a container; the liquid it held counts as spilled."""
+    def containers(self) -> list[ContainerId]: ...
+    def set_pose(self, container: ContainerId, position: _Vec3, rotation: _Quat = ...) -> None:
+        """Moves the container there during the next step (fed samples are dropped)."""
+    def feed_pose(self, container: ContainerId, time: float, position: _Vec3, rotation: _Quat = ...) -> None:
+        """Feeds one timestamped tracker sample; the world interpolates to its step times."""
+    def feed_track(self, container: ContainerId, track: NDArray[np.float64]) -> None:
+        """Feeds a (T, 8) track: rows t, x, y, z, qx, qy, qz, qw (see pourkit.load_track_csv)."""
+    def container_name(self, container: ContainerId) -> str: ...
+    def volume(self, container: ContainerId) -> float:
+        """Held volume, m³."""
+    def level(self, container: ContainerId) -> float:
+        """World height of the free surface, m."""
+    def capacity(self, container: ContainerId) -> float:
+        """What it can hold at its current tilt, m³."""
+    def color(self, container: ContainerId) -> NDArray[np.float32]:
+        """(4,) linear RGBA of the held liquid."""
+    def pose(self, container: ContainerId) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+        """(position (3,), rotation (4,) x, y, z, w)."""
+    def velocity(self, container: ContainerId) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+        """(linear m/s, angular rad/s) over the last step."""

@@ -2,6 +2,8 @@
 
 use pyo3::prelude::*;
 
+use crate::world::PyContainerId;
+
 /// Where a world's liquid is, m³: initial + emitted = held + falling + spilled.
 #[pyclass(
     name = "Ledger",
@@ -11,47 +13,55 @@ use pyo3::prelude::*;
     skip_from_py_object
 )]
 #[derive(Clone, PartialEq)]
-pub(crate) struct PyLedger(pub pourkit::Ledger);
+pub(crate) struct PyLedger {
+    pub totals: pourkit::Ledger,
+    pub held_by: Vec<(PyContainerId, f64)>,
+}
 
 #[pymethods]
 impl PyLedger {
     /// Put into containers at set-up, m³.
     #[getter]
     fn initial(&self) -> f64 {
-        self.0.initial
+        self.totals.initial
     }
     /// Emitted by taps since the start, m³.
     #[getter]
     fn emitted(&self) -> f64 {
-        self.0.emitted
+        self.totals.emitted
     }
     /// Held in containers now, m³.
     #[getter]
     fn held(&self) -> f64 {
-        self.0.held
+        self.totals.held
     }
     /// Falling now, m³.
     #[getter]
     fn falling(&self) -> f64 {
-        self.0.falling
+        self.totals.falling
     }
     /// Reached the ground since the start, m³.
     #[getter]
     fn spilled(&self) -> f64 {
-        self.0.spilled
+        self.totals.spilled
     }
     /// (initial + emitted) - (held + falling + spilled), m³: zero to rounding.
     #[getter]
     fn imbalance(&self) -> f64 {
-        self.0.imbalance()
+        self.totals.imbalance()
     }
     /// |imbalance| / (initial + emitted).
     #[getter]
     fn relative_imbalance(&self) -> f64 {
-        self.0.relative_imbalance()
+        self.totals.relative_imbalance()
+    }
+    /// Volume held by each container, m³.
+    #[getter]
+    fn held_by(&self) -> std::collections::HashMap<PyContainerId, f64> {
+        self.held_by.iter().copied().collect()
     }
     fn __repr__(&self) -> String {
-        let l = &self.0;
+        let l = &self.totals;
         format!(
             "Ledger(initial={:e}, emitted={:e}, held={:e}, falling={:e}, spilled={:e})",
             l.initial, l.emitted, l.held, l.falling, l.spilled

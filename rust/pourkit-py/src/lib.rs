@@ -1,6 +1,7 @@
 //! Python bindings of pourkit: the module `pourkit._core`. Bindings only convert; all state
 //! and rules live in the core crate.
 
+mod container;
 mod convert;
 mod errors;
 mod ledger;
@@ -14,9 +15,11 @@ mod _core {
     use pyo3::prelude::*;
 
     #[pymodule_export]
+    use crate::container::{PyContainer, PyOneEuro};
+    #[pymodule_export]
     use crate::ledger::PyLedger;
     #[pymodule_export]
-    use crate::world::{PyTapId, PyWorld};
+    use crate::world::{PyContainerId, PyTapId, PyWorld};
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -1,34 +1,50 @@
 //! `pourkit.World`: wraps the core `World`; each method extracts, calls one core method and
 //! converts back.
 
-use numpy::{PyArray1, PyArray2};
-use pourkit::glam::{Vec3, Vec4};
-use pourkit::{FallingModel, TapId, TapParams, World, WorldParams};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
+use pourkit::container::ContainerParams;
+use pourkit::glam::{Quat, Vec3, Vec4};
+use pourkit::{ContainerId, FallingModel, TapId, TapParams, TrackParams, World, WorldParams};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
+use crate::container::{PyContainer, PyOneEuro};
 use crate::convert;
 use crate::errors::to_py;
 use crate::ledger::PyLedger;
 
-/// A handle to a tap of a world. Compare and hash it; it stays valid until the tap is removed.
-#[pyclass(
-    name = "TapId",
-    module = "pourkit._core",
-    frozen,
-    eq,
-    hash,
-    from_py_object
-)]
-#[derive(Clone, Copy, PartialEq, Eq, Hash)]
-pub(crate) struct PyTapId(pub TapId);
+/// Two small float32 vectors: (position, rotation) or (linear, angular) velocity.
+type VectorPair<'py> = (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>);
 
-#[pymethods]
-impl PyTapId {
-    fn __repr__(&self) -> String {
-        self.0.to_string()
-    }
+/// A Python class wrapping a core handle: frozen, compared and hashed by value.
+macro_rules! py_handle {
+    ($py:ident, $core:ty, $name:literal, $doc:literal) => {
+        #[doc = $doc]
+        #[pyclass(name = $name, module = "pourkit._core", frozen, eq, hash, from_py_object)]
+        #[derive(Clone, Copy, PartialEq, Eq, Hash)]
+        pub(crate) struct $py(pub $core);
+
+        #[pymethods]
+        impl $py {
+            fn __repr__(&self) -> String {
+                self.0.to_string()
+            }
+        }
+    };
 }
+
+py_handle!(
+    PyTapId,
+    TapId,
+    "TapId",
+    "A handle to a tap of a world; valid until the tap is removed."
+);
+py_handle!(
+    PyContainerId,
+    ContainerId,
+    "ContainerId",
+    "A handle to a container of a world; valid until the container is removed."
+);
 
 fn parse_model(model: &str) -> PyResult<FallingModel> {
     match model {
@@ -217,23 +233,185 @@ impl PyWorld {
     }
 
     fn dense_particle_volumes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        convert::vector(py, self.0.dense_particle_volumes().to_vec())
+        convert::vector(py, self.0.dense_particle_volumes().collect())
     }
 
     fn dense_particle_colors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        convert::vec4_array(py, self.0.dense_particle_colors().iter().copied())
+        convert::vec4_array(py, self.0.dense_particle_colors())
     }
 
     fn ledger(&self) -> PyLedger {
-        PyLedger(self.0.ledger())
+        let held_by = self
+            .0
+            .containers()
+            .map(|(id, c)| (PyContainerId(id), c.volume()))
+            .collect();
+        PyLedger {
+            totals: self.0.ledger(),
+            held_by,
+        }
+    }
+
+    #[pyo3(signature = (
+        container,
+        *,
+        position = [0.0, 0.0, 0.0],
+        rotation = [0.0, 0.0, 0.0, 1.0],
+        volume = 0.0,
+        color = [0.55, 0.75, 0.95, 0.5],
+        name = None,
+        filter = None,
+        max_extrapolation = None,
+    ))]
+    #[allow(clippy::too_many_arguments)]
+    fn add_container(
+        &mut self,
+        container: &PyContainer,
+        position: [f32; 3],
+        rotation: [f32; 4],
+        volume: f64,
+        color: [f32; 4],
+        name: Option<String>,
+        filter: Option<PyOneEuro>,
+        max_extrapolation: Option<f64>,
+    ) -> PyResult<PyContainerId> {
+        let defaults = TrackParams::default();
+        let count = self.0.containers().count();
+        let params = ContainerParams {
+            name: name.unwrap_or_else(|| format!("container {count}")),
+            cavity: container.0.clone(),
+            pose: pourkit::Pose::try_new(Vec3::from_array(position), Quat::from_array(rotation))
+                .map_err(to_py)?,
+            volume,
+            color: Vec4::from_array(color),
+            track: TrackParams {
+                filter: filter.map(|f| f.0),
+                max_extrapolation: max_extrapolation.unwrap_or(defaults.max_extrapolation),
+            },
+        };
+        self.0
+            .add_container(params)
+            .map(PyContainerId)
+            .map_err(to_py)
+    }
+
+    fn remove_container(&mut self, container: PyContainerId) -> PyResult<()> {
+        self.0.remove_container(container.0).map_err(to_py)
+    }
+
+    fn containers(&self) -> Vec<PyContainerId> {
+        self.0
+            .containers()
+            .map(|(id, _)| PyContainerId(id))
+            .collect()
+    }
+
+    #[pyo3(signature = (container, position, rotation = [0.0, 0.0, 0.0, 1.0]))]
+    fn set_pose(
+        &mut self,
+        container: PyContainerId,
+        position: [f32; 3],
+        rotation: [f32; 4],
+    ) -> PyResult<()> {
+        let (p, q) = (Vec3::from_array(position), Quat::from_array(rotation));
+        self.0.set_container_pose(container.0, p, q).map_err(to_py)
+    }
+
+    #[pyo3(signature = (container, time, position, rotation = [0.0, 0.0, 0.0, 1.0]))]
+    fn feed_pose(
+        &mut self,
+        container: PyContainerId,
+        time: f64,
+        position: [f32; 3],
+        rotation: [f32; 4],
+    ) -> PyResult<()> {
+        let (p, q) = (Vec3::from_array(position), Quat::from_array(rotation));
+        self.0
+            .feed_container_pose(container.0, time, p, q)
+            .map_err(to_py)
+    }
+
+    fn feed_track(
+        &mut self,
+        container: PyContainerId,
+        track: PyReadonlyArray2<'_, f64>,
+    ) -> PyResult<()> {
+        let shape = track.shape();
+        if shape.len() != 2 || shape[1] != 8 {
+            return Err(PyValueError::new_err(format!(
+                "track must have shape (T, 8) with columns t, x, y, z, qx, qy, qz, qw; got {shape:?}"
+            )));
+        }
+        let rows = convert::rows8(&track)?;
+        self.0
+            .feed_container_track(container.0, &rows)
+            .map_err(to_py)
+    }
+
+    fn container_name(&self, container: PyContainerId) -> PyResult<String> {
+        self.0
+            .container(container.0)
+            .map(|c| c.name().to_owned())
+            .map_err(to_py)
+    }
+
+    fn volume(&self, container: PyContainerId) -> PyResult<f64> {
+        self.0
+            .container(container.0)
+            .map(|c| c.volume())
+            .map_err(to_py)
+    }
+
+    fn level(&self, container: PyContainerId) -> PyResult<f64> {
+        self.0
+            .container(container.0)
+            .map(|c| c.level_height())
+            .map_err(to_py)
+    }
+
+    fn capacity(&self, container: PyContainerId) -> PyResult<f64> {
+        self.0
+            .container(container.0)
+            .map(|c| c.capacity())
+            .map_err(to_py)
+    }
+
+    fn color<'py>(
+        &self,
+        py: Python<'py>,
+        container: PyContainerId,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let c = self.0.container(container.0).map_err(to_py)?;
+        Ok(convert::vector(py, c.color().to_array().to_vec()))
+    }
+
+    fn pose<'py>(&self, py: Python<'py>, container: PyContainerId) -> PyResult<VectorPair<'py>> {
+        let pose = self.0.container(container.0).map_err(to_py)?.pose();
+        Ok((
+            convert::vector(py, pose.position.to_array().to_vec()),
+            convert::vector(py, pose.rotation.to_array().to_vec()),
+        ))
+    }
+
+    fn velocity<'py>(
+        &self,
+        py: Python<'py>,
+        container: PyContainerId,
+    ) -> PyResult<VectorPair<'py>> {
+        let c = self.0.container(container.0).map_err(to_py)?;
+        Ok((
+            convert::vector(py, c.linear_velocity().to_array().to_vec()),
+            convert::vector(py, c.angular_velocity().to_array().to_vec()),
+        ))
     }
 
     fn __repr__(&self) -> String {
         format!(
-            "World(model={:?}, time={}, taps={}, key_particles={}, segments={}, dense_particles={})",
+            "World(model={:?}, time={}, taps={}, containers={}, key_particles={}, segments={}, dense_particles={})",
             model_name(self.0.params().model),
             self.0.time(),
             self.0.taps().count(),
+            self.0.containers().count(),
             self.0.key_particle_count(),
             self.0.segments().len(),
             self.0.dense_particle_count(),

@@ -1,10 +1,11 @@
 //! The one module that calls parry3d: the path of each falling particle in a step, from its
-//! old to its new position, against what it can hit. Testing the path rather than the end
-//! point is what keeps fast liquid from tunnelling at large time steps.
+//! old to its new position, against what it can hit (the ground, container cavities). Testing
+//! the path rather than the end point is what keeps fast liquid from tunnelling at large time
+//! steps; testing it in each container's moving frame is what lets a moving cup catch a stream.
 
 use glam::Vec3;
 use parry3d::query::{Ray, RayCast};
-use parry3d::shape::HalfSpace;
+use parry3d::shape::{FeatureId, HalfSpace, TriMesh};
 
 /// The ground: everything at or below `height` is spilled liquid.
 #[derive(Debug, Clone, PartialEq)]
@@ -51,5 +52,92 @@ mod tests {
             g.hit_fraction(Vec3::new(0.0, 0.7, 0.0), Vec3::new(0.0, 0.6, 0.0)),
             None
         );
+    }
+}
+
+/// A container's cavity as parry sees it: the closed mesh, which faces are its opening, and
+/// outward face normals, all in the container's frame.
+#[derive(Debug, Clone)]
+pub(crate) struct CavityCollider {
+    mesh: TriMesh,
+    opening: Vec<bool>,
+    normals: Vec<Vec3>,
+    /// The mesh's bounds, grown a little: a path that misses them needs no ray cast.
+    bounds: (Vec3, Vec3),
+}
+
+/// Where a path first meets a cavity's surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct SurfaceHit {
+    /// Fraction of the path, in `[0, 1]`.
+    pub fraction: f32,
+    /// The point, container frame, m.
+    pub point: Vec3,
+    /// Outward normal of the face hit, container frame.
+    pub normal: Vec3,
+    /// Whether the face is part of the opening (else it is wall).
+    pub opening: bool,
+    /// Whether the path goes from outside the cavity to inside it there.
+    pub entering: bool,
+}
+
+impl CavityCollider {
+    /// # Errors
+    /// parry refuses the mesh (it was validated as a closed mesh already, so this is rare).
+    pub fn new(cavity: &crate::container::Cavity) -> Result<Self, crate::PourError> {
+        let solid = cavity.solid();
+        let vertices = solid.vertices().to_vec();
+        let triangles = solid.triangles().to_vec();
+        let normals = triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| vertices[i as usize]);
+                (b - a).cross(c - a).normalize_or_zero()
+            })
+            .collect();
+        let opening = (0..triangles.len()).map(|i| cavity.is_opening(i)).collect();
+        let (lo, hi) = vertices.iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), &v| (lo.min(v), hi.max(v)),
+        );
+        let margin = Vec3::splat(1e-3 + 1e-4 * (hi - lo).max_element());
+        let mesh = TriMesh::new(vertices, triangles).map_err(|e| crate::PourError::BadMesh {
+            reason: format!("parry refused the mesh: {e:?}"),
+        })?;
+        Ok(Self {
+            mesh,
+            opening,
+            normals,
+            bounds: (lo - margin, hi + margin),
+        })
+    }
+
+    /// Whether the segment's bounding box overlaps the cavity's.
+    #[inline]
+    fn near(&self, from: Vec3, to: Vec3) -> bool {
+        let (lo, hi) = self.bounds;
+        from.min(to).cmple(hi).all() && from.max(to).cmpge(lo).all()
+    }
+
+    /// The first face the path `from -> to` (container frame) crosses, if any.
+    pub fn first_hit(&self, from: Vec3, to: Vec3) -> Option<SurfaceHit> {
+        if !self.near(from, to) || from == to {
+            return None;
+        }
+        let dir = to - from;
+        let ray = Ray::new(from, dir);
+        let hit = self.mesh.cast_local_ray_and_get_normal(&ray, 1.0, false)?;
+        let FeatureId::Face(face) = hit.feature else {
+            return None;
+        };
+        let face = (face as usize) % self.normals.len();
+        let normal = self.normals[face];
+        Some(SurfaceHit {
+            fraction: hit.time_of_impact,
+            point: from + dir * hit.time_of_impact,
+            normal,
+            opening: self.opening[face],
+            entering: dir.dot(normal) < 0.0,
+        })
     }
 }

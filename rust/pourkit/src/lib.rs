@@ -23,23 +23,29 @@
 //! # Ok::<(), pourkit::PourError>(())
 //! ```
 
+mod catch;
 mod collide;
+pub mod container;
 mod dense;
 mod error;
 mod handles;
 mod integrate;
 mod ledger;
+mod mix;
 mod params;
+pub mod pose;
 pub mod spread;
 mod stream;
 mod tap;
 mod world;
 
+pub use container::{Cavity, Container, ContainerParams, Opening, Solid};
 pub use error::PourError;
 pub use glam;
 pub use handles::{ContainerId, SegmentId, TapId};
 pub use ledger::Ledger;
 pub use params::{FallingModel, TapParams, WorldParams};
+pub use pose::{OneEuroParams, Pose, PoseTrack, TrackParams};
 pub use stream::{KeyParticle, Segment};
 pub use tap::Tap;
 pub use world::{StepStats, World};

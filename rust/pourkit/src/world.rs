@@ -1,18 +1,21 @@
 //! `World`: the one owner of all state, and `step(dt)`, the one way it changes in time.
 
-use glam::{Vec3, Vec4};
+use glam::{Quat, Vec3, Vec4};
 use rand::SeedableRng;
 use slotmap::SlotMap;
 
+use crate::catch::{Arrivals, Fate, Obstacles};
 use crate::collide::Ground;
+use crate::container::{Container, ContainerParams};
 use crate::dense::{DenseCloud, Mouth};
 use crate::error::{self, PourError};
-use crate::handles::TapId;
+use crate::handles::{ContainerId, TapId};
 use crate::ledger::{self, Ledger, Total};
 use crate::params::{FallingModel, TapParams, WorldParams};
+use crate::pose::Pose;
 use crate::spread::{self, WorldRng};
 use crate::stream::{Emission, KeyParticle, Segment, Streams};
-use crate::tap::Tap;
+use crate::tap::{OutletState, Tap};
 
 /// The step length assumed before the first step, s. Any positive value gives the same
 /// trajectories (particles are launched consistently with it); 1/60 s is the usual frame.
@@ -31,9 +34,14 @@ pub struct StepStats {
     pub emitted: f64,
     /// Volume that reached the ground during the step, m³.
     pub spilled: f64,
+    /// Volume that joined liquid held in containers during the step, m³.
+    pub caught: f64,
+    /// Volume that left containers over their lips during the step, m³.
+    pub poured: f64,
 }
 
-/// A scene of liquid: taps, falling liquid and the ground, advanced by [`World::step`].
+/// A scene of liquid: taps, containers, falling liquid and the ground, advanced by
+/// [`World::step`].
 ///
 /// Every method validates its arguments before it changes anything, so an `Err` leaves the
 /// world exactly as it was.
@@ -56,10 +64,12 @@ pub struct World {
     /// Length of the step that led to the current state, s (the Verlet history's `h'`).
     last_step: f32,
     taps: SlotMap<TapId, Tap>,
+    containers: SlotMap<ContainerId, Container>,
     streams: Streams,
     dense: DenseCloud,
     ground: Ground,
     rng: WorldRng,
+    initial: Total,
     emitted: Total,
     spilled: Total,
 }
@@ -71,10 +81,12 @@ impl PartialEq for World {
             && self.time == other.time
             && self.last_step == other.last_step
             && self.taps.iter().eq(other.taps.iter())
+            && self.containers.iter().eq(other.containers.iter())
             && self.streams == other.streams
             && self.dense == other.dense
             && self.ground == other.ground
             && self.rng == other.rng
+            && self.initial == other.initial
             && self.emitted == other.emitted
             && self.spilled == other.spilled
     }
@@ -91,10 +103,12 @@ impl World {
             time: 0.0,
             last_step: NOMINAL_FIRST_STEP,
             taps: SlotMap::with_key(),
+            containers: SlotMap::with_key(),
             streams: Streams::default(),
             dense: DenseCloud::default(),
             ground: Ground::new(params.ground_height),
             rng: WorldRng::seed_from_u64(params.seed),
+            initial: Total::default(),
             emitted: Total::default(),
             spilled: Total::default(),
             params,
@@ -130,15 +144,15 @@ impl World {
     pub fn remove_tap(&mut self, id: TapId) -> Result<TapParams, PourError> {
         let tap = self.taps.remove(id).ok_or(PourError::UnknownTap(id))?;
         if tap.outlet.pending > 0.0 {
-            let motion = crate::integrate::Motion::launch(
-                tap.params().position,
-                tap.exit_velocity(),
-                self.params.gravity,
-                self.last_step,
-            );
-            self.dense.motions.push(motion);
-            self.dense.volumes.push(tap.outlet.pending);
-            self.dense.colors.push(tap.params().color);
+            let emission = Emission {
+                position: tap.params().position,
+                velocity: tap.exit_velocity(),
+                volume: tap.outlet.pending,
+                color: tap.params().color,
+                source: None,
+            };
+            let (g, h) = (self.params.gravity, self.last_step);
+            self.dense.release(tap.outlet.pending, &emission, g, h);
         }
         Ok(tap.params().clone())
     }
@@ -179,6 +193,105 @@ impl World {
         Ok(())
     }
 
+    /// Adds a container.
+    ///
+    /// # Errors
+    /// A bad pose, colour or track parameter; a volume that is negative or more than the
+    /// cavity holds.
+    pub fn add_container(&mut self, params: ContainerParams) -> Result<ContainerId, PourError> {
+        let container = Container::new(params)?;
+        self.initial.add(container.volume());
+        Ok(self.containers.insert(container))
+    }
+
+    /// Removes a container. The liquid it held leaves the scene and is counted as spilled;
+    /// liquid falling inside it falls on.
+    ///
+    /// # Errors
+    /// `UnknownContainer`.
+    pub fn remove_container(&mut self, id: ContainerId) -> Result<(), PourError> {
+        let c = self
+            .containers
+            .remove(id)
+            .ok_or(PourError::UnknownContainer(id))?;
+        self.spilled.add(c.volume());
+        for p in self.streams.particles_mut() {
+            p.at.forget(id);
+        }
+        for p in &mut self.dense.particles {
+            p.at.forget(id);
+        }
+        if c.outlet.pending > 0.0 {
+            self.spilled.add(c.outlet.pending);
+        }
+        Ok(())
+    }
+
+    /// The container `id`.
+    ///
+    /// # Errors
+    /// `UnknownContainer`.
+    pub fn container(&self, id: ContainerId) -> Result<&Container, PourError> {
+        self.containers
+            .get(id)
+            .ok_or(PourError::UnknownContainer(id))
+    }
+
+    /// Every container with its id, in a fixed order.
+    pub fn containers(&self) -> impl Iterator<Item = (ContainerId, &Container)> {
+        self.containers.iter()
+    }
+
+    fn container_mut(&mut self, id: ContainerId) -> Result<&mut Container, PourError> {
+        self.containers
+            .get_mut(id)
+            .ok_or(PourError::UnknownContainer(id))
+    }
+
+    /// Puts a container at `position`/`rotation` from the end of the next step on (dropping
+    /// any fed samples): it moves there during that step, so what it sweeps through it meets.
+    ///
+    /// # Errors
+    /// `UnknownContainer`; a non-finite position; a zero or non-finite rotation.
+    pub fn set_container_pose(
+        &mut self,
+        id: ContainerId,
+        position: Vec3,
+        rotation: Quat,
+    ) -> Result<(), PourError> {
+        let pose = Pose::try_new(position, rotation)?;
+        self.container_mut(id)?.track_mut().set(pose)
+    }
+
+    /// Feeds one timestamped pose sample (a tracker's), interpolated to the world's step times.
+    ///
+    /// # Errors
+    /// `UnknownContainer`; a bad sample (see [`PoseTrack::push`](crate::PoseTrack::push)).
+    pub fn feed_container_pose(
+        &mut self,
+        id: ContainerId,
+        time: f64,
+        position: Vec3,
+        rotation: Quat,
+    ) -> Result<(), PourError> {
+        self.container_mut(id)?
+            .track_mut()
+            .push(time, position, rotation)
+    }
+
+    /// Feeds a recorded track: rows of `(t, x, y, z, qx, qy, qz, qw)`, all validated before
+    /// any is applied.
+    ///
+    /// # Errors
+    /// `UnknownContainer`; `InTrack` naming the first bad row.
+    pub fn feed_container_track(
+        &mut self,
+        id: ContainerId,
+        rows: &[[f64; 8]],
+    ) -> Result<(), PourError> {
+        self.container_mut(id)?.track_mut().push_rows(rows)
+    }
+
     /// Advances the world by `dt` seconds: falling liquid moves, liquid that reaches the
     /// ground is spilled, open taps emit.
     ///
@@ -195,10 +308,15 @@ impl World {
                 max: f64::from(f32::MAX),
             });
         }
+        let end = self.time + dt;
+        for c in self.containers.values_mut() {
+            c.move_to(end, dt);
+        }
         self.advance(h);
-        let spilled = self.land();
+        let (spilled, caught) = self.land(h);
+        let poured = self.pour(dt, h);
         let emitted = self.emit(dt, h);
-        self.time += dt;
+        self.time = end;
         self.last_step = h;
         Ok(StepStats {
             key_particles: self.streams.particle_count(),
@@ -206,6 +324,8 @@ impl World {
             dense_particles: self.dense.len(),
             emitted,
             spilled,
+            caught,
+            poured,
         })
     }
 
@@ -216,34 +336,97 @@ impl World {
         for p in self.streams.particles_mut() {
             p.motion.advance(g, h, last, spread::kick(rng, sigma, h));
         }
-        for m in &mut self.dense.motions {
-            m.advance(g, h, last, spread::kick(rng, sigma, h));
+        for p in &mut self.dense.particles {
+            p.motion.advance(g, h, last, spread::kick(rng, sigma, h));
         }
     }
 
-    /// Spills what crossed the ground this step; returns the volume spilled.
-    fn land(&mut self) -> f64 {
-        let ground = &self.ground;
+    /// Resolves every particle's path against containers and the ground: caught liquid joins
+    /// its container, spilled liquid leaves. Returns `(spilled, caught)` volumes.
+    fn land(&mut self, h: f32) -> (f64, f64) {
+        let obstacles = Obstacles {
+            containers: &self.containers,
+            ground: &self.ground,
+            gravity: self.params.gravity,
+            step: h,
+        };
+        let mut arrivals = Arrivals::default();
+        let mut spilled = Total::default();
+        for p in self.streams.particles_mut() {
+            p.fate = obstacles.resolve(&mut p.motion, &mut p.at);
+        }
         let mut landed = Vec::new();
-        self.streams.remove_where(
-            |p| {
-                ground
-                    .hit_fraction(p.motion.previous, p.motion.position)
-                    .is_some()
-            },
-            &mut landed,
-        );
-        let dense = self
-            .dense
-            .remove_where(|m| ground.hit_fraction(m.previous, m.position).is_some());
-        let spilled = ledger::sum(landed.iter().map(KeyParticle::volume)) + dense;
+        self.streams.remove_landed(&mut landed);
+        for p in &landed {
+            match p.fate {
+                Fate::Joins(c) => arrivals.push(c, p.volume(), p.color()),
+                Fate::Spilled => spilled.add(p.volume()),
+                Fate::Falling => {}
+            }
+        }
+        self.dense
+            .particles
+            .retain_mut(|p| match obstacles.resolve(&mut p.motion, &mut p.at) {
+                Fate::Falling => true,
+                Fate::Joins(c) => {
+                    arrivals.push(c, p.volume, p.color);
+                    false
+                }
+                Fate::Spilled => {
+                    spilled.add(p.volume);
+                    false
+                }
+            });
+        let mut caught = Total::default();
+        for (id, volume, color) in arrivals.drain() {
+            if let Some(c) = self.containers.get_mut(id) {
+                c.absorb(volume, color);
+                caught.add(volume);
+            }
+        }
+        let spilled = spilled.value();
         self.spilled.add(spilled);
-        spilled
+        (spilled, caught.value())
+    }
+
+    /// Lets every container pour over its lip for a frame of `dt`; returns the volume poured.
+    fn pour(&mut self, dt: f64, h: f32) -> f64 {
+        let gravity = f64::from(self.params.gravity.length());
+        let mut poured = Total::default();
+        for (id, c) in &mut self.containers {
+            let Some(out) = c.pour(dt, gravity) else {
+                c.outlet.flowed_last_step = false;
+                c.outlet.segment = None;
+                continue;
+            };
+            poured.add(out.volume);
+            let emission = Emission {
+                position: out.position,
+                velocity: out.velocity,
+                volume: out.volume,
+                color: out.color,
+                source: Some(id),
+            };
+            let mouth = Mouth {
+                axis: out.direction,
+                radius: mouth_radius(out.rate, out.speed),
+            };
+            let falling = (&mut self.streams, &mut self.dense);
+            emit_into(
+                &self.params,
+                falling,
+                &mut c.outlet,
+                &emission,
+                &mouth,
+                h,
+                &mut self.rng,
+            );
+        }
+        poured.value()
     }
 
     /// Lets every open tap emit for a frame of `dt`; returns the volume emitted.
     fn emit(&mut self, dt: f64, h: f32) -> f64 {
-        let g = self.params.gravity;
         let mut emitted = Total::default();
         for tap in self.taps.values_mut() {
             let p = tap.params();
@@ -257,24 +440,23 @@ impl World {
                 velocity: tap.exit_velocity(),
                 volume: p.flow_rate * dt,
                 color: p.color,
+                source: None,
+            };
+            let mouth = Mouth {
+                axis: p.direction,
+                radius: tap.mouth_radius(),
             };
             emitted.add(emission.volume);
-            match self.params.model {
-                FallingModel::KeyParticles => {
-                    let d = self.params.join_distance;
-                    self.streams.emit(&mut tap.outlet, &emission, d, g, h);
-                }
-                FallingModel::DenseParticles => {
-                    let mouth = Mouth {
-                        axis: p.direction,
-                        radius: tap.mouth_radius(),
-                    };
-                    let vp = self.params.dense_particle_volume();
-                    let outlet = &mut tap.outlet;
-                    self.dense
-                        .emit(outlet, &emission, &mouth, vp, g, h, &mut self.rng);
-                }
-            }
+            let falling = (&mut self.streams, &mut self.dense);
+            emit_into(
+                &self.params,
+                falling,
+                &mut tap.outlet,
+                &emission,
+                &mouth,
+                h,
+                &mut self.rng,
+            );
         }
         let emitted = emitted.value();
         self.emitted.add(emitted);
@@ -309,31 +491,65 @@ impl World {
 
     /// Positions of the dense particles, m.
     pub fn dense_particle_positions(&self) -> impl ExactSizeIterator<Item = Vec3> + '_ {
-        self.dense.motions.iter().map(|m| m.position)
+        self.dense.particles.iter().map(|p| p.motion.position)
     }
 
     /// Volumes of the dense particles, m³ (all equal but for a tap's last one).
-    #[must_use]
-    pub fn dense_particle_volumes(&self) -> &[f64] {
-        &self.dense.volumes
+    pub fn dense_particle_volumes(&self) -> impl ExactSizeIterator<Item = f64> + '_ {
+        self.dense.particles.iter().map(|p| p.volume)
+    }
+
+    /// For each dense particle, the container it has fallen into and not yet joined.
+    pub fn dense_particle_insides(
+        &self,
+    ) -> impl ExactSizeIterator<Item = Option<ContainerId>> + '_ {
+        self.dense.particles.iter().map(|p| p.at.inside)
     }
 
     /// Colours of the dense particles, linear RGBA.
-    #[must_use]
-    pub fn dense_particle_colors(&self) -> &[Vec4] {
-        &self.dense.colors
+    pub fn dense_particle_colors(&self) -> impl ExactSizeIterator<Item = Vec4> + '_ {
+        self.dense.particles.iter().map(|p| p.color)
     }
 
     /// Where the world's liquid is now.
     #[must_use]
     pub fn ledger(&self) -> Ledger {
-        let pending = ledger::sum(self.taps.values().map(|t| t.outlet.pending));
+        let outlets = self.taps.values().map(|t| t.outlet.pending);
+        let lips = self.containers.values().map(|c| c.outlet.pending);
+        let pending = ledger::sum(outlets.chain(lips));
         Ledger {
-            initial: 0.0,
+            initial: self.initial.value(),
             emitted: self.emitted.value(),
-            held: 0.0,
+            held: ledger::sum(self.containers.values().map(Container::volume)),
             falling: self.streams.volume() + self.dense.volume() + pending,
             spilled: self.spilled.value(),
+        }
+    }
+}
+
+/// Radius of a stream of `rate` m³/s at `speed` m/s, from continuity (speed floored at
+/// 0.1 m/s so a trickle has a finite width).
+fn mouth_radius(rate: f64, speed: f32) -> f32 {
+    let speed = f64::from(speed.max(0.1));
+    (rate / (core::f64::consts::PI * speed)).sqrt() as f32
+}
+
+/// Liquid leaving an outlet becomes falling liquid of the world's model.
+fn emit_into(
+    params: &WorldParams,
+    (streams, dense): (&mut Streams, &mut DenseCloud),
+    outlet: &mut OutletState,
+    emission: &Emission,
+    mouth: &Mouth,
+    h: f32,
+    rng: &mut WorldRng,
+) {
+    let g = params.gravity;
+    match params.model {
+        FallingModel::KeyParticles => streams.emit(outlet, emission, params.join_distance, g, h),
+        FallingModel::DenseParticles => {
+            let vp = params.dense_particle_volume();
+            dense.emit(outlet, emission, mouth, vp, g, h, rng);
         }
     }
 }

@@ -7,17 +7,25 @@
 
 use glam::{Vec3, Vec4};
 
+use crate::catch::Whereabouts;
 use crate::integrate::Motion;
 use crate::spread::{self, WorldRng};
 use crate::stream::Emission;
 use crate::tap::OutletState;
 
-/// Every dense particle of a world, as parallel arrays.
+/// One dense particle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct DenseParticle {
+    pub motion: Motion,
+    pub volume: f64,
+    pub color: Vec4,
+    pub at: Whereabouts,
+}
+
+/// Every dense particle of a world.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct DenseCloud {
-    pub motions: Vec<Motion>,
-    pub volumes: Vec<f64>,
-    pub colors: Vec<Vec4>,
+    pub particles: Vec<DenseParticle>,
 }
 
 /// The outlet's geometry that the jitter needs.
@@ -30,11 +38,11 @@ pub(crate) struct Mouth {
 
 impl DenseCloud {
     pub fn len(&self) -> usize {
-        self.motions.len()
+        self.particles.len()
     }
 
     pub fn volume(&self) -> f64 {
-        crate::ledger::sum(self.volumes.iter().copied())
+        crate::ledger::sum(self.particles.iter().map(|p| p.volume))
     }
 
     /// Turns the outlet's pending volume plus `emission` into whole particles of
@@ -66,30 +74,28 @@ impl DenseCloud {
             let start = emission.position + (u * a + w * b) * mouth.radius;
             let position = start + emission.velocity * age + 0.5 * gravity * age * age;
             let velocity = emission.velocity + gravity * age;
-            self.motions
-                .push(Motion::launch(position, velocity, gravity, step));
-            self.volumes.push(particle_volume);
-            self.colors.push(emission.color);
+            self.particles.push(DenseParticle {
+                motion: Motion::launch(position, velocity, gravity, step),
+                volume: particle_volume,
+                color: emission.color,
+                at: Whereabouts {
+                    inside: None,
+                    source: emission.source,
+                },
+            });
         }
     }
 
-    /// Removes every particle for which `remove` is true; returns the volume removed.
-    pub fn remove_where(&mut self, mut remove: impl FnMut(&Motion) -> bool) -> f64 {
-        let mut removed = crate::ledger::Total::default();
-        let mut keep = 0;
-        for i in 0..self.motions.len() {
-            if remove(&self.motions[i]) {
-                removed.add(self.volumes[i]);
-            } else {
-                self.motions.swap(keep, i);
-                self.volumes.swap(keep, i);
-                self.colors.swap(keep, i);
-                keep += 1;
-            }
-        }
-        self.motions.truncate(keep);
-        self.volumes.truncate(keep);
-        self.colors.truncate(keep);
-        removed.value()
+    /// A last particle carrying the `volume` still waiting in an outlet that goes away.
+    pub fn release(&mut self, volume: f64, emission: &Emission, gravity: Vec3, step: f32) {
+        self.particles.push(DenseParticle {
+            motion: Motion::launch(emission.position, emission.velocity, gravity, step),
+            volume,
+            color: emission.color,
+            at: Whereabouts {
+                inside: None,
+                source: emission.source,
+            },
+        });
     }
 }

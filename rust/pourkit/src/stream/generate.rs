@@ -8,6 +8,8 @@
 use glam::{Vec3, Vec4};
 
 use super::{KeyParticle, Segment, Streams};
+use crate::catch::{Fate, Whereabouts};
+use crate::handles::ContainerId;
 use crate::integrate::Motion;
 use crate::tap::OutletState;
 
@@ -22,6 +24,8 @@ pub(crate) struct Emission {
     pub volume: f64,
     /// Its colour.
     pub color: Vec4,
+    /// The container whose lip it leaves (None for a tap).
+    pub source: Option<ContainerId>,
 }
 
 impl Streams {
@@ -43,6 +47,11 @@ impl Streams {
             motion: Motion::launch(emission.position, emission.velocity, gravity, step),
             volume: emission.volume,
             color: emission.color,
+            at: Whereabouts {
+                inside: None,
+                source: emission.source,
+            },
+            fate: Fate::Falling,
         };
         match continuing.and_then(|id| self.segment_mut(id)) {
             Some(segment) => {

@@ -10,7 +10,8 @@ pub(crate) use generate::Emission;
 
 use glam::{Vec3, Vec4};
 
-use crate::handles::SegmentId;
+use crate::catch::{Fate, Whereabouts};
+use crate::handles::{ContainerId, SegmentId};
 use crate::integrate::Motion;
 
 /// One key particle: a point that stands for a volume of liquid.
@@ -19,6 +20,8 @@ pub struct KeyParticle {
     pub(crate) motion: Motion,
     volume: f64,
     color: Vec4,
+    pub(crate) at: Whereabouts,
+    pub(crate) fate: Fate,
 }
 
 impl KeyParticle {
@@ -46,14 +49,15 @@ impl KeyParticle {
         self.color
     }
 
+    /// The container it has fallen into (through the opening) and not yet joined.
+    #[must_use]
+    pub fn inside(&self) -> Option<ContainerId> {
+        self.at.inside
+    }
+
     /// Adds `volume` of liquid of `color`, mixing colours by volume.
     fn absorb(&mut self, volume: f64, color: Vec4) {
-        let total = self.volume + volume;
-        if total > 0.0 {
-            let w = (volume / total) as f32;
-            self.color = self.color.lerp(color, w);
-        }
-        self.volume = total;
+        (self.volume, self.color) = crate::mix::mix(self.volume, self.color, volume, color);
     }
 }
 

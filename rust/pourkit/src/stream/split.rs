@@ -4,15 +4,12 @@
 use super::{KeyParticle, Segment, Streams};
 
 impl Streams {
-    /// Removes every key particle for which `remove` is true and returns them in order.
+    /// Removes every key particle whose fate is no longer to fall, into `removed` in order.
     ///
     /// A segment broken into runs keeps its id on its last run (the one nearest its outlet);
-    /// the runs before it get fresh ids. `remove` must give the same answer when asked twice.
-    pub fn remove_where(
-        &mut self,
-        mut remove: impl FnMut(&KeyParticle) -> bool,
-        removed: &mut Vec<KeyParticle>,
-    ) {
+    /// the runs before it get fresh ids.
+    pub fn remove_landed(&mut self, removed: &mut Vec<KeyParticle>) {
+        let mut remove = |p: &KeyParticle| p.fate != crate::catch::Fate::Falling;
         if !self.particles().any(&mut remove) {
             return; // Nearly every step: nothing lands.
         }

@@ -1,0 +1,115 @@
+//! A full step of the lab scene (one tap, a cup and a beaker on tracker tracks, the cup
+//! pouring into the beaker), for both models; and level-from-volume inside it.
+//!
+//! `cargo bench -p pourkit --bench lab`
+
+use std::sync::Arc;
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use pourkit::container::{Cavity, ContainerParams};
+use pourkit::glam::{Quat, Vec3};
+use pourkit::{FallingModel, OneEuroParams, Pose, TapParams, TrackParams, World, WorldParams};
+
+const FRAME: f64 = 1.0 / 60.0;
+
+/// Minimum-jerk blend between keyframes `(time, position, tilt in degrees)`, sampled at 90 Hz.
+fn track(keys: &[(f64, Vec3, f32)]) -> Vec<[f64; 8]> {
+    let mut rows = Vec::new();
+    for i in 0..=900 {
+        let t = f64::from(i) / 90.0;
+        let k = keys
+            .windows(2)
+            .find(|w| t <= w[1].0)
+            .unwrap_or(&keys[keys.len() - 2..]);
+        let s = ((t - k[0].0) / (k[1].0 - k[0].0)).clamp(0.0, 1.0) as f32;
+        let s = s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+        let p = k[0].1.lerp(k[1].1, s);
+        let q = Quat::from_rotation_z(-(k[0].2 + (k[1].2 - k[0].2) * s).to_radians());
+        let [x, y, z] = p.to_array().map(f64::from);
+        let [qx, qy, qz, qw] = q.to_array().map(f64::from);
+        rows.push([t, x, y, z, qx, qy, qz, qw]);
+    }
+    rows
+}
+
+/// The lab scene run to 7 s: the cup is tipped and pouring into the beaker.
+fn pouring_lab(model: FallingModel) -> World {
+    let params = WorldParams {
+        model,
+        particles_per_ml: 250.0,
+        ..WorldParams::default()
+    };
+    let mut world = World::new(params).expect("valid params");
+    world
+        .add_tap(TapParams {
+            position: Vec3::new(0.0, 0.35, 0.0),
+            speed: 0.3,
+            ..TapParams::default()
+        })
+        .expect("valid tap");
+    let filtered = TrackParams {
+        filter: Some(OneEuroParams::default()),
+        ..TrackParams::default()
+    };
+    let cup = Arc::new(Cavity::cup(0.035, 0.09, 64).expect("cup"));
+    let beaker = Arc::new(Cavity::beaker(0.045, 0.1, 0.008, 64).expect("beaker"));
+    let under_tap = Vec3::new(0.0, 0.15, 0.0);
+    let over_beaker = Vec3::new(0.25, 0.2, 0.0);
+    let at_beaker = Vec3::new(0.36, 0.0, 0.0);
+    let a = world
+        .add_container(ContainerParams {
+            pose: Pose::try_new(under_tap, Quat::IDENTITY).expect("pose"),
+            track: filtered,
+            ..ContainerParams::new(cup)
+        })
+        .expect("cup");
+    let b = world
+        .add_container(ContainerParams {
+            pose: Pose::try_new(at_beaker, Quat::IDENTITY).expect("pose"),
+            track: filtered,
+            ..ContainerParams::new(beaker)
+        })
+        .expect("beaker");
+    let cup_keys = [
+        (0.0, under_tap, 0.0),
+        (4.0, under_tap, 0.0),
+        (5.5, over_beaker, 0.0),
+        (7.5, over_beaker, 105.0),
+        (10.0, over_beaker, 105.0),
+    ];
+    let beaker_keys = [(0.0, at_beaker, 0.0), (10.0, at_beaker, 0.0)];
+    world
+        .feed_container_track(a, &track(&cup_keys))
+        .expect("track");
+    world
+        .feed_container_track(b, &track(&beaker_keys))
+        .expect("track");
+    while world.time() < 7.0 {
+        world.step(FRAME).expect("valid step");
+    }
+    world
+}
+
+fn lab(c: &mut Criterion) {
+    let mut group = c.benchmark_group("step_lab_scene_pouring");
+    for (name, model) in [
+        ("key_particles_D2cm", FallingModel::KeyParticles),
+        ("dense_250_per_mL", FallingModel::DenseParticles),
+    ] {
+        let world = pouring_lab(model);
+        let stats = world.clone().step(FRAME).expect("valid step");
+        assert!(stats.poured > 0.0, "the cup is pouring at 7 s");
+        let in_flight = stats.key_particles + stats.dense_particles;
+        group.bench_function(format!("{name}/{in_flight}_in_flight"), |b| {
+            b.iter_batched(
+                || world.clone(),
+                |mut w| w.step(FRAME).expect("valid step"),
+                BatchSize::SmallInput,
+            );
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, lab);
+criterion_main!(benches);

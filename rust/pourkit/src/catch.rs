@@ -1,0 +1,145 @@
+//! What falling liquid does where its path meets a container or the ground.
+//!
+//! Each step, a particle's path from its old to its new position is tested against every
+//! container in that container's moving frame (old pose for the old position, new pose for the
+//! new one), so a cup moved into a stream catches it and nothing tunnels through a wall:
+//! - through the opening, going in: the particle is inside; it joins the held liquid when it
+//!   reaches the surface, or the wall (the bottom, if the container is empty);
+//! - through the opening, going out: it is free again;
+//! - against the outside of a wall: it does not pass; it is put back just outside, its velocity
+//!   into the wall (relative to the wall) removed, so it runs down the wall and drips off.
+//!   Liquid that left a container over its lip does not run back along that container's own
+//!   outside (no teapot effect): a pouring stream leaves the lip;
+//! - across the ground: it is spilled.
+
+use glam::{Vec3, Vec4};
+use slotmap::SlotMap;
+
+use crate::collide::Ground;
+use crate::container::Container;
+use crate::handles::ContainerId;
+use crate::integrate::Motion;
+
+/// How far outside a wall a particle that hit it is put back, m.
+const WALL_MARGIN: f32 = 5e-4;
+
+/// What becomes of a falling particle this step.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) enum Fate {
+    /// Still falling.
+    #[default]
+    Falling,
+    /// Joins the liquid held by this container.
+    Joins(ContainerId),
+    /// Reached the ground.
+    Spilled,
+}
+
+/// Where a falling particle is with respect to the containers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub(crate) struct Whereabouts {
+    /// The container it fell into through the opening and has not yet joined.
+    pub inside: Option<ContainerId>,
+    /// The container whose lip it left, if any.
+    pub source: Option<ContainerId>,
+}
+
+impl Whereabouts {
+    /// Forgets a container that was removed.
+    pub fn forget(&mut self, id: ContainerId) {
+        if self.inside == Some(id) {
+            self.inside = None;
+        }
+        if self.source == Some(id) {
+            self.source = None;
+        }
+    }
+}
+
+/// The world's parts a particle can meet.
+pub(crate) struct Obstacles<'a> {
+    pub containers: &'a SlotMap<ContainerId, Container>,
+    pub ground: &'a Ground,
+    pub gravity: Vec3,
+    /// Length of the step just taken, s.
+    pub step: f32,
+}
+
+impl Obstacles<'_> {
+    /// Applies the rules above to one particle after it has moved.
+    pub fn resolve(&self, motion: &mut Motion, at: &mut Whereabouts) -> Fate {
+        for (id, c) in self.containers {
+            if at.inside.is_some_and(|inside| inside != id) {
+                continue;
+            }
+            let from = c.previous_pose().point_in_local(motion.previous);
+            let to = c.pose().point_in_local(motion.position);
+            let Some(hit) = c.collider.first_hit(from, to) else {
+                if at.inside == Some(id) && f64::from(motion.position.y) <= c.level_height() {
+                    return Fate::Joins(id);
+                }
+                continue;
+            };
+            match (hit.opening, hit.entering) {
+                (true, true) => {
+                    at.inside = Some(id);
+                    // The rest of the path is inside: does it reach the wall or the surface?
+                    let nudge = (to - from) * 1e-4;
+                    let wall = c.collider.first_hit(hit.point + nudge, to);
+                    if wall.is_some_and(|w| !w.opening)
+                        || f64::from(motion.position.y) <= c.level_height()
+                    {
+                        return Fate::Joins(id);
+                    }
+                    return Fate::Falling;
+                }
+                (true, false) => at.inside = None,
+                (false, false) => return Fate::Joins(id),
+                (false, true) => {
+                    if at.source == Some(id) {
+                        continue;
+                    }
+                    self.run_down(motion, c, hit.point, hit.normal);
+                    return Fate::Falling;
+                }
+            }
+        }
+        if self
+            .ground
+            .hit_fraction(motion.previous, motion.position)
+            .is_some()
+        {
+            return Fate::Spilled;
+        }
+        Fate::Falling
+    }
+
+    /// Puts a particle that hit the outside of `c`'s wall at `point` (container frame) back just
+    /// outside, moving with the wall but for its sliding along it.
+    fn run_down(&self, motion: &mut Motion, c: &Container, point: Vec3, normal: Vec3) {
+        let pose = c.pose();
+        let normal = pose.vector_in_world(normal);
+        let position = pose.point_in_world(point) + normal * WALL_MARGIN;
+        let wall = c.velocity_at(position);
+        let mut relative = motion.velocity(self.gravity, self.step) - wall;
+        let into = relative.dot(normal);
+        if into < 0.0 {
+            relative -= into * normal;
+        }
+        *motion = Motion::launch(position, wall + relative, self.gravity, self.step);
+    }
+}
+
+/// Volume arriving in containers during a step, to be added once every particle is resolved.
+#[derive(Debug, Default)]
+pub(crate) struct Arrivals(Vec<(ContainerId, f64, Vec4)>);
+
+impl Arrivals {
+    pub fn push(&mut self, container: ContainerId, volume: f64, color: Vec4) {
+        self.0.push((container, volume, color));
+    }
+
+    pub fn drain(&mut self) -> impl Iterator<Item = (ContainerId, f64, Vec4)> + '_ {
+        self.0.drain(..)
+    }
+}

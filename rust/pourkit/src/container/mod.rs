@@ -1,0 +1,22 @@
+//! Containers: the cavity that holds liquid, the level of a held volume, pouring over the lip.
+//!
+//! Held liquid is a volume under a plane: given the cavity (a closed mesh in the container's
+//! frame) and the world's up direction in that frame, [`Solid::level_for_volume`] places the
+//! plane, and [`Cavity::capacity`] says how much stays in before the liquid reaches the rim.
+//!
+//! - [`cavity`]: [`Solid`] (a validated closed mesh and its volume queries) and [`Cavity`]
+//!   (a solid plus the faces of its opening and the rim around them).
+//! - [`level`]: volume below a plane, cross-section area, and the level for a volume.
+//! - [`primitives`]: cups, beakers, cones, boxes and spheres built to exact volumes.
+//! - `body`: [`Container`], a cavity on a pose track holding a volume; `outflow`: the weir.
+
+mod body;
+pub mod cavity;
+pub mod level;
+mod outflow;
+pub mod primitives;
+
+pub use body::{Container, ContainerParams};
+pub use cavity::{Cavity, Opening, Solid};
+pub use level::Level;
+pub use outflow::WEIR_COEFFICIENT;
