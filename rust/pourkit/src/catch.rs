@@ -66,17 +66,31 @@ pub(crate) struct Obstacles<'a> {
 }
 
 impl Obstacles<'_> {
-    /// Applies the rules above to one particle after it has moved.
-    pub fn resolve(&self, motion: &mut Motion, at: &mut Whereabouts) -> Fate {
+    /// Applies the rules above to one particle after it has moved. A `fresh` particle was
+    /// placed during this step (its path runs from its outlet to where it was put), so both
+    /// ends of its path are taken in the containers' current frames.
+    pub fn resolve(&self, motion: &mut Motion, at: &mut Whereabouts, fresh: bool) -> Fate {
         for (id, c) in self.containers {
             if at.inside.is_some_and(|inside| inside != id) {
                 continue;
             }
-            let from = c.previous_pose().point_in_local(motion.previous);
+            let start_pose = if fresh { c.pose() } else { c.previous_pose() };
+            let from = start_pose.point_in_local(motion.previous);
             let to = c.pose().point_in_local(motion.position);
             let Some(hit) = c.collider.first_hit(from, to) else {
-                if at.inside == Some(id) && f64::from(motion.position.y) <= c.level_height() {
-                    return Fate::Joins(id);
+                if at.inside == Some(id) {
+                    if f64::from(motion.position.y) <= c.level_height() {
+                        return Fate::Joins(id);
+                    }
+                } else if at.source != Some(id) {
+                    if let Some((point, normal, opening)) = c.collider.inside(to) {
+                        if opening {
+                            at.inside = Some(id);
+                        } else {
+                            self.run_down(motion, c, point, normal);
+                            return Fate::Falling;
+                        }
+                    }
                 }
                 continue;
             };

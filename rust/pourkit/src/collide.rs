@@ -4,8 +4,8 @@
 //! steps; testing it in each container's moving frame is what lets a moving cup catch a stream.
 
 use glam::Vec3;
-use parry3d::query::{Ray, RayCast};
-use parry3d::shape::{FeatureId, HalfSpace, TriMesh};
+use parry3d::query::{PointQueryWithLocation, Ray, RayCast};
+use parry3d::shape::{FeatureId, HalfSpace, TriMesh, TriMeshFlags};
 
 /// The ground: everything at or below `height` is spilled liquid.
 #[derive(Debug, Clone, PartialEq)]
@@ -101,9 +101,13 @@ impl CavityCollider {
             |(lo, hi), &v| (lo.min(v), hi.max(v)),
         );
         let margin = Vec3::splat(1e-3 + 1e-4 * (hi - lo).max_element());
-        let mesh = TriMesh::new(vertices, triangles).map_err(|e| crate::PourError::BadMesh {
-            reason: format!("parry refused the mesh: {e:?}"),
-        })?;
+        // Oriented: parry keeps pseudo-normals, so it can tell a point inside the cavity.
+        let mesh =
+            TriMesh::with_flags(vertices, triangles, TriMeshFlags::ORIENTED).map_err(|e| {
+                crate::PourError::BadMesh {
+                    reason: format!("parry refused the mesh: {e:?}"),
+                }
+            })?;
         Ok(Self {
             mesh,
             opening,
@@ -117,6 +121,22 @@ impl CavityCollider {
     fn near(&self, from: Vec3, to: Vec3) -> bool {
         let (lo, hi) = self.bounds;
         from.min(to).cmple(hi).all() && from.max(to).cmpge(lo).all()
+    }
+
+    /// If `point` (container frame) lies inside the cavity: the nearest point of its surface,
+    /// that face's outward normal, and whether the face is part of the opening.
+    ///
+    /// A ray cast can slip between two triangles exactly at their shared edge; this catches
+    /// what did, so nothing ends a step inside a wall it did not come in through.
+    pub fn inside(&self, point: Vec3) -> Option<(Vec3, Vec3, bool)> {
+        if !self.near(point, point) {
+            return None;
+        }
+        let (projection, (face, _)) = self.mesh.project_local_point_and_get_location(point, false);
+        let face = (face as usize) % self.normals.len();
+        projection
+            .is_inside
+            .then(|| (projection.point, self.normals[face], self.opening[face]))
     }
 
     /// The first face the path `from -> to` (container frame) crosses, if any.

@@ -313,9 +313,16 @@ impl World {
             c.move_to(end, dt);
         }
         self.advance(h);
-        let (spilled, caught) = self.land(h);
+        let (mut spilled, mut caught) = self.land(h, None);
+        let placed = self.dense.len();
         let poured = self.pour(dt, h);
         let emitted = self.emit(dt, h);
+        if self.dense.len() > placed {
+            // Dense particles are placed along their first step's path: test that path too.
+            let (s, c) = self.land(h, Some(placed));
+            spilled += s;
+            caught += c;
+        }
         self.time = end;
         self.last_step = h;
         Ok(StepStats {
@@ -341,9 +348,12 @@ impl World {
         }
     }
 
-    /// Resolves every particle's path against containers and the ground: caught liquid joins
-    /// its container, spilled liquid leaves. Returns `(spilled, caught)` volumes.
-    fn land(&mut self, h: f32) -> (f64, f64) {
+    /// Resolves particles' paths against containers and the ground: caught liquid joins its
+    /// container, spilled liquid leaves. With `fresh_from`, only the dense particles from that
+    /// index on (placed during this step) are resolved. Returns `(spilled, caught)`.
+    fn land(&mut self, h: f32, fresh_from: Option<usize>) -> (f64, f64) {
+        let fresh = fresh_from.is_some();
+        let skip = fresh_from.unwrap_or(0);
         let obstacles = Obstacles {
             containers: &self.containers,
             ground: &self.ground,
@@ -352,21 +362,27 @@ impl World {
         };
         let mut arrivals = Arrivals::default();
         let mut spilled = Total::default();
-        for p in self.streams.particles_mut() {
-            p.fate = obstacles.resolve(&mut p.motion, &mut p.at);
-        }
-        let mut landed = Vec::new();
-        self.streams.remove_landed(&mut landed);
-        for p in &landed {
-            match p.fate {
-                Fate::Joins(c) => arrivals.push(c, p.volume(), p.color()),
-                Fate::Spilled => spilled.add(p.volume()),
-                Fate::Falling => {}
+        if !fresh {
+            for p in self.streams.particles_mut() {
+                p.fate = obstacles.resolve(&mut p.motion, &mut p.at, false);
+            }
+            let mut landed = Vec::new();
+            self.streams.remove_landed(&mut landed);
+            for p in &landed {
+                match p.fate {
+                    Fate::Joins(c) => arrivals.push(c, p.volume(), p.color()),
+                    Fate::Spilled => spilled.add(p.volume()),
+                    Fate::Falling => {}
+                }
             }
         }
-        self.dense
-            .particles
-            .retain_mut(|p| match obstacles.resolve(&mut p.motion, &mut p.at) {
+        let mut index = 0;
+        self.dense.particles.retain_mut(|p| {
+            index += 1;
+            if index <= skip {
+                return true;
+            }
+            match obstacles.resolve(&mut p.motion, &mut p.at, fresh) {
                 Fate::Falling => true,
                 Fate::Joins(c) => {
                     arrivals.push(c, p.volume, p.color);
@@ -376,7 +392,8 @@ impl World {
                     spilled.add(p.volume);
                     false
                 }
-            });
+            }
+        });
         let mut caught = Total::default();
         for (id, volume, color) in arrivals.drain() {
             if let Some(c) = self.containers.get_mut(id) {

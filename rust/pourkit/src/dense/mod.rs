@@ -74,8 +74,11 @@ impl DenseCloud {
             let start = emission.position + (u * a + w * b) * mouth.radius;
             let position = start + emission.velocity * age + 0.5 * gravity * age * age;
             let velocity = emission.velocity + gravity * age;
+            let mut motion = Motion::launch(position, velocity, gravity, step);
+            // It left the mouth at `start` during this step: that path is tested too.
+            motion.previous = start;
             self.particles.push(DenseParticle {
-                motion: Motion::launch(position, velocity, gravity, step),
+                motion,
                 volume: particle_volume,
                 color: emission.color,
                 at: Whereabouts {

@@ -320,3 +320,81 @@ fn bad_containers_and_poses_are_refused_and_change_nothing() {
     );
     assert!(before.ledger().held > 0.0);
 }
+
+#[test]
+fn a_jet_at_a_wall_runs_down_it_and_never_tunnels_even_at_a_tenth_of_a_second() {
+    for model in [FallingModel::KeyParticles, FallingModel::DenseParticles] {
+        let mut world = world_with(model);
+        // A fast horizontal jet at the side of a cup standing on the ground.
+        world
+            .add_tap(tap(Vec3::new(-0.3, 0.06, 0.0), Vec3::X, 3.0, 20e-6))
+            .expect("tap");
+        let id = add(&mut world, cup(), Vec3::ZERO, 0.0);
+        for _ in 0..100 {
+            world.step(0.1).expect("step");
+            let pose = world.container(id).expect("cup").pose();
+            let keys = world
+                .segments()
+                .iter()
+                .flat_map(|s| s.particles())
+                .map(|p| (p.position(), p.inside()));
+            let dense = world
+                .dense_particle_positions()
+                .zip(world.dense_particle_insides());
+            for (p, inside) in keys.chain(dense) {
+                let local = pose.point_in_local(p);
+                let radial = local.x.hypot(local.z);
+                assert!(
+                    inside.is_some() || !(radial < 0.99 * R && local.y > 0.0 && local.y < H),
+                    "{model:?}: liquid went through the wall to {local}"
+                );
+            }
+            assert!(world.ledger().relative_imbalance() < 1e-12);
+        }
+        let l = world.ledger();
+        assert_eq!(
+            world.container(id).expect("cup").volume(),
+            0.0,
+            "{model:?}: none got in"
+        );
+        assert!(
+            l.spilled > 0.9 * l.emitted,
+            "{model:?}: it ran down the wall to the ground: {l:?}"
+        );
+    }
+}
+
+#[test]
+fn held_colour_is_the_volume_weighted_mix_of_what_came_in() {
+    let mut world = world_with(FallingModel::KeyParticles);
+    let red = pourkit::glam::Vec4::new(1.0, 0.0, 0.0, 1.0);
+    let blue = pourkit::glam::Vec4::new(0.0, 0.0, 1.0, 1.0);
+    let id = world
+        .add_container(ContainerParams {
+            volume: 100e-6,
+            color: red,
+            ..ContainerParams::new(cup())
+        })
+        .expect("cup");
+    world
+        .add_tap(TapParams {
+            position: Vec3::new(0.0, 0.3, 0.0),
+            flow_rate: 50e-6,
+            color: blue,
+            ..TapParams::default()
+        })
+        .expect("tap");
+    for _ in 0..120 {
+        world.step(1.0 / 60.0).expect("step");
+    }
+    let c = world.container(id).expect("cup");
+    let blue_in = c.volume() - 100e-6;
+    let want = blue_in / c.volume();
+    assert!(blue_in > 80e-6, "{blue_in:e}");
+    assert!(
+        (f64::from(c.color().z) - want).abs() < 1e-5,
+        "blue {} vs {want}",
+        c.color().z
+    );
+    assert!((f64::from(c.color().x) - (1.0 - want)).abs() < 1e-5);
+}
