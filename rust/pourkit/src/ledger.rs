@@ -45,6 +45,15 @@ pub(crate) struct Total {
     compensation: f64,
 }
 
+impl From<f64> for Total {
+    fn from(x: f64) -> Self {
+        Self {
+            sum: x,
+            compensation: 0.0,
+        }
+    }
+}
+
 impl Total {
     pub fn add(&mut self, x: f64) {
         let t = self.sum + x;

@@ -11,6 +11,7 @@ use super::level::Level;
 use super::outflow::{self, Weir};
 use crate::collide::CavityCollider;
 use crate::error::{self, PourError};
+use crate::ledger::Total;
 use crate::pose::{Pose, PoseTrack, TrackParams};
 use crate::tap::OutletState;
 
@@ -65,7 +66,8 @@ pub struct Container {
     up: Vec3,
     /// Volume centroid of the cavity, container frame.
     centroid: Vec3,
-    volume: f64,
+    /// Held volume, m³: a compensated sum, since thousands of small arrivals add to it.
+    volume: Total,
     color: Vec4,
     level: Level,
     pub(crate) outlet: OutletState,
@@ -113,7 +115,7 @@ impl Container {
             up,
             centroid: centroid(&params.cavity),
             cavity: params.cavity,
-            volume: params.volume,
+            volume: Total::from(params.volume),
             color: params.color,
             level,
             outlet: OutletState::default(),
@@ -176,7 +178,7 @@ impl Container {
     /// Held volume, m³.
     #[must_use]
     pub fn volume(&self) -> f64 {
-        self.volume
+        self.volume.value()
     }
 
     /// Colour of the held liquid: the volume-weighted mix of what came in, linear RGBA.
@@ -231,7 +233,8 @@ impl Container {
 
     /// Takes in `volume` of liquid of `color`.
     pub(crate) fn absorb(&mut self, volume: f64, color: Vec4) {
-        (self.volume, self.color) = crate::mix::mix(self.volume, self.color, volume, color);
+        self.color = crate::mix::mix(self.volume.value(), self.color, volume, color).1;
+        self.volume.add(volume);
     }
 
     /// Pours for a step of `dt`: if the held volume stands above the lowest rim point, the weir
@@ -239,19 +242,19 @@ impl Container {
     /// that left (world frame), and re-levels the surface.
     pub(crate) fn pour(&mut self, dt: f64, gravity: f64) -> Option<Poured> {
         let (capacity, _) = self.cavity.capacity(self.up);
-        let excess = self.volume - capacity;
+        let excess = self.volume() - capacity;
         let poured = if excess > 0.0 {
-            self.level = self.surface_for(self.volume);
+            self.level = self.surface_for(self.volume());
             let rim: Vec<Vec3> = self.rim_in_world().collect();
             outflow::weir(&rim, self.level_height(), gravity).map(|weir| {
                 let volume = (weir.rate * dt).min(excess);
-                self.volume -= volume;
+                self.volume.add(-volume);
                 self.leaving(&weir, volume)
             })
         } else {
             None
         };
-        self.level = self.surface_for(self.volume);
+        self.level = self.surface_for(self.volume());
         poured
     }
 
