@@ -19,6 +19,9 @@ pub(crate) struct OutletState {
     pub segment: Option<SegmentId>,
     /// Dense model: volume that has left but is less than one particle, m³.
     pub pending: f64,
+    /// Where and how liquid last left it: (position m, velocity m/s, stream radius m). The
+    /// envelope of the segment it feeds hangs from here.
+    pub mouth: Option<(Vec3, Vec3, f32)>,
 }
 
 /// A tap as the world keeps it.

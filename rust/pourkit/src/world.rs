@@ -9,7 +9,7 @@ use crate::collide::Ground;
 use crate::container::{Container, ContainerParams};
 use crate::dense::{DenseCloud, Mouth};
 use crate::error::{self, PourError};
-use crate::handles::{ContainerId, TapId};
+use crate::handles::{ContainerId, SegmentId, TapId};
 use crate::ledger::{self, Ledger, Total};
 use crate::params::{FallingModel, TapParams, WorldParams};
 use crate::pose::Pose;
@@ -414,6 +414,7 @@ impl World {
             let Some(out) = c.pour(dt, gravity) else {
                 c.outlet.flowed_last_step = false;
                 c.outlet.segment = None;
+                c.outlet.mouth = None;
                 continue;
             };
             poured.add(out.volume);
@@ -450,6 +451,7 @@ impl World {
             if !p.open || p.flow_rate == 0.0 {
                 tap.outlet.flowed_last_step = false;
                 tap.outlet.segment = None;
+                tap.outlet.mouth = None;
                 continue;
             }
             let emission = Emission {
@@ -478,6 +480,17 @@ impl World {
         let emitted = emitted.value();
         self.emitted.add(emitted);
         emitted
+    }
+
+    /// Every outlet that is flowing now, with the segment it feeds: (segment, position m,
+    /// velocity m/s, stream radius m). The envelope of that segment hangs from the outlet.
+    pub fn flowing_outlets(&self) -> impl Iterator<Item = (SegmentId, Vec3, Vec3, f32)> + '_ {
+        let taps = self.taps.values().map(|t| &t.outlet);
+        let lips = self.containers.values().map(|c| &c.outlet);
+        taps.chain(lips).filter_map(|o| {
+            let (position, velocity, radius) = o.mouth?;
+            Some((o.segment?, position, velocity, radius))
+        })
     }
 
     /// Every segment of key particles, in a fixed order.
@@ -562,6 +575,7 @@ fn emit_into(
     rng: &mut WorldRng,
 ) {
     let g = params.gravity;
+    outlet.mouth = Some((emission.position, emission.velocity, mouth.radius));
     match params.model {
         FallingModel::KeyParticles => streams.emit(outlet, emission, params.join_distance, g, h),
         FallingModel::DenseParticles => {

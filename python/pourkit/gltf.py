@@ -1,0 +1,304 @@
+"""glTF 2.0 output: whole scenes and whole runs as GLB files that Blender and three.js open.
+
+Geometry goes through trimesh (one node per mesh, world metres, Y up). trimesh writes per-vertex
+colours without a material, and viewers then ignore alpha, so each primitive then gets a PBR
+material with ``alphaMode: BLEND`` through pygltflib: glass is a faint tint, liquid keeps its
+vertex colours (glTF multiplies them by the material's base colour, here white).
+
+A run is written as one GLB that plays: every frame's liquid (held bodies, streams, particles)
+is a node whose scale is animated with STEP interpolation (1 while its frame shows, 0 otherwise);
+containers are one node each, moved by translation and rotation channels. Morph targets would
+need the same vertex count in every frame, which a stream that grows, breaks and lands does not
+have; per-frame visibility works in every viewer. :func:`export_frames` writes numbered GLBs
+instead.
+"""
+
+from __future__ import annotations
+
+import io
+import struct
+from collections.abc import Iterable, Iterator, Sequence
+from dataclasses import dataclass, field
+from os import PathLike
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+import pygltflib
+import trimesh
+from numpy.typing import NDArray
+from tqdm import tqdm
+
+import pourkit
+from pourkit._core import Mesh
+
+#: Default tint of container glass, linear RGBA.
+GLASS_COLOR = (0.85, 0.92, 1.0, 0.18)
+
+Kind = Literal["glass", "liquid", "stream", "particles"]
+
+
+@dataclass
+class SceneMesh:
+    """One mesh of a scene, with the node name and the kind of material it gets."""
+
+    name: str
+    kind: Kind
+    mesh: Mesh
+
+
+@dataclass
+class MeshOptions:
+    """How the world's liquid becomes meshes (the envelope's and the held body's settings)."""
+
+    sides: int = 12
+    rings_between: int = 4
+    cap_rings: int = 3
+    surface_spacing: float = 0.005
+    glass_thickness: float = 0.002
+    dense_style: Literal["spheres", "billboards"] = "spheres"
+    particle_size: float = 0.0025
+    camera: tuple[float, float, float] = (0.6, 0.5, 1.0)
+    extra: dict[str, float] = field(default_factory=dict)
+
+
+def to_trimesh(mesh: Mesh) -> trimesh.Trimesh:
+    """A pourkit mesh as a ``trimesh.Trimesh`` with per-vertex RGBA colours (no copy of the
+    topology is merged or repaired: what pourkit made is what is written)."""
+    tm = trimesh.Trimesh(
+        vertices=mesh.positions(),
+        faces=mesh.faces(),
+        vertex_normals=mesh.normals(),
+        process=False,
+    )
+    colors = np.clip(np.round(mesh.colors() * 255.0), 0, 255).astype(np.uint8)
+    tm.visual = trimesh.visual.ColorVisuals(tm, vertex_colors=colors)
+    return tm
+
+
+def liquid_meshes(world: pourkit.World, options: MeshOptions | None = None) -> list[SceneMesh]:
+    """Held liquid, streams and dense particles of ``world`` now, in world coordinates."""
+    o = options or MeshOptions()
+    out: list[SceneMesh] = []
+    for c in world.containers():
+        body = world.liquid_mesh(c, surface_spacing=o.surface_spacing)
+        if body.face_count:
+            out.append(SceneMesh(f"{world.container_name(c)} liquid", "liquid", body))
+    for segment, mesh in world.stream_meshes(sides=o.sides, rings_between=o.rings_between, cap_rings=o.cap_rings):
+        out.append(SceneMesh(f"stream {segment}", "stream", mesh))
+    if world.dense_particle_count:
+        if o.dense_style == "spheres":
+            particles = world.dense_particle_spheres(radius=o.particle_size / 2)
+        else:
+            particles = world.dense_particle_billboards(camera=o.camera, size=o.particle_size)
+        out.append(SceneMesh("particles", "particles", particles))
+    return out
+
+
+def glass_meshes(world: pourkit.World, options: MeshOptions | None = None) -> list[SceneMesh]:
+    """Each container's glass in world coordinates."""
+    o = options or MeshOptions()
+    return [
+        SceneMesh(f"{world.container_name(c)} glass", "glass", world.glass_mesh(c, thickness=o.glass_thickness))
+        for c in world.containers()
+    ]
+
+
+def _material(kind: Kind) -> pygltflib.Material:
+    glass = kind == "glass"
+    return pygltflib.Material(
+        name=f"pourkit {kind}",
+        pbrMetallicRoughness=pygltflib.PbrMetallicRoughness(
+            baseColorFactor=[1.0, 1.0, 1.0, 1.0],
+            metallicFactor=0.0,
+            roughnessFactor=0.05 if glass else 0.1,
+        ),
+        alphaMode=pygltflib.BLEND,
+        doubleSided=glass,
+    )
+
+
+def _with_materials(glb: bytes, kinds: dict[str, Kind]) -> pygltflib.GLTF2:
+    """Loads trimesh's GLB and gives every primitive its kind's transparent material."""
+    gltf = pygltflib.GLTF2.load_from_bytes(glb)
+    order: list[Kind] = ["glass", "liquid", "stream", "particles"]
+    gltf.materials = [_material(k) for k in order]
+    by_mesh: dict[int, Kind] = {}
+    for node in gltf.nodes:
+        if node.mesh is not None and node.name in kinds:
+            by_mesh[node.mesh] = kinds[node.name]
+    for index, mesh in enumerate(gltf.meshes):
+        kind = by_mesh.get(index, "liquid")
+        for primitive in mesh.primitives:
+            primitive.material = order.index(kind)
+    gltf.asset.generator = f"pourkit {pourkit.__version__} (trimesh + pygltflib)"
+    return gltf
+
+
+def _scene(meshes: Sequence[SceneMesh]) -> tuple[bytes, dict[str, Kind]]:
+    scene = trimesh.Scene()
+    kinds: dict[str, Kind] = {}
+    for m in meshes:
+        if m.mesh.face_count == 0:
+            continue
+        name = _unique(m.name, kinds)
+        scene.add_geometry(to_trimesh(m.mesh), node_name=name, geom_name=name)
+        kinds[name] = m.kind
+    return bytes(scene.export(file_type="glb")), kinds
+
+
+def _unique(name: str, taken: dict[str, Kind]) -> str:
+    candidate, n = name, 2
+    while candidate in taken:
+        candidate, n = f"{name} ({n})", n + 1
+    return candidate
+
+
+def export_gltf(world: pourkit.World, path: str | PathLike[str], options: MeshOptions | None = None) -> Path:
+    """Writes the scene now (containers as glass, held liquid, streams, particles) as GLB."""
+    path = Path(path)
+    glb, kinds = _scene([*glass_meshes(world, options), *liquid_meshes(world, options)])
+    _with_materials(glb, kinds).save_binary(str(path))
+    return path
+
+
+def export_frames(
+    world: pourkit.World,
+    folder: str | PathLike[str],
+    *,
+    seconds: float,
+    fps: float = 30.0,
+    dt: float = 1.0 / 60.0,
+    options: MeshOptions | None = None,
+    progress: bool = True,
+) -> list[Path]:
+    """Steps ``world`` for ``seconds`` and writes ``frame_0000.glb``... every ``1/fps`` s."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for k, _ in enumerate(_frames(world, seconds, fps, dt, progress, "GLB frames")):
+        paths.append(export_gltf(world, folder / f"frame_{k:04d}.glb", options))
+    return paths
+
+
+def _frames(world: pourkit.World, seconds: float, fps: float, dt: float, progress: bool, what: str) -> Iterator[float]:
+    """Yields the world at every frame time (the first one now), stepping it in between."""
+    if not (seconds > 0 and fps > 0 and dt > 0):
+        raise ValueError(f"seconds, fps and dt must be positive, got {seconds}, {fps}, {dt}")
+    count = int(round(seconds * fps)) + 1
+    start = world.time
+    for k in tqdm(range(count), desc=what, unit="frame", disable=not progress):
+        target = start + k / fps
+        while world.time < target - 1e-9:
+            world.step(min(dt, target - world.time))
+        yield world.time
+
+
+def export_animation(
+    world: pourkit.World,
+    path: str | PathLike[str],
+    *,
+    seconds: float,
+    fps: float = 30.0,
+    dt: float = 1.0 / 60.0,
+    options: MeshOptions | None = None,
+    progress: bool = True,
+) -> Path:
+    """Steps ``world`` for ``seconds`` and writes the whole run as one GLB that plays."""
+    path = Path(path)
+    containers = world.containers()
+    glass_local = {c: world.glass_mesh(c, thickness=(options or MeshOptions()).glass_thickness, local=True) for c in containers}
+    poses: dict[pourkit.ContainerId, list[tuple[NDArray[np.float32], NDArray[np.float32]]]] = {c: [] for c in containers}
+    frames: list[list[SceneMesh]] = []
+    times: list[float] = []
+    for t in _frames(world, seconds, fps, dt, progress, "animation"):
+        times.append(t - times[0] if times else 0.0)
+        for c in containers:
+            poses[c].append(world.pose(c))
+        frames.append(liquid_meshes(world, options))
+    scene_meshes = [SceneMesh(f"{world.container_name(c)} glass", "glass", glass_local[c]) for c in containers]
+    for k, frame in enumerate(frames):
+        scene_meshes += [SceneMesh(f"frame {k:04d} {m.name}", m.kind, m.mesh) for m in frame]
+    glb, kinds = _scene(scene_meshes)
+    gltf = _with_materials(glb, kinds)
+    _animate(gltf, times, {f"{world.container_name(c)} glass": poses[c] for c in containers}, len(frames))
+    gltf.save_binary(str(path))
+    return path
+
+
+def _animate(
+    gltf: pygltflib.GLTF2,
+    times: list[float],
+    moving: dict[str, list[tuple[NDArray[np.float32], NDArray[np.float32]]]],
+    frame_count: int,
+) -> None:
+    """Adds one animation: container nodes move (LINEAR), frame nodes show in turn (STEP)."""
+    blob = bytearray(gltf.binary_blob() or b"")
+    animation = pygltflib.Animation(name="pourkit run", samplers=[], channels=[])
+
+    def accessor(values: NDArray[np.float32], kind: str, with_bounds: bool = False) -> int:
+        while len(blob) % 4:
+            blob.append(0)
+        data = np.ascontiguousarray(values, dtype=np.float32).tobytes()
+        gltf.bufferViews.append(pygltflib.BufferView(buffer=0, byteOffset=len(blob), byteLength=len(data)))
+        blob.extend(data)
+        count = len(values)
+        acc = pygltflib.Accessor(
+            bufferView=len(gltf.bufferViews) - 1, componentType=pygltflib.FLOAT, count=count, type=kind
+        )
+        if with_bounds:
+            acc.min = [float(np.min(values))]
+            acc.max = [float(np.max(values))]
+        gltf.accessors.append(acc)
+        return len(gltf.accessors) - 1
+
+    def channel(node: int, path: str, input_: int, output: int, interpolation: str) -> None:
+        animation.samplers.append(pygltflib.AnimationSampler(input=input_, output=output, interpolation=interpolation))
+        animation.channels.append(
+            pygltflib.AnimationChannel(
+                sampler=len(animation.samplers) - 1, target=pygltflib.AnimationChannelTarget(node=node, path=path)
+            )
+        )
+
+    t = np.array(times, dtype=np.float32)
+    t_input = accessor(t, pygltflib.SCALAR, with_bounds=True)
+    names = {n.name: i for i, n in enumerate(gltf.nodes)}
+    for name, track in moving.items():
+        if name not in names:
+            continue
+        node = names[name]
+        translation = np.array([p for p, _ in track], dtype=np.float32)
+        rotation = np.array([q for _, q in track], dtype=np.float32)
+        channel(node, "translation", t_input, accessor(translation, pygltflib.VEC3), "LINEAR")
+        channel(node, "rotation", t_input, accessor(rotation, pygltflib.VEC4), "LINEAR")
+        gltf.nodes[node].translation = translation[0].tolist()
+        gltf.nodes[node].rotation = rotation[0].tolist()
+    for name, node in names.items():
+        if not name.startswith("frame "):
+            continue
+        k = int(name.split()[1])
+        scale = np.zeros((frame_count, 3), dtype=np.float32)
+        scale[k] = 1.0
+        channel(node, "scale", t_input, accessor(scale, pygltflib.VEC3), "STEP")
+        gltf.nodes[node].scale = [1.0, 1.0, 1.0] if k == 0 else [0.0, 0.0, 0.0]
+    gltf.animations.append(animation)
+    gltf.buffers[0].byteLength = len(blob)
+    gltf.set_binary_blob(bytes(blob))
+
+
+def counts(path: str | PathLike[str]) -> dict[str, tuple[int, int]]:
+    """(vertices, triangles) of each named mesh node in a GLB, read with pygltflib."""
+    gltf = pygltflib.GLTF2.load(str(path))
+    out: dict[str, tuple[int, int]] = {}
+    for node in gltf.nodes:
+        if node.mesh is None:
+            continue
+        v = f = 0
+        for p in gltf.meshes[node.mesh].primitives:
+            v += gltf.accessors[p.attributes.POSITION].count
+            f += gltf.accessors[p.indices].count // 3 if p.indices is not None else 0
+        out[node.name] = (v, f)
+    return out
+
+
+_ = (io, struct, Iterable)
