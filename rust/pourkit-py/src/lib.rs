@@ -5,6 +5,7 @@ mod container;
 mod convert;
 mod errors;
 mod ledger;
+mod mesh;
 mod world;
 
 use pyo3::prelude::*;
@@ -18,6 +19,8 @@ mod _core {
     use crate::container::{PyContainer, PyOneEuro};
     #[pymodule_export]
     use crate::ledger::PyLedger;
+    #[pymodule_export]
+    use crate::mesh::PyMesh;
     #[pymodule_export]
     use crate::world::{PyContainerId, PyTapId, PyWorld};
 

@@ -12,6 +12,7 @@ use crate::container::{PyContainer, PyOneEuro};
 use crate::convert;
 use crate::errors::to_py;
 use crate::ledger::PyLedger;
+use crate::mesh::PyMesh;
 
 /// Two small float32 vectors: (position, rotation) or (linear, angular) velocity.
 type VectorPair<'py> = (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>);
@@ -45,6 +46,17 @@ py_handle!(
     "ContainerId",
     "A handle to a container of a world; valid until the container is removed."
 );
+
+/// A size argument of a mesh read-out: finite and positive.
+fn positive(argument: &str, value: f32) -> PyResult<()> {
+    if value > 0.0 && value.is_finite() {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(format!(
+            "{argument} must be finite and greater than 0, got {value}"
+        )))
+    }
+}
 
 fn parse_model(model: &str) -> PyResult<FallingModel> {
     match model {
@@ -238,6 +250,53 @@ impl PyWorld {
 
     fn dense_particle_colors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec4_array(py, self.0.dense_particle_colors())
+    }
+
+    /// The envelope mesh of every segment of falling liquid: (segment id, mesh) pairs.
+    #[pyo3(signature = (sides = 12, rings_between = 4, cap_rings = 3))]
+    fn stream_meshes(
+        &self,
+        sides: u32,
+        rings_between: u32,
+        cap_rings: u32,
+    ) -> PyResult<Vec<(u64, PyMesh)>> {
+        let params = pourkit::EnvelopeParams {
+            sides,
+            rings_between,
+            cap_rings,
+        };
+        params.validate().map_err(to_py)?;
+        let meshes = pourkit::envelope::world_envelopes(&self.0, &params);
+        Ok(meshes
+            .into_iter()
+            .map(|(id, m)| (id.0, PyMesh(m)))
+            .collect())
+    }
+
+    /// Dense particles as small closed spheres of `radius` (m).
+    #[pyo3(signature = (radius = 0.00125, subdivisions = 1))]
+    fn dense_particle_spheres(&self, radius: f32, subdivisions: u32) -> PyResult<PyMesh> {
+        positive("radius", radius)?;
+        let positions: Vec<Vec3> = self.0.dense_particle_positions().collect();
+        let colors: Vec<Vec4> = self.0.dense_particle_colors().collect();
+        Ok(PyMesh(pourkit::envelope::spheres(
+            &positions,
+            &colors,
+            radius,
+            subdivisions,
+        )))
+    }
+
+    /// Dense particles as the seed's camera-facing squares of side `size` (m).
+    #[pyo3(signature = (camera, size = 0.0025))]
+    fn dense_particle_billboards(&self, camera: [f32; 3], size: f32) -> PyResult<PyMesh> {
+        positive("size", size)?;
+        let camera = Vec3::from_array(camera);
+        let positions: Vec<Vec3> = self.0.dense_particle_positions().collect();
+        let colors: Vec<Vec4> = self.0.dense_particle_colors().collect();
+        Ok(PyMesh(pourkit::envelope::billboards(
+            &positions, &colors, camera, size,
+        )))
     }
 
     fn ledger(&self) -> PyLedger {

@@ -27,6 +27,7 @@ mod catch;
 mod collide;
 pub mod container;
 mod dense;
+pub mod envelope;
 mod error;
 mod handles;
 mod integrate;
@@ -40,6 +41,7 @@ mod tap;
 mod world;
 
 pub use container::{Cavity, Container, ContainerParams, Opening, Solid};
+pub use envelope::{EnvelopeParams, MeshBuffers, Outlet, StreamPoint};
 pub use error::PourError;
 pub use glam;
 pub use handles::{ContainerId, SegmentId, TapId};

@@ -1,0 +1,147 @@
+//! Centripetal Catmull-Rom spans: a smooth curve through the key particles, so a few of them
+//! still draw a round stream.
+//!
+//! The centripetal parameterisation (knot intervals `|P_{i+1} - P_i|^½`) is the one that never
+//! forms a cusp or a self-intersection within a span, however unevenly the key particles are
+//! spaced (Yuksel, Schaefer, Keyser 2011, "Parameterization and applications of Catmull-Rom
+//! curves", Computer-Aided Design 43(7), 747–755). Each span is written in cubic Hermite form
+//! on `u ∈ [0, 1]`, with the end tangents of the Barry–Goldman pyramid (Barry & Goldman 1988,
+//! "A recursive evaluation algorithm for a class of Catmull-Rom splines", SIGGRAPH '88).
+
+use glam::Vec3;
+
+/// Below this knot interval (`length^½`, so lengths below about 1e-15 m) two control points
+/// count as one.
+const MIN_INTERVAL: f32 = 3e-8;
+
+/// The centripetal knot interval between two control points: the square root of their
+/// distance.
+pub(crate) fn interval(a: Vec3, b: Vec3) -> f32 {
+    (b - a).length().sqrt()
+}
+
+/// One span of the curve, from `start` to `end`, in Hermite form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Span {
+    start: Vec3,
+    end: Vec3,
+    /// Derivative at `u = 0`, m per unit u.
+    start_tangent: Vec3,
+    /// Derivative at `u = 1`.
+    end_tangent: Vec3,
+}
+
+impl Span {
+    /// The centripetal span from `p1` to `p2`, shaped by their neighbours `p0` and `p3`.
+    ///
+    /// A neighbour that coincides with its span end is replaced by the reflection of the other
+    /// end (a natural end condition), and a span whose ends coincide stays at that point, so
+    /// coincident key particles give no division by zero.
+    #[cfg(test)]
+    pub fn centripetal(p0: Vec3, p1: Vec3, p2: Vec3, p3: Vec3) -> Self {
+        let intervals = [interval(p0, p1), interval(p1, p2), interval(p2, p3)];
+        Self::with_intervals([p0, p1, p2, p3], intervals)
+    }
+
+    /// [`Span::centripetal`] with the knot intervals ([`interval`]) of its three chords
+    /// already worked out: neighbouring spans share two of them.
+    pub fn with_intervals([p0, p1, p2, p3]: [Vec3; 4], [dt0, dt1, dt2]: [f32; 3]) -> Self {
+        // Written so that a NaN interval also counts as coincident.
+        if dt1.is_nan() || dt1 <= MIN_INTERVAL {
+            return Self {
+                start: p1,
+                end: p2,
+                start_tangent: Vec3::ZERO,
+                end_tangent: Vec3::ZERO,
+            };
+        }
+        let chord = p2 - p1;
+        let (p0, dt0) = if dt0 > MIN_INTERVAL {
+            (p0, dt0)
+        } else {
+            (p1 - chord, dt1)
+        };
+        let (p3, dt2) = if dt2 > MIN_INTERVAL {
+            (p3, dt2)
+        } else {
+            (p2 + chord, dt1)
+        };
+        // m1 = dt1 ((p1 - p0)/dt0 - (p2 - p0)/(dt0 + dt1) + chord/dt1), and m2 alike, with
+        // each division by a knot interval written as one reciprocal (four, not eighteen).
+        let (w0, w01) = (dt1 / dt0, dt1 / (dt0 + dt1));
+        let (w2, w12) = (dt1 / dt2, dt1 / (dt1 + dt2));
+        let m1 = (p1 - p0) * w0 - (p2 - p0) * w01 + chord;
+        let m2 = chord - (p3 - p1) * w12 + (p3 - p2) * w2;
+        Self {
+            start: p1,
+            end: p2,
+            start_tangent: m1,
+            end_tangent: m2,
+        }
+    }
+
+    /// Point at `u ∈ [0, 1]`.
+    pub fn position(&self, u: f32) -> Vec3 {
+        let (u2, u3) = (u * u, u * u * u);
+        self.start * (2.0 * u3 - 3.0 * u2 + 1.0)
+            + self.start_tangent * (u3 - 2.0 * u2 + u)
+            + self.end * (3.0 * u2 - 2.0 * u3)
+            + self.end_tangent * (u3 - u2)
+    }
+
+    /// Derivative at `u` (zero on a span whose ends coincide).
+    pub fn derivative(&self, u: f32) -> Vec3 {
+        let u2 = u * u;
+        (self.end - self.start) * (6.0 * u - 6.0 * u2)
+            + self.start_tangent * (3.0 * u2 - 4.0 * u + 1.0)
+            + self.end_tangent * (3.0 * u2 - 2.0 * u)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn span_runs_from_start_to_end_and_is_c1_across_a_joint() {
+        let p = [
+            Vec3::ZERO,
+            Vec3::new(1.0, 0.2, 0.0),
+            Vec3::new(1.5, 1.0, 0.3),
+            Vec3::new(3.0, 1.2, 0.1),
+            Vec3::new(3.1, 3.0, 0.0),
+        ];
+        let a = Span::centripetal(p[0], p[1], p[2], p[3]);
+        let b = Span::centripetal(p[1], p[2], p[3], p[4]);
+        assert!(a.position(0.0).distance(p[1]) < 1e-6);
+        assert!(a.position(1.0).distance(p[2]) < 1e-6);
+        // The tangent direction is shared by both spans at p[2].
+        let (ta, tb) = (a.derivative(1.0).normalize(), b.derivative(0.0).normalize());
+        assert!(ta.dot(tb) > 1.0 - 1e-5, "{ta} vs {tb}");
+    }
+
+    #[test]
+    fn collinear_points_stay_on_their_line_and_evenly_spaced_ones_are_linear() {
+        let s = Span::centripetal(Vec3::ZERO, Vec3::X, 2.0 * Vec3::X, 3.0 * Vec3::X);
+        for k in 0..=10 {
+            let u = k as f32 / 10.0;
+            assert!(s.position(u).distance(Vec3::X * (1.0 + u)) < 1e-6);
+        }
+    }
+
+    #[test]
+    fn coincident_points_give_finite_spans() {
+        let z = Vec3::ZERO;
+        let spans = [
+            Span::centripetal(z, z, z, z),
+            Span::centripetal(z, z, Vec3::Y, Vec3::Y),
+            Span::centripetal(Vec3::X, Vec3::X, Vec3::X, Vec3::Y),
+        ];
+        for s in spans {
+            for k in 0..=4 {
+                let u = k as f32 / 4.0;
+                assert!(s.position(u).is_finite() && s.derivative(u).is_finite());
+            }
+        }
+    }
+}

@@ -1,0 +1,285 @@
+//! The envelope mesher: falling liquid as triangle meshes, ready for glTF or a GPU.
+//!
+//! Each segment of key particles is drawn as one closed surface ([`segment_envelope`]): a tube
+//! of `S` sides whose radius at each key particle follows the volume it stands for
+//! ([`key_radii`]), through a smooth curve, with rounded ends ahead of the head and behind the
+//! tail, or hanging from the outlet while it still flows (design.md §1, "Envelope"). The
+//! envelope is built to hold the segment's volume, so what is drawn is what the ledger counts.
+//! The seed's old dense particles are drawn as [`billboards`] (its look) or small closed
+//! [`spheres`].
+//!
+//! ```
+//! use pourkit::envelope::world_envelopes;
+//! use pourkit::{EnvelopeParams, TapParams, World, WorldParams};
+//! let mut world = World::new(WorldParams::default())?;
+//! world.add_tap(TapParams::default())?;
+//! for _ in 0..30 {
+//!     world.step(1.0 / 60.0)?;
+//! }
+//! let meshes = world_envelopes(&world, &EnvelopeParams::default());
+//! assert!(meshes.iter().all(|(_, mesh)| mesh.is_closed()));
+//! # Ok::<(), pourkit::PourError>(())
+//! ```
+
+mod billboards;
+mod buffers;
+mod catmull_rom;
+mod radius;
+mod rotation_minimizing_frames;
+mod spheres;
+mod tube;
+
+use glam::{Vec3, Vec4};
+
+pub use billboards::billboards;
+pub use buffers::MeshBuffers;
+pub use radius::{MIN_RADIUS, key_radii};
+pub use spheres::spheres;
+pub use tube::{append_segment_envelope, segment_envelope};
+
+use crate::error::PourError;
+use crate::handles::SegmentId;
+use crate::world::World;
+
+/// One key particle as the mesher sees it (head first in a slice).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StreamPoint {
+    /// Position, m.
+    pub position: Vec3,
+    /// Velocity, m/s: the head's points the way the stream runs, the tail's the way it came.
+    pub velocity: Vec3,
+    /// Volume of liquid it stands for, m³.
+    pub volume: f64,
+    /// Colour, linear RGBA; interpolated along the envelope between key particles.
+    pub color: Vec4,
+}
+
+/// The outlet a flowing segment still hangs from (a tap's mouth, a cup's lip).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outlet {
+    /// Centre of the mouth, m.
+    pub position: Vec3,
+    /// Velocity of the liquid leaving it, m/s: the tube leaves the outlet along it.
+    pub velocity: Vec3,
+    /// Radius of the stream at the mouth, m: the flat disc that closes the tube there.
+    pub radius: f32,
+}
+
+/// How finely envelopes are meshed. Vertices per segment are about
+/// `sides × (key particles × (rings_between + 1) + 2 cap_rings)`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EnvelopeParams {
+    /// S: sides of the tube's polygonal cross-section, in `[3, 256]`. Default 12.
+    pub sides: u32,
+    /// Rings added between consecutive key particles along a smooth curve (centripetal
+    /// Catmull-Rom); 0 = straight tube segments as in the seed. At most 64. Default 4.
+    pub rings_between: u32,
+    /// Rings in each rounded end cap; 0 = a single cone from the control point (the seed's
+    /// look). At most 64. Default 3.
+    pub cap_rings: u32,
+}
+
+impl Default for EnvelopeParams {
+    fn default() -> Self {
+        Self {
+            sides: 12,
+            rings_between: 4,
+            cap_rings: 3,
+        }
+    }
+}
+
+/// Most sides of the cross-section.
+const MAX_SIDES: u32 = 256;
+/// Most rings between key particles or in a cap.
+const MAX_RINGS: u32 = 64;
+
+impl EnvelopeParams {
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// [`PourError::OutOfRange`] for `sides` outside `[3, 256]`, or `rings_between` or
+    /// `cap_rings` above 64.
+    pub fn validate(&self) -> Result<(), PourError> {
+        let check = |argument, value: u32, min: u32, max: u32| {
+            if (min..=max).contains(&value) {
+                Ok(())
+            } else {
+                Err(PourError::OutOfRange {
+                    argument,
+                    value: f64::from(value),
+                    min: f64::from(min),
+                    max: f64::from(max),
+                })
+            }
+        };
+        check("sides", self.sides, 3, MAX_SIDES)?;
+        check("rings_between", self.rings_between, 0, MAX_RINGS)?;
+        check("cap_rings", self.cap_rings, 0, MAX_RINGS)?;
+        Ok(())
+    }
+
+    /// The parameters moved into their allowed ranges: the meshers take any value and never
+    /// fail, [`validate`](Self::validate) is for callers that want bad input refused.
+    #[must_use]
+    fn clamped(&self) -> Self {
+        Self {
+            sides: self.sides.clamp(3, MAX_SIDES),
+            rings_between: self.rings_between.min(MAX_RINGS),
+            cap_rings: self.cap_rings.min(MAX_RINGS),
+        }
+    }
+}
+
+/// The envelope of every segment of `world`, in [`World::segments`] order, each with its
+/// segment's id.
+///
+/// Velocities come from [`World::key_particle_velocity`]. A segment that a tap or a lip is still
+/// feeding hangs from that outlet (closed there by a disc of the stream's radius, design.md §1);
+/// every other end is rounded.
+#[must_use]
+pub fn world_envelopes(world: &World, params: &EnvelopeParams) -> Vec<(SegmentId, MeshBuffers)> {
+    let mut points = Vec::new();
+    let outlets: Vec<(SegmentId, Outlet)> = world
+        .flowing_outlets()
+        .map(|(id, position, velocity, radius)| {
+            let outlet = Outlet {
+                position,
+                velocity,
+                radius,
+            };
+            (id, outlet)
+        })
+        .collect();
+    world
+        .segments()
+        .iter()
+        .map(|segment| {
+            points.clear();
+            points.extend(segment.particles().iter().map(|p| StreamPoint {
+                position: p.position(),
+                velocity: world.key_particle_velocity(p),
+                volume: p.volume(),
+                color: p.color(),
+            }));
+            let outlet = outlets
+                .iter()
+                .find(|(id, _)| *id == segment.id())
+                .map(|(_, outlet)| outlet);
+            (segment.id(), segment_envelope(&points, outlet, params))
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{TapParams, WorldParams};
+
+    const G: f64 = 9.81;
+    /// The steady stream's tap: height, m.
+    const Y0: f64 = 1.0;
+    /// Exit speed, m/s.
+    const V0: f64 = 0.5;
+    /// Flow rate, m³/s.
+    const Q: f64 = 30e-6;
+
+    /// A tap 1 m up, 30 mL/s at 0.5 m/s, D = 2 cm, run for 2 s at 60 Hz: a steady stream.
+    fn steady_stream() -> World {
+        let mut world = World::new(WorldParams {
+            join_distance: 0.02,
+            ..WorldParams::default()
+        })
+        .expect("valid params");
+        world
+            .add_tap(TapParams {
+                position: Vec3::new(0.0, Y0 as f32, 0.0),
+                speed: V0 as f32,
+                flow_rate: Q,
+                ..TapParams::default()
+            })
+            .expect("valid tap");
+        for _ in 0..120 {
+            world.step(1.0 / 60.0).expect("valid step");
+        }
+        world
+    }
+
+    fn stream_points(world: &World, segment: &crate::Segment) -> Vec<StreamPoint> {
+        segment
+            .particles()
+            .iter()
+            .map(|p| StreamPoint {
+                position: p.position(),
+                velocity: world.key_particle_velocity(p),
+                volume: p.volume(),
+                color: p.color(),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn steady_stream_envelope_holds_its_key_particles_volume() {
+        let world = steady_stream();
+        assert!(!world.segments().is_empty());
+        for rings_between in [4, 0] {
+            let params = EnvelopeParams {
+                rings_between,
+                ..EnvelopeParams::default()
+            };
+            let meshes = world_envelopes(&world, &params);
+            assert_eq!(meshes.len(), world.segments().len());
+            for ((id, mesh), segment) in meshes.iter().zip(world.segments()) {
+                assert_eq!(*id, segment.id());
+                assert!(mesh.is_closed());
+                let want: f64 = segment.particles().iter().map(|p| p.volume()).sum();
+                let ratio = mesh.enclosed_volume() / want;
+                eprintln!(
+                    "steady stream, {} key particles, rings_between {rings_between}: enclosed / key volume {ratio:.5}",
+                    segment.particles().len()
+                );
+                assert!((ratio - 1.0).abs() < 0.05, "{ratio}");
+            }
+        }
+    }
+
+    #[test]
+    fn steady_stream_narrows_as_continuity_says() {
+        // Skipped: the head (it owns its rounded cap as well as half a gap, so it is fuller)
+        // and the tail (still taking the outlet's flow, so it holds less than a birth period's
+        // volume). Their neighbours are measured: central gaps need only the positions, which
+        // are exact whatever the ends hold.
+        let world = steady_stream();
+        let r0 = (Q / (core::f64::consts::PI * V0)).sqrt();
+        let (mut worst_half, mut worst_all, mut measured) = (0.0_f64, 0.0_f64, 0);
+        let mut ends = Vec::new();
+        for segment in world.segments() {
+            let points = stream_points(&world, segment);
+            let radii = key_radii(&points);
+            let n = points.len();
+            let error_at = |i: usize| {
+                let y = f64::from(points[i].position.y);
+                let v = (V0 * V0 + 2.0 * G * (Y0 - y)).sqrt();
+                (f64::from(radii[i]) / (r0 * (V0 / v).sqrt()) - 1.0, Y0 - y)
+            };
+            if n > 1 {
+                ends.push((error_at(0), error_at(n - 1)));
+            }
+            for i in 1..n.saturating_sub(1) {
+                let (error, fall) = error_at(i);
+                let error = error.abs();
+                worst_all = worst_all.max(error);
+                if fall <= 0.5 {
+                    worst_half = worst_half.max(error);
+                    measured += 1;
+                }
+            }
+        }
+        eprintln!(
+            "continuity: {measured} key particles in the first 0.5 m, worst radius error {:.2e}, {:.2e} over the whole fall; skipped (head, tail) ((error, fall m), ..): {ends:.3?}",
+            worst_half, worst_all
+        );
+        assert!(measured >= 5, "{measured} key particles measured");
+        assert!(worst_half < 0.10, "{worst_half}");
+    }
+}

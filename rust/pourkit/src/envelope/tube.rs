@@ -1,0 +1,903 @@
+//! The envelope of one segment: a closed tube around its key particles, rounded at its ends.
+//!
+//! Built as a sequence of rings, each a regular `S`-gon perpendicular to the centre line:
+//!
+//! 1. The centre line runs through the key particles, head to tail, straight or along a
+//!    centripetal Catmull-Rom curve ([`super::catmull_rom`]). Ahead of the head sits a control
+//!    point along its velocity; behind the tail one against its velocity, or, while the segment
+//!    hangs from an outlet, the outlet itself, where a flat disc of the outlet's radius closes
+//!    the tube. A velocity more than 45° off the stream's own direction at that end (away from
+//!    its neighbour) is turned to 45°, so a cap never folds back into the tube; a zero one is
+//!    replaced by that direction (a lone drop at rest points down).
+//! 2. The radius at each key particle is [`key_radii`](super::key_radii)'s; between two it is
+//!    interpolated linearly in area (so the tube between them holds the half gaps each was
+//!    given), towards the outlet linearly in radius (the frustum the tail was given).
+//! 3. Each end is a quarter ellipse of rings (`cap_rings` of them; none is a cone) from the end
+//!    key particle to its control point. The cap's length is set so that its mesh holds
+//!    `2/3 π r³`, as the radius rule assumed: about `r` for a rounded cap, `2r` for a cone.
+//! 4. Every ring's vertices sit on a polygon scaled by `sqrt(2π / (S sin(2π/S)))`, so the
+//!    polygon's area is that of the circle of the radius (an inscribed 12-gon alone would lose
+//!    4.5 % of the volume).
+//! 5. Ring frames are rotation-minimising ([`super::rotation_minimizing_frames`]): no twist.
+//!
+//! Normals are the ring's radial direction tilted by the slope of the radius along the tube
+//! (the analytic ellipse normal in the caps, the axis at each pole). Input is taken as it
+//! comes: non-finite positions are dropped, non-finite velocities are zero, bad volumes are
+//! zero, and coincident key particles give zero-length (still closed) stretches of tube.
+
+use core::f32::consts::{FRAC_1_SQRT_2, FRAC_PI_2, TAU};
+use std::borrow::Cow;
+
+use glam::{Vec3, Vec4};
+
+use super::catmull_rom::{self, Span};
+use super::radius::{self, MIN_RADIUS, Mouth};
+use super::rotation_minimizing_frames::rotation_minimizing_normals;
+use super::{EnvelopeParams, MeshBuffers, Outlet, StreamPoint};
+
+/// cos of the largest angle between an end's cap axis and the stream's own direction there
+/// (45°): a velocity that points back into the tube would fold the cap inside it.
+const MAX_CAP_TURN_COS: f32 = FRAC_1_SQRT_2;
+
+/// Largest radius slope used for normals; beyond it the normal is the axis to f32 precision.
+const MAX_SLOPE: f32 = 1e6;
+
+/// The closed envelope around one segment (key particles head -> tail).
+///
+/// With `outlet`, the tube runs on from the tail to the outlet and is closed there by a flat
+/// disc of the outlet's radius; without, the tail gets a rounded end like the head. One key
+/// particle alone (and no outlet) is a closed round drop of its volume. The mesh is closed
+/// ([`MeshBuffers::is_closed`]) and outward for any input with at least one finite position;
+/// it is empty for none (or for more vertices than u32 indices reach). Parameters out of range
+/// are clamped (see [`EnvelopeParams::validate`]). To mesh every frame without allocating,
+/// use [`append_segment_envelope`] on buffers kept from the last frame.
+///
+/// ```
+/// use pourkit::envelope::segment_envelope;
+/// use pourkit::glam::{Vec3, Vec4};
+/// use pourkit::{EnvelopeParams, StreamPoint};
+/// let points: Vec<StreamPoint> = (0..5)
+///     .map(|i| StreamPoint {
+///         position: Vec3::new(0.0, 0.5 - 0.03 * i as f32, 0.0),
+///         velocity: Vec3::new(0.0, -1.0, 0.0),
+///         volume: 1e-6,
+///         color: Vec4::new(0.5, 0.7, 1.0, 0.5),
+///     })
+///     .collect();
+/// let mesh = segment_envelope(&points, None, &EnvelopeParams::default());
+/// assert!(mesh.is_closed());
+/// assert!((mesh.enclosed_volume() / 5e-6 - 1.0).abs() < 0.05);
+/// ```
+#[must_use]
+pub fn segment_envelope(
+    points: &[StreamPoint],
+    outlet: Option<&Outlet>,
+    params: &EnvelopeParams,
+) -> MeshBuffers {
+    let mut mesh = MeshBuffers::default();
+    append_segment_envelope(&mut mesh, points, outlet, params);
+    mesh
+}
+
+/// [`segment_envelope`], appended to `mesh` (its indices offset past the vertices already
+/// there), so buffers kept from frame to frame are reused instead of allocated and freed.
+///
+/// A frame's whole ~200 kB mesh freed and allocated again costs page faults that can double
+/// the time to mesh it (see `benches/envelope.rs`). Appends nothing where the mesh would need
+/// indices beyond u32.
+///
+/// ```
+/// use pourkit::envelope::append_segment_envelope;
+/// use pourkit::glam::{Vec3, Vec4};
+/// use pourkit::{EnvelopeParams, MeshBuffers, StreamPoint};
+/// let drop = StreamPoint { position: Vec3::ZERO, velocity: Vec3::ZERO, volume: 1e-6, color: Vec4::ONE };
+/// let mut mesh = MeshBuffers::default();
+/// for _frame in 0..3 {
+///     mesh.clear();
+///     append_segment_envelope(&mut mesh, &[drop], None, &EnvelopeParams::default());
+///     append_segment_envelope(&mut mesh, &[drop], None, &EnvelopeParams::default());
+/// }
+/// assert!(mesh.is_closed());
+/// assert!((mesh.enclosed_volume() / 2e-6 - 1.0).abs() < 1e-3);
+/// ```
+pub fn append_segment_envelope(
+    mesh: &mut MeshBuffers,
+    points: &[StreamPoint],
+    outlet: Option<&Outlet>,
+    params: &EnvelopeParams,
+) {
+    let params = params.clamped();
+    let shape = Shape::new(&params);
+    if let Some(skeleton) = Skeleton::new(points, outlet, &shape) {
+        skeleton.append_to(mesh, &shape);
+    }
+}
+
+/// What is fixed by the parameters alone: the ring polygon and the cap profile.
+#[derive(Debug, Clone)]
+pub(crate) struct Shape {
+    /// (cos, sin) of each side's angle.
+    circle: Vec<(f32, f32)>,
+    /// Polygon vertex radius over circle radius, for equal areas.
+    polygon_scale: f32,
+    /// Cap rings from the equator to the pole: (axial fraction z, radius fraction ρ, tan θ).
+    cap: Vec<(f32, f32, f32)>,
+    /// Cap length over the end's radius, for a cap mesh that holds `2/3 π r³`.
+    cap_length: f32,
+    rings_between: u32,
+}
+
+impl Shape {
+    fn new(params: &EnvelopeParams) -> Self {
+        let sides = params.sides as usize;
+        let circle = (0..sides)
+            .map(|j| {
+                let (s, c) = (TAU * j as f32 / sides as f32).sin_cos();
+                (c, s)
+            })
+            .collect();
+        let s = f64::from(params.sides);
+        let polygon_scale =
+            (core::f64::consts::TAU / (s * (core::f64::consts::TAU / s).sin())).sqrt() as f32;
+        // The cap's rings at θ_j = j/(m+1) · π/2: z = sin θ, ρ = cos θ. Its mesh is a stack of
+        // frustums of equal-area polygons, holding π r² h F with F = Σ Δz (ρ² + ρρ' + ρ'²) / 3
+        // (1/3 for a cone, → 2/3 as the rings grow), so h = (2/3) r / F.
+        let m = params.cap_rings;
+        let profile: Vec<(f64, f64)> = (0..=m + 1)
+            .map(|j| {
+                let theta = f64::from(j) / f64::from(m + 1) * core::f64::consts::FRAC_PI_2;
+                (theta.sin(), theta.cos())
+            })
+            .collect();
+        let fill: f64 = profile
+            .windows(2)
+            .map(|w| {
+                (w[1].0 - w[0].0) * (w[0].1 * w[0].1 + w[0].1 * w[1].1 + w[1].1 * w[1].1) / 3.0
+            })
+            .sum();
+        let cap = (1..=m)
+            .map(|j| {
+                let theta = j as f32 / (m + 1) as f32 * FRAC_PI_2;
+                (theta.sin(), theta.cos(), theta.tan())
+            })
+            .collect();
+        Self {
+            circle,
+            polygon_scale,
+            cap,
+            cap_length: (2.0 / 3.0 / fill) as f32,
+            rings_between: params.rings_between,
+        }
+    }
+
+    fn sides(&self) -> usize {
+        self.circle.len()
+    }
+}
+
+/// One ring of the tube, in coordinates local to the first key particle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Ring {
+    pub centre: Vec3,
+    /// Unit tangent, head to tail.
+    pub tangent: Vec3,
+    /// Polygon vertex radius, m.
+    pub radius: f32,
+    /// d radius / d arc length along the tangent, for the normals.
+    pub slope: f32,
+    pub color: Vec4,
+}
+
+/// A single vertex that closes an end: a cap's apex or the outlet disc's centre.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Pole {
+    position: Vec3,
+    normal: Vec3,
+    color: Vec4,
+}
+
+/// A key particle or the outlet, as a point the centre line passes through.
+#[derive(Debug, Clone, Copy)]
+struct Knot {
+    position: Vec3,
+    radius: f32,
+    color: Vec4,
+}
+
+/// The centre line with its rings and frames, before vertices are made.
+#[derive(Debug, Clone)]
+pub(crate) struct Skeleton {
+    /// Added back to every local position: keeps digits for streams far from the origin.
+    origin: Vec3,
+    pub rings: Vec<Ring>,
+    /// Each ring's reference direction, perpendicular to its tangent, twist-free.
+    pub references: Vec<Vec3>,
+    head: Pole,
+    tail: Pole,
+}
+
+impl Skeleton {
+    /// None when no point has a finite position.
+    pub fn new(points: &[StreamPoint], outlet: Option<&Outlet>, shape: &Shape) -> Option<Self> {
+        let sanitized = |p: &StreamPoint| StreamPoint {
+            velocity: finite_or_zero(p.velocity),
+            volume: radius::volume(p.volume),
+            ..*p
+        };
+        // Copied only when something needs mending: the common case is clean input.
+        let points: Cow<'_, [StreamPoint]> = if points
+            .iter()
+            .all(|p| p.position.is_finite() && sanitized(p) == *p)
+        {
+            Cow::Borrowed(points)
+        } else {
+            Cow::Owned(
+                points
+                    .iter()
+                    .filter(|p| p.position.is_finite())
+                    .map(sanitized)
+                    .collect(),
+            )
+        };
+        let origin = points.first()?.position;
+        let outlet = outlet.filter(|o| o.position.is_finite()).map(|o| Outlet {
+            position: o.position,
+            velocity: finite_or_zero(o.velocity),
+            radius: if o.radius.is_finite() {
+                o.radius.max(MIN_RADIUS)
+            } else {
+                MIN_RADIUS
+            },
+        });
+        let mouth = outlet.map(|o| Mouth {
+            position: o.position,
+            radius: o.radius,
+        });
+        let radii = radius::radii(&points, mouth);
+        let n = points.len();
+        let scale = shape.polygon_scale;
+        let mut knots: Vec<Knot> = Vec::with_capacity(n + 1);
+        knots.extend(points.iter().zip(&radii).map(|(p, &r)| Knot {
+            position: p.position - origin,
+            radius: r * scale,
+            color: p.color,
+        }));
+        let at = |i: usize| knots[i].position;
+        let head_color = points[0].color;
+        let tail_color = points[n - 1].color;
+
+        // Cap axes: along the head's velocity and against the tail's, steered towards the
+        // stream's own direction at that end.
+        let outlet_local = outlet.map(|o| o.position - origin);
+        let away_head = (1..n)
+            .find_map(|j| unit(at(0) - at(j)))
+            .or_else(|| outlet_local.and_then(|o| unit(at(0) - o)));
+        let head_axis = steer(unit(points[0].velocity), away_head).unwrap_or(Vec3::NEG_Y);
+        let tail_axis = if n == 1 {
+            -head_axis
+        } else {
+            let away_tail = (0..n - 1).rev().find_map(|j| unit(at(n - 1) - at(j)));
+            steer(unit(-points[n - 1].velocity), away_tail).unwrap_or(-head_axis)
+        };
+        let head_length = shape.cap_length * radii[0];
+        let tail_length = shape.cap_length * radii[n - 1];
+        let (first, last) = (at(0), at(n - 1));
+        let head_point = first + head_axis * head_length;
+        let after = match (outlet, outlet_local) {
+            (Some(o), Some(at)) => {
+                knots.push(Knot {
+                    position: at,
+                    radius: o.radius * scale,
+                    color: tail_color,
+                });
+                // Beyond the outlet the tube would run on up the liquid's incoming path.
+                let upstream = unit(-o.velocity).or_else(|| unit(at - last));
+                upstream.map_or(at, |d| at + d * (at - last).length())
+            }
+            _ => last + tail_axis * tail_length,
+        };
+        let key_spans = n - 1;
+
+        let mut rings = Vec::with_capacity(
+            knots.len() * (shape.rings_between as usize + 1) + 2 * shape.cap.len(),
+        );
+        // Head cap, from the pole side to the equator.
+        let r0 = knots[0].radius;
+        for &(z, rho, tan) in shape.cap.iter().rev() {
+            rings.push(Ring {
+                centre: first + head_axis * (head_length * z),
+                tangent: -head_axis,
+                radius: r0 * rho,
+                slope: (r0 / head_length * tan).min(MAX_SLOPE),
+                color: head_color,
+            });
+        }
+        let tube_start = rings.len();
+        let before = |k: usize| {
+            if k == 0 {
+                head_point
+            } else {
+                knots[k - 1].position
+            }
+        };
+        let beyond = |k: usize| knots.get(k + 1).map_or(after, |kn| kn.position);
+        let rb = shape.rings_between;
+        let mut previous_tangent = -head_axis;
+        // The plane of a straight joint: the tangent without smoothing, and the fallback with
+        // it (only where the curve's derivative vanishes), so worked out only when needed.
+        let mitre_at = |k: usize, fallback: Vec3| {
+            let position = knots[k].position;
+            mitre(unit(position - before(k)), unit(beyond(k) - position)).unwrap_or(fallback)
+        };
+        let mut last_span: Option<Span> = None;
+        // Knot intervals of the chords: from the head's control point to the first knot,
+        // between knots, from the last knot on beyond; each span reads three.
+        let intervals: Vec<f32> = if rb > 0 {
+            (0..=knots.len())
+                .map(|k| {
+                    let a = before(k);
+                    let b = knots.get(k).map_or(after, |kn| kn.position);
+                    catmull_rom::interval(a, b)
+                })
+                .collect()
+        } else {
+            Vec::new()
+        };
+        for k in 0..knots.len() {
+            let knot = knots[k];
+            let Some(next) = knots.get(k + 1).copied() else {
+                // The last knot: the end of the last span.
+                let tangent = match last_span {
+                    Some(span) => {
+                        unit(span.derivative(1.0)).unwrap_or_else(|| mitre_at(k, previous_tangent))
+                    }
+                    None => mitre_at(k, previous_tangent),
+                };
+                rings.push(Ring {
+                    centre: knot.position,
+                    tangent,
+                    radius: knot.radius,
+                    slope: 0.0,
+                    color: knot.color,
+                });
+                break;
+            };
+            let span = (rb > 0).then(|| {
+                let points = [before(k), knot.position, next.position, beyond(k + 1)];
+                Span::with_intervals(points, [intervals[k], intervals[k + 1], intervals[k + 2]])
+            });
+            last_span = span;
+            let linear_in_radius = k >= key_spans;
+            for j in 0..=rb {
+                let u = j as f32 / (rb + 1) as f32;
+                let (centre, tangent) = match &span {
+                    Some(s) => {
+                        let tangent = unit(s.derivative(u)).unwrap_or_else(|| {
+                            if j == 0 {
+                                mitre_at(k, previous_tangent)
+                            } else {
+                                previous_tangent
+                            }
+                        });
+                        (s.position(u), tangent)
+                    }
+                    None => (knot.position, mitre_at(k, previous_tangent)),
+                };
+                let radius = if linear_in_radius {
+                    knot.radius + (next.radius - knot.radius) * u
+                } else {
+                    let (a, b) = (knot.radius * knot.radius, next.radius * next.radius);
+                    (a + (b - a) * u).max(0.0).sqrt()
+                };
+                previous_tangent = tangent;
+                rings.push(Ring {
+                    centre,
+                    tangent,
+                    radius,
+                    slope: 0.0,
+                    color: knot.color.lerp(next.color, u),
+                });
+            }
+        }
+        let tube_end = rings.len();
+        set_slopes(&mut rings[tube_start..tube_end]);
+
+        let tail = match outlet_local {
+            Some(at) => Pole {
+                position: at,
+                normal: rings[tube_end - 1].tangent,
+                color: tail_color,
+            },
+            None => {
+                let rt = knots[n - 1].radius;
+                for &(z, rho, tan) in &shape.cap {
+                    rings.push(Ring {
+                        centre: last + tail_axis * (tail_length * z),
+                        tangent: tail_axis,
+                        radius: rt * rho,
+                        slope: -(rt / tail_length * tan).min(MAX_SLOPE),
+                        color: tail_color,
+                    });
+                }
+                Pole {
+                    position: last + tail_axis * tail_length,
+                    normal: tail_axis,
+                    color: tail_color,
+                }
+            }
+        };
+        let head = Pole {
+            position: head_point,
+            normal: head_axis,
+            color: head_color,
+        };
+        let references = rotation_minimizing_normals(rings.iter().map(|r| (r.centre, r.tangent)));
+        Some(Self {
+            origin,
+            rings,
+            references,
+            head,
+            tail,
+        })
+    }
+
+    /// Vertices and triangles: the head pole, each ring's `S` vertices, the tail pole.
+    fn append_to(&self, mesh: &mut MeshBuffers, shape: &Shape) {
+        let sides = shape.sides();
+        let vertices = self.rings.len() * sides + 2;
+        let Ok(base) = u32::try_from(mesh.positions.len()) else {
+            return;
+        };
+        if u32::try_from(vertices).map_or(true, |v| v.checked_add(base).is_none()) {
+            // Beyond what u32 indices can address: millions of key particles.
+            return;
+        }
+        mesh.positions.reserve(vertices);
+        mesh.normals.reserve(vertices);
+        mesh.colors.reserve(vertices);
+        mesh.indices.reserve(2 * sides * self.rings.len());
+        let pole = |mesh: &mut MeshBuffers, p: &Pole| {
+            mesh.positions.push(p.position + self.origin);
+            mesh.normals.push(p.normal);
+            mesh.colors.push(p.color);
+        };
+        pole(mesh, &self.head);
+        for (ring, &n1) in self.rings.iter().zip(&self.references) {
+            let t = ring.tangent;
+            let n2 = t.cross(n1);
+            let centre = ring.centre + self.origin;
+            let slope = if ring.slope.is_finite() {
+                ring.slope.clamp(-MAX_SLOPE, MAX_SLOPE)
+            } else {
+                0.0
+            };
+            // u = n1 cos φ + n2 sin φ is unit and ⟂ t, so |u - s t| = sqrt(1 + s²).
+            let inverse = (1.0 + slope * slope).sqrt().recip();
+            let (p1, p2) = (n1 * ring.radius, n2 * ring.radius);
+            let (q1, q2, tilt) = (n1 * inverse, n2 * inverse, t * (slope * inverse));
+            // `extend` from a slice's map knows its length: no capacity check per vertex.
+            let circle = shape.circle.iter();
+            mesh.positions
+                .extend(circle.clone().map(|&(c, s)| centre + p1 * c + p2 * s));
+            mesh.normals
+                .extend(circle.map(|&(c, s)| q1 * c + q2 * s - tilt));
+            mesh.colors.extend(core::iter::repeat_n(ring.color, sides));
+        }
+        pole(mesh, &self.tail);
+
+        let s = sides as u32;
+        let ring_count = self.rings.len() as u32;
+        let first = base + 1;
+        // (j, j + 1) round the ring, without a modulo in the loop.
+        let sides_round = || (0..s).map(|j| (j, if j + 1 == s { 0 } else { j + 1 }));
+        for (j, k) in sides_round() {
+            mesh.indices.push([base, first + k, first + j]);
+        }
+        // The band between two rings is the same pattern each time, offset by a ring.
+        let band: Vec<[u32; 3]> = sides_round()
+            .flat_map(|(j, k)| [[j, k, s + k], [j, s + k, s + j]])
+            .collect();
+        for r in 0..ring_count.saturating_sub(1) {
+            let here = first + r * s;
+            // Copied, then offset as one flat run of u32 (which vectorises).
+            let start = mesh.indices.len();
+            mesh.indices.extend_from_slice(&band);
+            for i in mesh.indices[start..].as_flattened_mut() {
+                *i += here;
+            }
+        }
+        let last = first + (ring_count - 1) * s;
+        let tail = first + ring_count * s;
+        for (j, k) in sides_round() {
+            mesh.indices.push([last + j, last + k, tail]);
+        }
+    }
+}
+
+/// Slope of the radius along the tube, by central differences (one-sided at its ends).
+fn set_slopes(rings: &mut [Ring]) {
+    let n = rings.len();
+    if n < 2 {
+        return;
+    }
+    // The ring before, as it was before its slope was written (only radius and centre are read).
+    let mut before = rings[0];
+    for i in 0..n {
+        let here = rings[i];
+        let after = rings[(i + 1).min(n - 1)];
+        let run = (after.centre - before.centre).dot(here.tangent);
+        let slope = (after.radius - before.radius) / run;
+        rings[i].slope = if run.abs() > 1e-30 && slope.is_finite() {
+            slope.clamp(-MAX_SLOPE, MAX_SLOPE)
+        } else {
+            0.0
+        };
+        before = here;
+    }
+}
+
+/// `v` scaled to unit length, or None for a zero or non-finite one. Scaling by the largest
+/// component first keeps huge and tiny (but finite) vectors from over- or underflowing.
+fn unit(v: Vec3) -> Option<Vec3> {
+    let length2 = v.length_squared();
+    if length2 > 1e-30 && length2 < 1e30 {
+        return Some(v * length2.sqrt().recip());
+    }
+    let largest = v.abs().max_element();
+    if largest > 0.0 && largest.is_finite() {
+        (v / largest).try_normalize()
+    } else {
+        None
+    }
+}
+
+fn finite_or_zero(v: Vec3) -> Vec3 {
+    if v.is_finite() { v } else { Vec3::ZERO }
+}
+
+/// The bisector of an incoming and an outgoing direction: the plane of a straight tube's joint.
+fn mitre(incoming: Option<Vec3>, outgoing: Option<Vec3>) -> Option<Vec3> {
+    match (incoming, outgoing) {
+        (Some(a), Some(b)) => unit(a + b).or(Some(b)),
+        (a, b) => a.or(b),
+    }
+}
+
+/// `travel`, turned towards `away` where the two are more than 45° apart (either may be
+/// missing: a zero velocity, or no distinct neighbour).
+fn steer(travel: Option<Vec3>, away: Option<Vec3>) -> Option<Vec3> {
+    match (travel, away) {
+        (Some(t), Some(a)) => {
+            let c = t.dot(a);
+            if c >= MAX_CAP_TURN_COS {
+                Some(t)
+            } else {
+                let turned = unit(t - a * c).map_or(a, |perp| {
+                    a * MAX_CAP_TURN_COS + perp * (1.0 - MAX_CAP_TURN_COS * MAX_CAP_TURN_COS).sqrt()
+                });
+                Some(turned)
+            }
+        }
+        (t, a) => t.or(a),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f64::consts::PI;
+    use glam::Quat;
+    use rand::{Rng, SeedableRng};
+    use rand_pcg::Pcg64Mcg;
+
+    fn point(position: Vec3, velocity: Vec3, volume: f64) -> StreamPoint {
+        StreamPoint {
+            position,
+            velocity,
+            volume,
+            color: Vec4::new(0.5, 0.7, 1.0, 0.5),
+        }
+    }
+
+    /// A straight stream falling along -Y, `n` key particles `gap` apart.
+    fn column(n: usize, top: Vec3, gap: f32, velocity: Vec3, volume: f64) -> Vec<StreamPoint> {
+        let along = unit(velocity).unwrap_or(Vec3::NEG_Y);
+        (0..n)
+            .map(|i| point(top + along * gap * (n - 1 - i) as f32, velocity, volume))
+            .collect()
+    }
+
+    fn total(points: &[StreamPoint]) -> f64 {
+        points.iter().map(|p| radius::volume(p.volume)).sum()
+    }
+
+    /// What every envelope must be: closed, outward (or empty of volume), finite, unit normals,
+    /// and counts that agree.
+    fn assert_sound(mesh: &MeshBuffers, what: &str) {
+        assert!(mesh.is_closed(), "{what}: not closed");
+        assert_eq!(mesh.positions.len(), mesh.normals.len(), "{what}");
+        assert_eq!(mesh.positions.len(), mesh.colors.len(), "{what}");
+        for (p, n) in mesh.positions.iter().zip(&mesh.normals) {
+            assert!(p.is_finite(), "{what}: position {p}");
+            assert!(n.is_finite(), "{what}: normal {n}");
+            assert!(
+                (n.length() - 1.0).abs() < 1e-4,
+                "{what}: normal {n} not unit"
+            );
+        }
+    }
+
+    #[test]
+    fn random_segments_are_closed_outward_and_finite() {
+        let mut rng = Pcg64Mcg::seed_from_u64(7);
+        let (mut worst_low, mut worst_high) = (f64::INFINITY, 0.0_f64);
+        for case in 0..200 {
+            let n = rng.random_range(1..=60);
+            let mut position = Vec3::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(0.0..2.0),
+                rng.random_range(-1.0..1.0),
+            );
+            let mut heading = Vec3::NEG_Y;
+            let wiggle = rng.random_range(0.0..1.5_f32);
+            let points: Vec<StreamPoint> = (0..n)
+                .map(|_| {
+                    let kick = Vec3::new(
+                        rng.random_range(-1.0..1.0),
+                        rng.random_range(-1.0..1.0),
+                        rng.random_range(-1.0..1.0),
+                    );
+                    heading = (heading + kick * wiggle).try_normalize().unwrap_or(Vec3::Y);
+                    position += heading * rng.random_range(0.0..0.05);
+                    let velocity = Vec3::new(
+                        rng.random_range(-3.0..3.0),
+                        rng.random_range(-3.0..3.0),
+                        rng.random_range(-3.0..3.0),
+                    );
+                    StreamPoint {
+                        position,
+                        velocity,
+                        volume: 10f64.powf(rng.random_range(-10.0..-5.0)),
+                        color: Vec4::new(
+                            rng.random_range(0.0..1.0),
+                            rng.random_range(0.0..1.0),
+                            rng.random_range(0.0..1.0),
+                            1.0,
+                        ),
+                    }
+                })
+                .collect();
+            let outlet = rng.random_bool(0.5).then(|| Outlet {
+                position: position + heading * rng.random_range(0.0..0.03),
+                velocity: -heading * rng.random_range(0.0..2.0),
+                radius: rng.random_range(1e-4..5e-3),
+            });
+            let params = EnvelopeParams {
+                sides: rng.random_range(3..=24),
+                rings_between: if rng.random_bool(0.5) {
+                    0
+                } else {
+                    rng.random_range(1..=6)
+                },
+                cap_rings: rng.random_range(0..=4),
+            };
+            let mesh = segment_envelope(&points, outlet.as_ref(), &params);
+            let what = format!(
+                "case {case}: n {n}, outlet {}, {params:?}",
+                outlet.is_some()
+            );
+            assert_sound(&mesh, &what);
+            let volume = mesh.enclosed_volume();
+            assert!(volume > 0.0, "{what}: volume {volume}");
+            if outlet.is_none() {
+                let ratio = volume / total(&points);
+                worst_low = worst_low.min(ratio);
+                worst_high = worst_high.max(ratio);
+            }
+        }
+        eprintln!(
+            "random segments without outlet: enclosed / key volume in [{worst_low:.3}, {worst_high:.3}]"
+        );
+    }
+
+    #[test]
+    fn a_lone_key_particle_is_a_round_drop_of_its_volume() {
+        let v = 1e-6;
+        let drop = [point(
+            Vec3::new(0.2, 0.5, 0.0),
+            Vec3::new(0.3, -1.0, 0.0),
+            v,
+        )];
+        let mesh = segment_envelope(&drop, None, &EnvelopeParams::default());
+        assert_sound(&mesh, "drop");
+        let got = mesh.enclosed_volume();
+        eprintln!("drop: enclosed / V = {:.5}", got / v);
+        assert!((got / v - 1.0).abs() < 0.03, "{got} vs {v}");
+        // Round: every vertex within 10 % of the sphere radius from the centre.
+        let r = (3.0 * v / (4.0 * PI)).cbrt() as f32;
+        let (lo, hi) = mesh
+            .positions
+            .iter()
+            .fold((f32::MAX, 0.0_f32), |(lo, hi), p| {
+                let d = p.distance(drop[0].position) / r;
+                (lo.min(d), hi.max(d))
+            });
+        eprintln!("drop: vertex distance / r in [{lo:.3}, {hi:.3}]");
+        assert!(lo > 0.9 && hi < 1.1, "[{lo}, {hi}]");
+    }
+
+    #[test]
+    fn degenerate_segments_stay_closed_and_finite() {
+        let v = 1e-6;
+        let down = Vec3::NEG_Y;
+        let p0 = Vec3::new(0.0, 1.0, 0.0);
+        let mut coincident_pairs = column(8, p0, 0.02, down, v);
+        coincident_pairs[3].position = coincident_pairs[4].position;
+        coincident_pairs[6].position = coincident_pairs[7].position;
+        let mut nan = column(6, p0, 0.02, down, v);
+        nan[2].position.x = f32::NAN;
+        nan[3].velocity = Vec3::INFINITY;
+        let cases: Vec<(&str, Vec<StreamPoint>, f64)> = vec![
+            ("all coincident", vec![point(p0, down, v); 6], 0.0),
+            ("coincident pairs", coincident_pairs, 0.05),
+            ("straight up", column(10, p0, 0.02, Vec3::Y, v), 0.05),
+            ("straight down", column(10, p0, 0.02, down, v), 0.05),
+            ("zero velocity", column(10, p0, 0.02, Vec3::ZERO, v), 0.05),
+            ("zero volume", column(10, p0, 0.02, down, 0.0), 0.0),
+            ("1e-15 m³", column(10, p0, 0.02, down, 1e-15), 0.0),
+            (
+                "negative and NaN volume",
+                {
+                    let mut c = column(4, p0, 0.02, down, -1.0);
+                    c[1].volume = f64::NAN;
+                    c
+                },
+                0.0,
+            ),
+            ("non-finite inputs", nan, 0.0),
+            // f32 spacing at 1e6 m is 6 cm: a 5.6 m radius keeps the volume to about 1 %.
+            (
+                "1e6 m away",
+                column(10, Vec3::splat(1e6), 10.0, down, 1e3),
+                0.05,
+            ),
+            (
+                "1e6 m away, tiny",
+                column(10, Vec3::splat(1e6), 0.02, down, v),
+                0.0,
+            ),
+            ("huge volumes", column(5, p0, 0.02, down, 1e12), 0.0),
+            ("zero-volume drop", vec![point(p0, Vec3::ZERO, 0.0)], 0.0),
+        ];
+        for params in [
+            EnvelopeParams::default(),
+            EnvelopeParams {
+                rings_between: 0,
+                cap_rings: 0,
+                sides: 3,
+            },
+        ] {
+            for (name, points, tolerance) in &cases {
+                let what = format!("{name}, {params:?}");
+                let mouth = Outlet {
+                    position: points.last().map_or(p0, |p| p.position) + Vec3::Y * 0.01,
+                    velocity: down,
+                    radius: 3e-3,
+                };
+                for outlet in [None, Some(mouth)] {
+                    let mesh = segment_envelope(points, outlet.as_ref(), &params);
+                    assert_sound(&mesh, &what);
+                    assert!(
+                        mesh.enclosed_volume() >= 0.0,
+                        "{what}: {}",
+                        mesh.enclosed_volume()
+                    );
+                }
+                let mesh = segment_envelope(points, None, &params);
+                if *tolerance > 0.0 {
+                    let ratio = mesh.enclosed_volume() / total(points);
+                    eprintln!("{what}: enclosed / key volume {ratio:.4}");
+                    assert!((ratio - 1.0).abs() < *tolerance, "{what}: ratio {ratio}");
+                }
+            }
+        }
+        assert!(segment_envelope(&[], None, &EnvelopeParams::default()).is_empty());
+    }
+
+    #[test]
+    fn helix_frames_do_not_twist() {
+        // Two turns of a helix of radius 5 cm dropping 10 cm a turn, 40 key particles.
+        let points: Vec<StreamPoint> = (0..40)
+            .map(|i| {
+                let a = i as f32 / 40.0 * 2.0 * TAU;
+                let p = Vec3::new(0.05 * a.cos(), -0.1 * a / TAU, 0.05 * a.sin());
+                let v = Vec3::new(-0.05 * a.sin(), -0.1 / TAU, 0.05 * a.cos());
+                // Head first: the head is the far end, moving on along the helix.
+                point(p, v, 2e-7)
+            })
+            .rev()
+            .map(|mut p| {
+                p.velocity = -p.velocity;
+                p
+            })
+            .collect();
+        for rings_between in [0, 4] {
+            let params = EnvelopeParams {
+                rings_between,
+                ..EnvelopeParams::default()
+            };
+            let shape = Shape::new(&params);
+            let skeleton = Skeleton::new(&points, None, &shape).expect("finite points");
+            let mut worst = 0.0_f32;
+            for (r, w) in skeleton
+                .rings
+                .windows(2)
+                .zip(skeleton.references.windows(2))
+            {
+                // The least rotation that carries one tangent onto the next carries the frame
+                // with no spin; what is left between it and the next frame is twist.
+                let carried = Quat::from_rotation_arc(r[0].tangent, r[1].tangent) * w[0];
+                let twist = carried
+                    .cross(w[1])
+                    .dot(r[1].tangent)
+                    .atan2(carried.dot(w[1]));
+                worst = worst.max(twist.abs());
+            }
+            eprintln!(
+                "helix, {rings_between} rings between: largest twist per ring {:.4}°",
+                worst.to_degrees()
+            );
+            assert!(worst.to_degrees() < 0.5, "{}°", worst.to_degrees());
+            let mut mesh = MeshBuffers::default();
+            skeleton.append_to(&mut mesh, &shape);
+            assert_sound(&mesh, "helix");
+            let ratio = mesh.enclosed_volume() / total(&points);
+            eprintln!("helix, {rings_between} rings between: enclosed / key volume {ratio:.4}");
+        }
+    }
+
+    #[test]
+    fn colours_are_interpolated_between_key_particles() {
+        let mut points = column(2, Vec3::Y, 0.1, Vec3::NEG_Y, 1e-6);
+        points[0].color = Vec4::new(1.0, 0.0, 0.0, 1.0);
+        points[1].color = Vec4::new(0.0, 0.0, 1.0, 1.0);
+        let mesh = segment_envelope(&points, None, &EnvelopeParams::default());
+        let blended = mesh
+            .colors
+            .iter()
+            .filter(|c| c.x > 0.1 && c.z > 0.1)
+            .count();
+        assert!(blended >= 12 * 4, "rings between the two carry the blend");
+        assert_eq!(mesh.colors[0], points[0].color, "head pole");
+        assert_eq!(
+            *mesh.colors.last().expect("vertices"),
+            points[1].color,
+            "tail pole"
+        );
+    }
+
+    #[test]
+    fn outlet_end_is_a_flat_disc_of_the_outlet_radius() {
+        let points = column(5, Vec3::new(0.0, 0.9, 0.0), 0.02, Vec3::NEG_Y, 1e-6);
+        let outlet = Outlet {
+            position: Vec3::new(0.0, 0.91, 0.0),
+            velocity: Vec3::new(0.0, -0.5, 0.0),
+            radius: 4e-3,
+        };
+        let params = EnvelopeParams::default();
+        let mesh = segment_envelope(&points, Some(&outlet), &params);
+        assert_sound(&mesh, "outlet");
+        let centre = *mesh.positions.last().expect("vertices");
+        assert!(centre.distance(outlet.position) < 1e-6);
+        assert!(mesh.normals.last().expect("vertices").dot(Vec3::Y) > 0.999);
+        let rim = &mesh.positions[mesh.positions.len() - 13..mesh.positions.len() - 1];
+        let scale = Shape::new(&params).polygon_scale;
+        for p in rim {
+            assert!((p.y - outlet.position.y).abs() < 1e-6, "flat");
+            assert!((p.distance(outlet.position) - outlet.radius * scale).abs() < 1e-6);
+        }
+        let ratio = mesh.enclosed_volume() / total(&points);
+        eprintln!("column hanging from an outlet: enclosed / key volume {ratio:.4}");
+        assert!((ratio - 1.0).abs() < 0.05, "{ratio}");
+    }
+}
