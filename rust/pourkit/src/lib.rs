@@ -32,6 +32,7 @@ mod error;
 mod handles;
 mod integrate;
 mod ledger;
+pub mod mesh;
 mod mix;
 mod params;
 pub mod pose;
@@ -41,8 +42,9 @@ mod tap;
 mod world;
 
 pub use container::{Cavity, Container, ContainerParams, Opening, Solid};
-pub use envelope::{EnvelopeParams, MeshBuffers, Outlet, StreamPoint};
+pub use envelope::{EnvelopeParams, Outlet, StreamPoint};
 pub use error::PourError;
+pub use mesh::MeshBuffers;
 pub use glam;
 pub use handles::{ContainerId, SegmentId, TapId};
 pub use ledger::Ledger;

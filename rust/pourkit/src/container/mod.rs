@@ -8,15 +8,21 @@
 //!   (a solid plus the faces of its opening and the rim around them).
 //! - [`level`]: volume below a plane, cross-section area, and the level for a volume.
 //! - [`primitives`]: cups, beakers, cones, boxes and spheres built to exact volumes.
+//! - [`liquid_mesh`]: the held liquid as a closed mesh, its free surface finely triangulated.
+//! - [`glass_mesh`]: the container's wall around its cavity, as a closed mesh.
 //! - `body`: [`Container`], a cavity on a pose track holding a volume; `outflow`: the weir.
 
 mod body;
 pub mod cavity;
+pub mod glass_mesh;
 pub mod level;
+pub mod liquid_mesh;
 mod outflow;
 pub mod primitives;
 
 pub use body::{Container, ContainerParams};
 pub use cavity::{Cavity, Opening, Solid};
+pub use glass_mesh::glass;
+pub use liquid_mesh::{container_liquid, liquid_body};
 pub use level::Level;
 pub use outflow::WEIR_COEFFICIENT;

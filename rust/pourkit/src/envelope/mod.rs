@@ -22,7 +22,6 @@
 //! ```
 
 mod billboards;
-mod buffers;
 mod catmull_rom;
 mod radius;
 mod rotation_minimizing_frames;
@@ -32,7 +31,7 @@ mod tube;
 use glam::{Vec3, Vec4};
 
 pub use billboards::billboards;
-pub use buffers::MeshBuffers;
+pub use crate::mesh::MeshBuffers;
 pub use radius::{MIN_RADIUS, key_radii};
 pub use spheres::spheres;
 pub use tube::{append_segment_envelope, segment_envelope};
