@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Literal
 
 import numpy as np
 import pygltflib
@@ -31,7 +32,7 @@ def test_scene_glb_round_trips_counts_and_names(tmp_path: Path) -> None:
     for name, vf in expected.items():
         if vf[1]:
             assert written[name] == vf, name
-    loaded = trimesh.load(path, force="scene")
+    loaded = trimesh.load_scene(path)
     for name, geometry in loaded.geometry.items():
         assert (len(geometry.vertices), len(geometry.faces)) == written[name], name
     doc = pygltflib.GLTF2.load(str(path))
@@ -42,8 +43,9 @@ def test_scene_glb_round_trips_counts_and_names(tmp_path: Path) -> None:
 
 def test_dense_particles_export_as_spheres_or_billboards(tmp_path: Path) -> None:
     world = poured_world("dense_particles")
-    for style in ("spheres", "billboards"):
-        options = gltf.MeshOptions(dense_style=style)  # type: ignore[arg-type]
+    styles: tuple[Literal["spheres", "billboards"], ...] = ("spheres", "billboards")
+    for style in styles:
+        options = gltf.MeshOptions(dense_style=style)
         path = gltf.export_gltf(world, tmp_path / f"{style}.glb", options)
         assert gltf.counts(path)["particles"][1] > 0
 
@@ -65,7 +67,7 @@ def test_a_run_is_one_glb_that_plays(tmp_path: Path) -> None:
     times = doc.accessors[scale_samplers[0].input]
     assert times.count == 11 and times.max == pytest.approx([1.0], abs=1e-6)
     # trimesh still reads it as a scene.
-    assert len(trimesh.load(path, force="scene").geometry) >= len(frames)
+    assert len(trimesh.load_scene(path).geometry) >= len(frames)
 
 
 def test_numbered_frames(tmp_path: Path) -> None:

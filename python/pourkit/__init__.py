@@ -19,11 +19,13 @@ from pourkit._core import (
     Container,
     ContainerId,
     Ledger,
+    Mesh,
     OneEuroFilter,
     TapId,
     World,
     __version__,
 )
+from pourkit.gltf import export_animation, export_frames, export_gltf
 from pourkit.shapes import Beaker, Box, Cone, Cup
 from pourkit.tracking import load_track_csv, save_track_csv
 
@@ -39,10 +41,14 @@ __all__ = [
     "ContainerId",
     "Cup",
     "Ledger",
+    "Mesh",
     "OneEuroFilter",
     "TapId",
     "World",
     "__version__",
+    "export_animation",
+    "export_frames",
+    "export_gltf",
     "load_track_csv",
     "save_track_csv",
 ]

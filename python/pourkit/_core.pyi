@@ -5,7 +5,7 @@ from typing import Literal, final
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Container", "ContainerId", "Ledger", "OneEuroFilter", "TapId", "World", "__version__"]
+__all__ = ["Container", "ContainerId", "Ledger", "Mesh", "OneEuroFilter", "TapId", "World", "__version__"]
 __version__: str
 
 _Vec3 = tuple[float, float, float] | list[float] | NDArray[np.floating]
@@ -47,6 +47,25 @@ class Container:
     def faces(self) -> NDArray[np.uint32]: ...
     def opening_faces(self) -> NDArray[np.uint32]: ...
     def rim(self) -> NDArray[np.float32]: ...
+
+@final
+class Mesh:
+    """A triangle mesh the core made: positions (m), unit normals, linear RGBA per vertex,
+    outward triangles. Each read-out is a fresh numpy array."""
+
+    def positions(self) -> NDArray[np.float32]: ...
+    def normals(self) -> NDArray[np.float32]: ...
+    def colors(self) -> NDArray[np.float32]: ...
+    def faces(self) -> NDArray[np.uint32]: ...
+    @property
+    def vertex_count(self) -> int: ...
+    @property
+    def face_count(self) -> int: ...
+    @property
+    def volume(self) -> float:
+        """Enclosed volume, m³."""
+    @property
+    def is_closed(self) -> bool: ...
 
 @final
 class OneEuroFilter:
@@ -207,3 +226,13 @@ class World:
         """(position (3,), rotation (4,) x, y, z, w)."""
     def velocity(self, container: ContainerId) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
         """(linear m/s, angular rad/s) over the last step."""
+    def stream_meshes(self, sides: int = 12, rings_between: int = 4, cap_rings: int = 3) -> list[tuple[int, Mesh]]:
+        """The envelope of each segment of falling liquid: (segment id, closed mesh)."""
+    def liquid_mesh(self, container: ContainerId, surface_spacing: float = 0.005) -> Mesh:
+        """The held liquid as a closed mesh, world coordinates."""
+    def glass_mesh(
+        self, container: ContainerId, thickness: float = 0.002, color: _Rgba = ..., local: bool = False
+    ) -> Mesh:
+        """The container's wall as a closed mesh (world coordinates, or its own with local=True)."""
+    def dense_particle_spheres(self, radius: float = 0.00125, subdivisions: int = 1) -> Mesh: ...
+    def dense_particle_billboards(self, camera: _Vec3, size: float = 0.0025) -> Mesh: ...

@@ -15,10 +15,8 @@ instead.
 
 from __future__ import annotations
 
-import io
-import struct
-from collections.abc import Iterable, Iterator, Sequence
-from dataclasses import dataclass, field
+from collections.abc import Iterator, Sequence
+from dataclasses import dataclass
 from os import PathLike
 from pathlib import Path
 from typing import Literal
@@ -59,7 +57,6 @@ class MeshOptions:
     dense_style: Literal["spheres", "billboards"] = "spheres"
     particle_size: float = 0.0025
     camera: tuple[float, float, float] = (0.6, 0.5, 1.0)
-    extra: dict[str, float] = field(default_factory=dict)
 
 
 def to_trimesh(mesh: Mesh) -> trimesh.Trimesh:
@@ -144,7 +141,7 @@ def _scene(meshes: Sequence[SceneMesh]) -> tuple[bytes, dict[str, Kind]]:
         name = _unique(m.name, kinds)
         scene.add_geometry(to_trimesh(m.mesh), node_name=name, geom_name=name)
         kinds[name] = m.kind
-    return bytes(scene.export(file_type="glb")), kinds
+    return bytes(scene.export(file_type="glb")), kinds  # type: ignore[no-untyped-call]
 
 
 def _unique(name: str, taken: dict[str, Kind]) -> str:
@@ -300,5 +297,3 @@ def counts(path: str | PathLike[str]) -> dict[str, tuple[int, int]]:
         out[node.name] = (v, f)
     return out
 
-
-_ = (io, struct, Iterable)

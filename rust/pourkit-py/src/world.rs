@@ -273,6 +273,38 @@ impl PyWorld {
             .collect())
     }
 
+    /// The liquid held by `container` as a closed mesh in world coordinates (empty when it is
+    /// empty); its free surface is triangulated with edges about `surface_spacing` m.
+    #[pyo3(signature = (container, surface_spacing = 0.005))]
+    fn liquid_mesh(&self, container: PyContainerId, surface_spacing: f32) -> PyResult<PyMesh> {
+        positive("surface_spacing", surface_spacing)?;
+        let c = self.0.container(container.0).map_err(to_py)?;
+        Ok(PyMesh(pourkit::container::container_liquid(
+            c,
+            surface_spacing,
+        )))
+    }
+
+    /// The glass of `container`: a closed wall `thickness` m thick around its cavity, in world
+    /// coordinates (or the container's own frame with `local=True`).
+    #[pyo3(signature = (container, thickness = 0.002, color = [0.85, 0.92, 1.0, 0.18], local = false))]
+    fn glass_mesh(
+        &self,
+        container: PyContainerId,
+        thickness: f32,
+        color: [f32; 4],
+        local: bool,
+    ) -> PyResult<PyMesh> {
+        positive("thickness", thickness)?;
+        let c = self.0.container(container.0).map_err(to_py)?;
+        let wall = pourkit::container::glass(c.cavity(), thickness, Vec4::from_array(color));
+        Ok(PyMesh(if local {
+            wall
+        } else {
+            wall.transformed(&c.pose())
+        }))
+    }
+
     /// Dense particles as small closed spheres of `radius` (m).
     #[pyo3(signature = (radius = 0.00125, subdivisions = 1))]
     fn dense_particle_spheres(&self, radius: f32, subdivisions: u32) -> PyResult<PyMesh> {

@@ -23,6 +23,6 @@ pub mod primitives;
 pub use body::{Container, ContainerParams};
 pub use cavity::{Cavity, Opening, Solid};
 pub use glass_mesh::glass;
-pub use liquid_mesh::{container_liquid, liquid_body};
 pub use level::Level;
+pub use liquid_mesh::{container_liquid, liquid_body};
 pub use outflow::WEIR_COEFFICIENT;

@@ -30,8 +30,8 @@ mod tube;
 
 use glam::{Vec3, Vec4};
 
-pub use billboards::billboards;
 pub use crate::mesh::MeshBuffers;
+pub use billboards::billboards;
 pub use radius::{MIN_RADIUS, key_radii};
 pub use spheres::spheres;
 pub use tube::{append_segment_envelope, segment_envelope};
