@@ -33,6 +33,8 @@ def test_demo_prints_both_models_and_balances(tmp_path: Path) -> None:
     dense, key = sorted(figures, key=lambda f: f["model"])
     assert dense["in_flight_mean"] > 20 * key["in_flight_mean"]
     assert (out / "demo.md").read_text().startswith("| model |")
+    for name in ("lab_key_particles.glb", "lab_dense_particles.glb", "lab_run.glb"):
+        assert (out / name).stat().st_size > 1000, name
 
 
 def test_bad_demo_arguments_are_refused() -> None:

@@ -15,6 +15,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import pourkit
+from pourkit import gltf
 from pourkit.scene import DURATION, lab_scene
 
 #: The two models, as ``World(model=...)`` names them.
@@ -42,8 +43,9 @@ class DemoResult:
     relative_imbalance: float
 
 
-def run_model(model: str, seconds: float = DURATION, hz: float = 60.0) -> DemoResult:
-    """Runs the lab scene for ``seconds`` at ``hz`` frames a second with one model."""
+def run_model(model: str, seconds: float = DURATION, hz: float = 60.0, glb: Path | None = None) -> DemoResult:
+    """Runs the lab scene for ``seconds`` at ``hz`` frames a second with one model; writes the
+    final scene to ``glb`` if given."""
     scene = lab_scene(model, join_distance=0.02, particles_per_ml=PARTICLES_PER_ML)
     world = scene.world
     dt = 1.0 / hz
@@ -60,6 +62,8 @@ def run_model(model: str, seconds: float = DURATION, hz: float = 60.0) -> DemoRe
         segments.append(world.segment_count)
         worst = max(worst, world.ledger().relative_imbalance)
     ledger = world.ledger()
+    if glb is not None:
+        gltf.export_gltf(world, glb)
     return DemoResult(
         model=model,
         steps=steps,
@@ -94,11 +98,13 @@ def format_table(results: list[DemoResult]) -> str:
     return "\n".join([head, rule, *rows])
 
 
-def run(out: Path, seconds: float = DURATION, hz: float = 60.0) -> list[DemoResult]:
-    """Runs both models, prints the table and writes it with the raw figures into ``out``."""
-    results = [run_model(m, seconds, hz) for m in MODELS]
-    table = format_table(results)
+def run(out: Path, seconds: float = DURATION, hz: float = 60.0, fps: float = 15.0) -> list[DemoResult]:
+    """Runs both models, prints the table and writes it with the raw figures into ``out``,
+    with a GLB of each model's final scene and the key-particle run as one animated GLB."""
     out.mkdir(parents=True, exist_ok=True)
+    results = [run_model(m, seconds, hz, glb=out / f"lab_{m}.glb") for m in MODELS]
+    animation = gltf.export_animation(lab_scene("key_particles").world, out / "lab_run.glb", seconds=seconds, fps=fps)
+    table = format_table(results)
     (out / "demo.md").write_text(table + "\n")
     (out / "demo.json").write_text(json.dumps([asdict(r) for r in results], indent=2) + "\n")
     print(
@@ -107,4 +113,5 @@ def run(out: Path, seconds: float = DURATION, hz: float = 60.0) -> list[DemoResu
     )
     print(table)
     print(f"(step µs: wall time of World.step seen from Python; figures also in {out}/demo.json)")
+    print(f"wrote {', '.join(f'lab_{m}.glb' for m in MODELS)} (final scenes) and {animation.name} (the run, {fps:g} fps) to {out}/")
     return results
