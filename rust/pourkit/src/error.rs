@@ -143,3 +143,22 @@ pub(crate) fn unit_interval(argument: &'static str, value: &[f32]) -> Result<(),
         None => Ok(()),
     }
 }
+
+/// Checks a count lies in `[min, max]`.
+pub(crate) fn count_in(
+    argument: &'static str,
+    value: u32,
+    min: u32,
+    max: u32,
+) -> Result<(), PourError> {
+    if (min..=max).contains(&value) {
+        Ok(())
+    } else {
+        Err(PourError::OutOfRange {
+            argument,
+            value: f64::from(value),
+            min: f64::from(min),
+            max: f64::from(max),
+        })
+    }
+}

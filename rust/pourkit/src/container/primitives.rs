@@ -19,16 +19,7 @@ const MAX_SEGMENTS: u32 = 1 << 16;
 const SPOUT_HALF_WIDTH: f64 = 20.0 * std::f64::consts::PI / 180.0;
 
 fn count(argument: &'static str, value: u32, min: u32) -> Result<(), PourError> {
-    if (min..=MAX_SEGMENTS).contains(&value) {
-        Ok(())
-    } else {
-        Err(PourError::OutOfRange {
-            argument,
-            value: f64::from(value),
-            min: f64::from(min),
-            max: f64::from(MAX_SEGMENTS),
-        })
-    }
+    crate::error::count_in(argument, value, min, MAX_SEGMENTS)
 }
 
 /// The factor that gives a regular N-gon the area of its circle.

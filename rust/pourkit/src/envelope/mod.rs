@@ -100,21 +100,9 @@ impl EnvelopeParams {
     /// [`PourError::OutOfRange`] for `sides` outside `[3, 256]`, or `rings_between` or
     /// `cap_rings` above 64.
     pub fn validate(&self) -> Result<(), PourError> {
-        let check = |argument, value: u32, min: u32, max: u32| {
-            if (min..=max).contains(&value) {
-                Ok(())
-            } else {
-                Err(PourError::OutOfRange {
-                    argument,
-                    value: f64::from(value),
-                    min: f64::from(min),
-                    max: f64::from(max),
-                })
-            }
-        };
-        check("sides", self.sides, 3, MAX_SIDES)?;
-        check("rings_between", self.rings_between, 0, MAX_RINGS)?;
-        check("cap_rings", self.cap_rings, 0, MAX_RINGS)?;
+        crate::error::count_in("sides", self.sides, 3, MAX_SIDES)?;
+        crate::error::count_in("rings_between", self.rings_between, 0, MAX_RINGS)?;
+        crate::error::count_in("cap_rings", self.cap_rings, 0, MAX_RINGS)?;
         Ok(())
     }
 
