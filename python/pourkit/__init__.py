@@ -26,6 +26,7 @@ from pourkit._core import (
     __version__,
 )
 from pourkit.gltf import export_animation, export_frames, export_gltf
+from pourkit.render import Camera, render_gif, render_image, render_png
 from pourkit.shapes import Beaker, Box, Cone, Cup
 from pourkit.tracking import load_track_csv, save_track_csv
 
@@ -36,6 +37,7 @@ __all__ = [
     "ML",
     "Beaker",
     "Box",
+    "Camera",
     "Cone",
     "Container",
     "ContainerId",
@@ -50,5 +52,8 @@ __all__ = [
     "export_frames",
     "export_gltf",
     "load_track_csv",
+    "render_gif",
+    "render_image",
+    "render_png",
     "save_track_csv",
 ]

@@ -5,8 +5,34 @@ from typing import Literal, final
 import numpy as np
 from numpy.typing import NDArray
 
-__all__ = ["Container", "ContainerId", "Ledger", "Mesh", "OneEuroFilter", "TapId", "World", "__version__"]
+__all__ = [
+    "Container",
+    "ContainerId",
+    "Ledger",
+    "Mesh",
+    "OneEuroFilter",
+    "TapId",
+    "World",
+    "__version__",
+    "render_image",
+    "renderer_adapter",
+]
 __version__: str
+
+def renderer_adapter() -> str:
+    """The adapter that draws (a GPU, or lavapipe on the CPU)."""
+
+def render_image(
+    world: World,
+    position: _Vec3,
+    target: _Vec3,
+    fov_y_degrees: float,
+    width: int,
+    height: int,
+    particle_size: float,
+    background: _Rgba,
+) -> NDArray[np.uint8]:
+    """The world now as an (height, width, 4) RGBA8 image; see pourkit.render."""
 
 _Vec3 = tuple[float, float, float] | list[float] | NDArray[np.floating]
 _Rgba = tuple[float, float, float, float] | list[float] | NDArray[np.floating]

@@ -6,6 +6,7 @@ mod convert;
 mod errors;
 mod ledger;
 mod mesh;
+mod render;
 mod world;
 
 use pyo3::prelude::*;
@@ -21,6 +22,8 @@ mod _core {
     use crate::ledger::PyLedger;
     #[pymodule_export]
     use crate::mesh::PyMesh;
+    #[pymodule_export]
+    use crate::render::{render_image, renderer_adapter};
     #[pymodule_export]
     use crate::world::{PyContainerId, PyTapId, PyWorld};
 

@@ -77,7 +77,7 @@ fn model_name(model: FallingModel) -> &'static str {
 
 /// A scene of liquid: taps, falling liquid and the ground. See the package docs.
 #[pyclass(name = "World", module = "pourkit._core")]
-pub(crate) struct PyWorld(World);
+pub(crate) struct PyWorld(pub(crate) World);
 
 #[pymethods]
 impl PyWorld {

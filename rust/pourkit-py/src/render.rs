@@ -1,0 +1,93 @@
+//! Off-screen pictures of a world, drawn by `pourkit-render` (module functions
+//! `render_image` and `renderer_adapter`).
+
+use std::sync::Mutex;
+
+use numpy::ndarray::Array3;
+use numpy::{IntoPyArray, PyArray3};
+use pourkit::MeshBuffers;
+use pourkit::glam::Vec3;
+use pourkit_render::{Camera, Material, RenderError, Renderer};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+
+use crate::world::PyWorld;
+
+/// One renderer per process: making a device costs tens of milliseconds on lavapipe.
+static RENDERER: Mutex<Option<Renderer>> = Mutex::new(None);
+
+fn render_error(error: RenderError) -> PyErr {
+    PyRuntimeError::new_err(error.to_string())
+}
+
+fn with_renderer<T>(f: impl FnOnce(&mut Renderer) -> Result<T, RenderError>) -> PyResult<T> {
+    let mut guard = RENDERER
+        .lock()
+        .map_err(|_| PyRuntimeError::new_err("an earlier render panicked; restart Python"))?;
+    if guard.is_none() {
+        *guard = Some(Renderer::new().map_err(render_error)?);
+    }
+    let renderer = guard.as_mut().expect("the renderer was just made");
+    f(renderer).map_err(render_error)
+}
+
+/// The adapter that draws, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)".
+#[pyfunction]
+pub(crate) fn renderer_adapter(py: Python<'_>) -> PyResult<String> {
+    py.detach(|| with_renderer(|r| Ok(r.adapter_description())))
+}
+
+/// The world now, seen from `position` looking at `target`, as an (height, width, 4) uint8
+/// RGBA array (the image's Vec moved into numpy).
+#[pyfunction]
+#[pyo3(signature = (world, position, target, fov_y_degrees, width, height, particle_size, background))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn render_image<'py>(
+    py: Python<'py>,
+    world: &PyWorld,
+    position: [f32; 3],
+    target: [f32; 3],
+    fov_y_degrees: f32,
+    width: u32,
+    height: u32,
+    particle_size: f32,
+    background: [f32; 4],
+) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    if !(1..=8192).contains(&width) || !(1..=8192).contains(&height) {
+        return Err(PyValueError::new_err(format!(
+            "size must be between 1 and 8192 pixels each way, got {width}×{height}"
+        )));
+    }
+    if !(fov_y_degrees > 0.0 && fov_y_degrees < 180.0) {
+        return Err(PyValueError::new_err(format!(
+            "fov_y_degrees must lie in (0, 180), got {fov_y_degrees}"
+        )));
+    }
+    if !(particle_size > 0.0 && particle_size.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "particle_size must be finite and greater than 0, got {particle_size}"
+        )));
+    }
+    let (position, target) = (Vec3::from_array(position), Vec3::from_array(target));
+    if !position.is_finite() || !target.is_finite() || position == target {
+        return Err(PyValueError::new_err(
+            "camera position and target must be finite and different",
+        ));
+    }
+    let camera = Camera {
+        position,
+        target,
+        up: Vec3::Y,
+        fov_y_degrees,
+        width,
+        height,
+    };
+    let meshes = pourkit_render::world_meshes(&world.0, &camera, particle_size);
+    let image = py.detach(|| {
+        let refs: Vec<(&MeshBuffers, Material)> = meshes.iter().map(|(m, k)| (m, *k)).collect();
+        with_renderer(|r| r.render(&camera, &refs, background))
+    })?;
+    let shape = (image.height as usize, image.width as usize, 4);
+    let pixels = Array3::from_shape_vec(shape, image.rgba).expect("four bytes a pixel");
+    Ok(pixels.into_pyarray(py))
+}

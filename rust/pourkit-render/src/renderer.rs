@@ -1,0 +1,514 @@
+//! [`Renderer`]: meshes and a camera -> an RGBA8 image, off-screen.
+
+use bytemuck::Zeroable;
+use glam::{Vec3, Vec4};
+use pourkit::MeshBuffers;
+use wgpu::util::DeviceExt;
+
+use crate::camera::Camera;
+use crate::error::RenderError;
+use crate::gpu::Gpu;
+use crate::image::Image;
+use crate::pipeline::{
+    COLOR_FORMAT, DEPTH_FORMAT, Globals, Pipelines, SAMPLES, Vertex, material_id,
+};
+
+/// How a mesh is drawn.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Material {
+    /// Opaque and lit (the floor): drawn first, writes depth.
+    Ground,
+    /// A container's wall: mostly clear, bright at grazing angles (Fresnel), with highlights.
+    Glass,
+    /// Held or falling liquid: its colour and alpha, a Fresnel sheen and highlights.
+    Liquid,
+    /// Dense-particle billboards: flat colour with their alpha, unlit.
+    Particles,
+}
+
+/// Direction toward the light: from above, to the right and in front of a camera on +Z.
+const LIGHT: Vec3 = Vec3::new(0.4, 1.0, 0.6);
+
+/// The textures of one image size, kept while the size stays.
+struct Targets {
+    width: u32,
+    height: u32,
+    multisampled: wgpu::TextureView,
+    depth: wgpu::TextureView,
+    resolved: wgpu::Texture,
+    readback: wgpu::Buffer,
+    padded_row: u32,
+}
+
+impl Targets {
+    fn new(device: &wgpu::Device, width: u32, height: u32) -> Targets {
+        let size = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let texture = |label: &str, samples: u32, format, usage| {
+            device.create_texture(&wgpu::TextureDescriptor {
+                label: Some(label),
+                size,
+                mip_level_count: 1,
+                sample_count: samples,
+                dimension: wgpu::TextureDimension::D2,
+                format,
+                usage,
+                view_formats: &[],
+            })
+        };
+        let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
+        let multisampled = texture("colour (4× MSAA)", SAMPLES, COLOR_FORMAT, attachment)
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let depth = texture("depth", SAMPLES, DEPTH_FORMAT, attachment)
+            .create_view(&wgpu::TextureViewDescriptor::default());
+        let resolved = texture(
+            "colour (resolved)",
+            1,
+            COLOR_FORMAT,
+            attachment | wgpu::TextureUsages::COPY_SRC,
+        );
+        let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let padded_row = (4 * width).div_ceil(align) * align;
+        let readback = device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("read-back"),
+            size: u64::from(padded_row) * u64::from(height),
+            usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+            mapped_at_creation: false,
+        });
+        Targets {
+            width,
+            height,
+            multisampled,
+            depth,
+            resolved,
+            readback,
+            padded_row,
+        }
+    }
+}
+
+/// One draw call: a range of the frame's index buffer.
+struct Draw {
+    indices: std::ops::Range<u32>,
+    /// Distance to the eye that orders transparent draws, m (farthest first).
+    distance: f32,
+}
+
+/// An off-screen renderer: the device, pipelines and targets, reused between frames.
+///
+/// ```no_run
+/// use pourkit::glam::Vec3;
+/// use pourkit_render::{Camera, Renderer};
+/// let mut renderer = Renderer::new()?;
+/// println!("rendering on {}", renderer.adapter_description());
+/// let camera = Camera { position: Vec3::new(0.0, 0.5, 1.0), target: Vec3::ZERO, up: Vec3::Y,
+///                       fov_y_degrees: 45.0, width: 64, height: 48 };
+/// let image = renderer.render(&camera, &[], [0.1, 0.1, 0.1, 1.0])?;
+/// image.save_png(std::path::Path::new("empty.png"))?;
+/// # Ok::<(), pourkit_render::RenderError>(())
+/// ```
+pub struct Renderer {
+    gpu: Gpu,
+    pipelines: Pipelines,
+    targets: Option<Targets>,
+}
+
+impl Renderer {
+    /// Opens a device (a GPU if there is one, else Mesa's lavapipe) and builds the pipelines.
+    ///
+    /// # Errors
+    /// [`RenderError::NoAdapter`] when there is no adapter at all (the message says to install
+    /// Debian's `mesa-vulkan-drivers` and `libvulkan1`); [`RenderError::Device`] when the
+    /// adapter will not open a device.
+    pub fn new() -> Result<Renderer, RenderError> {
+        let gpu = Gpu::open()?;
+        let pipelines = Pipelines::new(&gpu.device);
+        Ok(Renderer {
+            gpu,
+            pipelines,
+            targets: None,
+        })
+    }
+
+    /// The adapter in use, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)": print it
+    /// beside every figure, so each says where it ran.
+    #[must_use]
+    pub fn adapter_description(&self) -> String {
+        self.gpu.description()
+    }
+
+    /// Whether the adapter renders on the CPU (lavapipe or another software rasteriser).
+    #[must_use]
+    pub fn is_software(&self) -> bool {
+        self.gpu.is_software()
+    }
+
+    /// Draws meshes (world coordinates) seen by `camera` into an RGBA8 image.
+    ///
+    /// `background` is the clear colour, linear RGBA. Ground meshes are drawn first (opaque,
+    /// depth-tested and -written); then glass, liquid and particles back to front by the
+    /// distance of each mesh's vertex centroid to the eye, blended over what is there, depth
+    /// tested but not written. A glass is drawn in two halves, the one behind its centroid
+    /// first and the one in front of it last (sorted by its far and near bounding-sphere
+    /// distances), so liquid inside it and a stream in front of it blend in the right order.
+    /// Triangles with an index out of range are skipped; a missing normal is +Y and a
+    /// missing colour white.
+    ///
+    /// # Errors
+    /// [`RenderError::Device`] for a width or height of 0 or above the device's limit, or when
+    /// the device reports an error while rendering or reading back.
+    pub fn render(
+        &mut self,
+        camera: &Camera,
+        meshes: &[(&MeshBuffers, Material)],
+        background: [f32; 4],
+    ) -> Result<Image, RenderError> {
+        let limit = self.gpu.device.limits().max_texture_dimension_2d;
+        let (width, height) = (camera.width, camera.height);
+        if width == 0 || height == 0 || width > limit || height > limit {
+            return Err(RenderError::Device(format!(
+                "image size {width}×{height}: width and height must be in 1..={limit}"
+            )));
+        }
+        let device = &self.gpu.device;
+        let validation = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let memory = device.push_error_scope(wgpu::ErrorFilter::OutOfMemory);
+        if self
+            .targets
+            .as_ref()
+            .is_none_or(|t| t.width != width || t.height != height)
+        {
+            self.targets = Some(Targets::new(device, width, height));
+        }
+        let targets = self.targets.as_ref().expect("targets were just made");
+
+        let eye = camera.position;
+        let globals = Globals {
+            view_projection: camera.view_projection().to_cols_array_2d(),
+            eye: eye.extend(1.0).to_array(),
+            light: LIGHT.normalize().extend(0.0).to_array(),
+        };
+        self.gpu
+            .queue
+            .write_buffer(&self.pipelines.globals, 0, bytemuck::bytes_of(&globals));
+
+        let (mut frame, opaque, transparent) = Frame::build(meshes, eye);
+
+        // A buffer may not be empty: one zero vertex and index pad an empty frame.
+        if frame.vertices.is_empty() {
+            frame.vertices.push(Vertex::zeroed());
+            frame.indices.push(0);
+        }
+        let vertex_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("vertices"),
+            contents: bytemuck::cast_slice(&frame.vertices),
+            usage: wgpu::BufferUsages::VERTEX,
+        });
+        let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("indices"),
+            contents: bytemuck::cast_slice(&frame.indices),
+            usage: wgpu::BufferUsages::INDEX,
+        });
+
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("frame"),
+        });
+        {
+            let resolved_view = targets
+                .resolved
+                .create_view(&wgpu::TextureViewDescriptor::default());
+            let [r, g, b, a] = background.map(f64::from);
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("frame"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &targets.multisampled,
+                    depth_slice: None,
+                    resolve_target: Some(&resolved_view),
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
+                        store: wgpu::StoreOp::Discard,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &targets.depth,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Discard,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_bind_group(0, &self.pipelines.bind_group, &[]);
+            pass.set_vertex_buffer(0, vertex_buffer.slice(..));
+            pass.set_index_buffer(index_buffer.slice(..), wgpu::IndexFormat::Uint32);
+            pass.set_pipeline(&self.pipelines.opaque);
+            for draw in &opaque {
+                pass.draw_indexed(draw.indices.clone(), 0, 0..1);
+            }
+            pass.set_pipeline(&self.pipelines.transparent);
+            for draw in &transparent {
+                pass.draw_indexed(draw.indices.clone(), 0, 0..1);
+            }
+        }
+        encoder.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: &targets.resolved,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &targets.readback,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(targets.padded_row),
+                    rows_per_image: Some(height),
+                },
+            },
+            wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+        );
+        self.gpu.queue.submit([encoder.finish()]);
+
+        let (sender, receiver) = std::sync::mpsc::channel();
+        targets
+            .readback
+            .map_async(wgpu::MapMode::Read, .., move |result| {
+                // The receiver waits below; if it is gone there is no one to tell.
+                let _ = sender.send(result);
+            });
+        let waited = device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|error| format!("waiting for the frame: {error}"));
+        let mapped = waited.and_then(|_| match receiver.recv() {
+            Ok(Ok(())) => Ok(()),
+            Ok(Err(error)) => Err(format!("mapping the read-back: {error}")),
+            Err(error) => Err(format!("the read-back never answered: {error}")),
+        });
+        let memory = pollster::block_on(memory.pop());
+        let validation = pollster::block_on(validation.pop());
+        let failure = match (memory.or(validation), mapped) {
+            (Some(error), _) => Some(error.to_string()),
+            (None, Err(message)) => Some(message),
+            (None, Ok(())) => None,
+        };
+        if let Some(message) = failure {
+            // The read-back buffer may be left mapped or pending: fresh targets next time.
+            self.targets = None;
+            return Err(RenderError::Device(message));
+        }
+
+        let row = 4 * width as usize;
+        let mut rgba = Vec::with_capacity(row * height as usize);
+        {
+            let view = match targets.readback.get_mapped_range(..) {
+                Ok(view) => view,
+                Err(error) => {
+                    targets.readback.unmap();
+                    return Err(RenderError::Device(format!("reading back: {error}")));
+                }
+            };
+            for padded in view.chunks_exact(targets.padded_row as usize) {
+                rgba.extend_from_slice(&padded[..row]);
+            }
+        }
+        targets.readback.unmap();
+        Ok(Image {
+            width,
+            height,
+            rgba,
+        })
+    }
+}
+
+/// Centre (vertex centroid) and bounding radius about it of a mesh's vertices.
+struct Bounds {
+    centre: Vec3,
+    radius: f32,
+}
+
+impl Bounds {
+    /// None for a mesh with no triangles or no vertices.
+    fn of(mesh: &MeshBuffers) -> Option<Bounds> {
+        if mesh.indices.is_empty() || mesh.positions.is_empty() {
+            return None;
+        }
+        let sum: Vec3 = mesh.positions.iter().copied().sum();
+        let centre = sum / mesh.positions.len() as f32;
+        let radius = mesh
+            .positions
+            .iter()
+            .map(|p| p.distance(centre))
+            .fold(0.0, f32::max);
+        Some(Bounds { centre, radius })
+    }
+}
+
+/// The frame's vertices and indices, all meshes in one pair of buffers.
+#[derive(Default)]
+struct Frame {
+    vertices: Vec<Vertex>,
+    indices: Vec<u32>,
+}
+
+impl Frame {
+    /// Every mesh in one pair of buffers, and the draws: opaque ones in order, transparent
+    /// ones farthest first (a glass as its far half, then later its near half).
+    fn build(meshes: &[(&MeshBuffers, Material)], eye: Vec3) -> (Frame, Vec<Draw>, Vec<Draw>) {
+        let mut frame = Frame::default();
+        let mut opaque = Vec::new();
+        let mut transparent = Vec::new();
+        for &(mesh, material) in meshes {
+            let Some(bounds) = Bounds::of(mesh) else {
+                continue;
+            };
+            let distance = bounds.centre.distance(eye);
+            match material {
+                Material::Ground => {
+                    opaque.extend(frame.push(mesh, material_id::GROUND, bounds.centre, distance));
+                }
+                Material::Liquid => {
+                    transparent.extend(frame.push(
+                        mesh,
+                        material_id::LIQUID,
+                        bounds.centre,
+                        distance,
+                    ));
+                }
+                Material::Particles => {
+                    transparent.extend(frame.push(
+                        mesh,
+                        material_id::PARTICLES,
+                        bounds.centre,
+                        distance,
+                    ));
+                }
+                Material::Glass => {
+                    let far = distance + bounds.radius;
+                    let near = distance - bounds.radius;
+                    transparent.extend(frame.push(
+                        mesh,
+                        material_id::GLASS_FAR,
+                        bounds.centre,
+                        far,
+                    ));
+                    transparent.extend(frame.push(
+                        mesh,
+                        material_id::GLASS_NEAR,
+                        bounds.centre,
+                        near,
+                    ));
+                }
+            }
+        }
+        transparent.sort_by(|a: &Draw, b: &Draw| b.distance.total_cmp(&a.distance));
+        (frame, opaque, transparent)
+    }
+
+    /// Appends `mesh` with material id `material`; None when no triangle of it is valid.
+    fn push(
+        &mut self,
+        mesh: &MeshBuffers,
+        material: u32,
+        centre: Vec3,
+        distance: f32,
+    ) -> Option<Draw> {
+        let count = mesh.positions.len();
+        let base = u32::try_from(self.vertices.len()).ok()?;
+        u32::try_from(self.vertices.len() + count).ok()?;
+        let start = u32::try_from(self.indices.len()).ok()?;
+        for (i, position) in mesh.positions.iter().enumerate() {
+            let normal = mesh.normals.get(i).copied().unwrap_or(Vec3::Y);
+            let color = mesh.colors.get(i).copied().unwrap_or(Vec4::ONE);
+            self.vertices.push(Vertex {
+                position: position.to_array(),
+                normal: normal.to_array(),
+                color: color.to_array(),
+                centre: centre.to_array(),
+                material,
+            });
+        }
+        for triangle in &mesh.indices {
+            if triangle.iter().all(|&i| (i as usize) < count) {
+                self.indices.extend(triangle.map(|i| base + i));
+            }
+        }
+        let end = u32::try_from(self.indices.len()).ok()?;
+        (end > start).then_some(Draw {
+            indices: start..end,
+            distance,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use pourkit::Cavity;
+    use pourkit::container::{glass, liquid_body};
+
+    /// The material id of each draw, in order.
+    fn materials(frame: &Frame, draws: &[Draw]) -> Vec<u32> {
+        draws
+            .iter()
+            .map(|draw| {
+                frame.vertices[frame.indices[draw.indices.start as usize] as usize].material
+            })
+            .collect()
+    }
+
+    fn square(centre: Vec3, size: f32) -> MeshBuffers {
+        crate::scene::ground_quad(centre, size)
+    }
+
+    #[test]
+    fn liquid_sits_between_the_halves_of_its_glass_and_a_stream_in_front_comes_last() {
+        let cup = Cavity::cup(0.04, 0.1, 32).expect("a valid cup");
+        let wall = glass(&cup, 0.002, Vec4::new(0.9, 0.9, 1.0, 0.1));
+        let level = cup.solid().level_for_volume(Vec3::Y, 200e-6);
+        let held = liquid_body(cup.solid(), Vec3::Y, level.offset, Vec4::ONE, 0.005);
+        let stream = square(Vec3::new(0.0, 0.075, 0.105), 0.01);
+        let ground = square(Vec3::ZERO, 2.0);
+        let eye = Vec3::new(0.0, 0.2, 0.5);
+        let meshes = [
+            (&stream, Material::Liquid),
+            (&wall, Material::Glass),
+            (&ground, Material::Ground),
+            (&held, Material::Liquid),
+        ];
+        let (frame, opaque, transparent) = Frame::build(&meshes, eye);
+        assert_eq!(materials(&frame, &opaque), [material_id::GROUND]);
+        use material_id::{GLASS_FAR, GLASS_NEAR, LIQUID};
+        assert_eq!(
+            materials(&frame, &transparent),
+            [GLASS_FAR, LIQUID, GLASS_NEAR, LIQUID]
+        );
+        // The last liquid is the stream (its first vertex is the square's).
+        let last = &transparent[3];
+        let first = frame.indices[last.indices.start as usize] as usize;
+        assert!(frame.vertices[first].position[2] > 0.09);
+    }
+
+    #[test]
+    fn bad_triangles_and_empty_meshes_are_skipped() {
+        let mut broken = square(Vec3::ZERO, 1.0);
+        broken.indices.push([0, 1, 99]);
+        broken.colors.clear();
+        let empty = MeshBuffers::default();
+        let meshes = [(&broken, Material::Particles), (&empty, Material::Glass)];
+        let (frame, opaque, transparent) = Frame::build(&meshes, Vec3::Z);
+        assert!(opaque.is_empty());
+        assert_eq!(transparent.len(), 1);
+        assert_eq!(transparent[0].indices, 0..6);
+        assert!(frame.vertices.iter().all(|v| v.color == [1.0; 4]));
+    }
+}
