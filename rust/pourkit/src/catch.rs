@@ -15,7 +15,7 @@
 use glam::{Vec3, Vec4};
 use slotmap::SlotMap;
 
-use crate::collide::Ground;
+use crate::collide::{Broadphase, Ground, world_bounds};
 use crate::container::Container;
 use crate::handles::ContainerId;
 use crate::integrate::Motion;
@@ -58,19 +58,67 @@ impl Whereabouts {
 
 /// The world's parts a particle can meet.
 pub(crate) struct Obstacles<'a> {
-    pub containers: &'a SlotMap<ContainerId, Container>,
+    /// Every container, in the world's order.
+    pub containers: Vec<(ContainerId, &'a Container)>,
+    /// Which of them a path may meet.
+    pub broadphase: Broadphase,
     pub ground: &'a Ground,
     pub gravity: Vec3,
     /// Length of the step just taken, s.
     pub step: f32,
 }
 
-impl Obstacles<'_> {
+impl<'a> Obstacles<'a> {
+    /// The obstacles of a world whose containers have moved for this step.
+    pub fn new(
+        containers: &'a SlotMap<ContainerId, Container>,
+        ground: &'a Ground,
+        gravity: Vec3,
+        step: f32,
+    ) -> Self {
+        let containers: Vec<(ContainerId, &Container)> = containers.iter().collect();
+        let swept: Vec<(Vec3, Vec3)> = containers
+            .iter()
+            .map(|(_, c)| {
+                let bounds = c.collider.bounds();
+                let (a, b) = (
+                    world_bounds(&c.previous_pose(), bounds),
+                    world_bounds(&c.pose(), bounds),
+                );
+                (a.0.min(b.0), a.1.max(b.1))
+            })
+            .collect();
+        Self {
+            broadphase: Broadphase::new(&swept),
+            containers,
+            ground,
+            gravity,
+            step,
+        }
+    }
+
     /// Applies the rules above to one particle after it has moved. A `fresh` particle was
     /// placed during this step (its path runs from its outlet to where it was put), so both
     /// ends of its path are taken in the containers' current frames.
     pub fn resolve(&self, motion: &mut Motion, at: &mut Whereabouts, fresh: bool) -> Fate {
-        for (id, c) in self.containers {
+        if self.broadphase.is_exhaustive() {
+            return self.resolve_among(self.containers.iter().copied(), motion, at, fresh);
+        }
+        let mut near = Vec::new();
+        self.broadphase
+            .candidates(motion.previous, motion.position, &mut near);
+        let near = near.iter().map(|&i| self.containers[i as usize]);
+        self.resolve_among(near, motion, at, fresh)
+    }
+
+    fn resolve_among(
+        &self,
+        containers: impl Iterator<Item = (ContainerId, &'a Container)>,
+        motion: &mut Motion,
+        at: &mut Whereabouts,
+        fresh: bool,
+    ) -> Fate {
+        for (id, c) in containers {
             if at.inside.is_some_and(|inside| inside != id) {
                 continue;
             }

@@ -4,6 +4,8 @@
 //! steps; testing it in each container's moving frame is what lets a moving cup catch a stream.
 
 use glam::Vec3;
+use parry3d::bounding_volume::Aabb;
+use parry3d::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d::query::{PointQueryWithLocation, Ray, RayCast};
 use parry3d::shape::{FeatureId, HalfSpace, TriMesh, TriMeshFlags};
 
@@ -116,6 +118,11 @@ impl CavityCollider {
         })
     }
 
+    /// The cavity's bounds in the container's frame (grown by a small margin).
+    pub fn bounds(&self) -> (Vec3, Vec3) {
+        self.bounds
+    }
+
     /// Whether the segment's bounding box overlaps the cavity's.
     #[inline]
     fn near(&self, from: Vec3, to: Vec3) -> bool {
@@ -160,4 +167,64 @@ impl CavityCollider {
             entering: dir.dot(normal) < 0.0,
         })
     }
+}
+
+/// Which containers a particle's path may meet, so a world of many cups tests each path against
+/// the few near it rather than all of them: a parry BVH over each container's bounds swept from
+/// its previous to its current pose, rebuilt every step.
+#[derive(Debug)]
+pub(crate) struct Broadphase {
+    bvh: Option<Bvh>,
+    count: usize,
+}
+
+/// Below this many containers, testing each is cheaper than building a tree.
+const BROADPHASE_MIN_CONTAINERS: usize = 8;
+
+impl Broadphase {
+    /// `swept` holds each container's world bounds over the step, in container order.
+    pub fn new(swept: &[(Vec3, Vec3)]) -> Self {
+        let bvh = (swept.len() >= BROADPHASE_MIN_CONTAINERS).then(|| {
+            let leaves: Vec<Aabb> = swept.iter().map(|&(lo, hi)| Aabb::new(lo, hi)).collect();
+            Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves)
+        });
+        Self {
+            bvh,
+            count: swept.len(),
+        }
+    }
+
+    /// Whether every container is a candidate (too few for a tree).
+    pub fn is_exhaustive(&self) -> bool {
+        self.bvh.is_none()
+    }
+
+    /// The indices (in container order, ascending) of containers whose bounds the path
+    /// `from -> to` overlaps; every container when there are few.
+    pub fn candidates(&self, from: Vec3, to: Vec3, out: &mut Vec<u32>) {
+        out.clear();
+        match &self.bvh {
+            None => out.extend(0..self.count as u32),
+            Some(bvh) => {
+                let path = Aabb::new(from.min(to), from.max(to));
+                out.extend(bvh.intersect_aabb(&path));
+                out.sort_unstable();
+            }
+        }
+    }
+}
+
+/// World bounds of local bounds `(lo, hi)` under `pose`.
+pub(crate) fn world_bounds(pose: &crate::Pose, (lo, hi): (Vec3, Vec3)) -> (Vec3, Vec3) {
+    let mut out = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for i in 0..8 {
+        let corner = Vec3::new(
+            if i & 1 == 0 { lo.x } else { hi.x },
+            if i & 2 == 0 { lo.y } else { hi.y },
+            if i & 4 == 0 { lo.z } else { hi.z },
+        );
+        let p = pose.point_in_world(corner);
+        out = (out.0.min(p), out.1.max(p));
+    }
+    out
 }

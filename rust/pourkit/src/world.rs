@@ -354,12 +354,7 @@ impl World {
     fn land(&mut self, h: f32, fresh_from: Option<usize>) -> (f64, f64) {
         let fresh = fresh_from.is_some();
         let skip = fresh_from.unwrap_or(0);
-        let obstacles = Obstacles {
-            containers: &self.containers,
-            ground: &self.ground,
-            gravity: self.params.gravity,
-            step: h,
-        };
+        let obstacles = Obstacles::new(&self.containers, &self.ground, self.params.gravity, h);
         let mut arrivals = Arrivals::default();
         let mut spilled = Total::default();
         if !fresh {

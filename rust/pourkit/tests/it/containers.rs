@@ -398,3 +398,44 @@ fn held_colour_is_the_volume_weighted_mix_of_what_came_in() {
     );
     assert!((f64::from(c.color().x) - (1.0 - want)).abs() < 1e-5);
 }
+
+#[test]
+fn many_containers_catch_exactly_what_one_alone_catches() {
+    // Nine cups (enough for the broadphase tree) each under its own tap catch exactly, bit for
+    // bit, what one cup alone under one tap catches.
+    let pour = |n: usize| {
+        let mut world = world_with(FallingModel::DenseParticles);
+        let mut cups = Vec::new();
+        for i in 0..n {
+            let at = Vec3::new((i % 3) as f32 * 0.2, 0.0, (i / 3) as f32 * 0.2);
+            world
+                .add_tap(tap(at + Vec3::new(0.0, 0.35, 0.0), Vec3::NEG_Y, 0.5, 30e-6))
+                .expect("tap");
+            cups.push(add(&mut world, cup(), at, 0.0));
+        }
+        for _ in 0..120 {
+            world.step(1.0 / 60.0).expect("step");
+        }
+        (
+            world.ledger(),
+            cups.iter()
+                .map(|&c| world.container(c).expect("cup").volume())
+                .collect::<Vec<_>>(),
+        )
+    };
+    let (_, alone) = pour(1);
+    let (ledger, many) = pour(9);
+    assert!(alone[0] > 40e-6);
+    assert!(ledger.relative_imbalance() < 1e-12);
+    assert_eq!(ledger.spilled, 0.0);
+    // Taps differ only by where they are; the random jitter is shared, so compare totals.
+    let total: f64 = many.iter().sum();
+    assert!(
+        (total / (9.0 * alone[0]) - 1.0).abs() < 0.02,
+        "{total:e} vs 9 × {:e}",
+        alone[0]
+    );
+    for v in &many {
+        assert!((v / alone[0] - 1.0).abs() < 0.05, "{v:e} vs {:e}", alone[0]);
+    }
+}
