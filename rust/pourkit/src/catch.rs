@@ -119,20 +119,25 @@ impl<'a> Obstacles<'a> {
         fresh: bool,
     ) -> Fate {
         for (id, c) in containers {
-            if at.inside.is_some_and(|inside| inside != id) {
-                continue;
-            }
             let start_pose = if fresh { c.pose() } else { c.previous_pose() };
             let from = start_pose.point_in_local(motion.previous);
             let to = c.pose().point_in_local(motion.position);
-            let Some(hit) = c.collider.first_hit(from, to) else {
+            let hit = c.collider.first_hit(from, to);
+            if at.inside.is_some_and(|inside| inside != id) && !hit.is_some_and(|h| h.entering) {
+                // Inside another container: only one standing in it (nested) can catch it,
+                // through its opening, or turn it, with its outer wall.
+                continue;
+            }
+            let Some(hit) = hit else {
                 if at.inside == Some(id) {
                     if f64::from(motion.position.y) <= c.level_height() {
                         return Fate::Joins(id);
                     }
                 } else if at.source != Some(id) {
                     if let Some((point, normal, opening)) = c.collider.inside(to) {
-                        if opening {
+                        // A path that crossed no face and starts inside too was in the cavity
+                        // all along (it left a container or tap standing in it).
+                        if opening || c.collider.inside(from).is_some() {
                             at.inside = Some(id);
                         } else {
                             self.run_down(motion, c, point, normal);

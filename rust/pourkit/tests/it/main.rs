@@ -4,6 +4,7 @@
 mod containers;
 mod determinism;
 mod generation;
+mod hard_cases;
 mod ledger;
 mod trajectory;
 mod validation;
