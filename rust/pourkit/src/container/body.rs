@@ -66,6 +66,9 @@ pub struct Container {
     up: Vec3,
     /// Volume centroid of the cavity, container frame.
     centroid: Vec3,
+    /// The capacity last computed and the up it was computed for: a container that has not
+    /// turned keeps it (it costs a pass over the cavity's triangles).
+    capacity_at: Option<(Vec3, f64)>,
     /// Held volume, m³: a compensated sum, since thousands of small arrivals add to it.
     volume: Total,
     color: Vec4,
@@ -114,6 +117,7 @@ impl Container {
             angular_velocity: Vec3::ZERO,
             up,
             centroid: centroid(&params.cavity),
+            capacity_at: None,
             cavity: params.cavity,
             volume: Total::from(params.volume),
             color: params.color,
@@ -241,7 +245,14 @@ impl Container {
     /// rate over the submerged rim for `dt`, never more than the excess. Returns the liquid
     /// that left (world frame), and re-levels the surface.
     pub(crate) fn pour(&mut self, dt: f64, gravity: f64) -> Option<Poured> {
-        let (capacity, _) = self.cavity.capacity(self.up);
+        let capacity = match self.capacity_at {
+            Some((up, capacity)) if up == self.up => capacity,
+            _ => {
+                let (capacity, _) = self.cavity.capacity(self.up);
+                self.capacity_at = Some((self.up, capacity));
+                capacity
+            }
+        };
         let excess = self.volume() - capacity;
         let poured = if excess > 0.0 {
             self.level = self.surface_for(self.volume());

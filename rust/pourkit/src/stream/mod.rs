@@ -82,7 +82,7 @@ impl Segment {
     }
 }
 
-/// Every segment of a world.
+/// Every segment of a world, in id order.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct Streams {
     segments: Vec<Segment>,
@@ -118,8 +118,11 @@ impl Streams {
         id
     }
 
-    /// The segment with `id`; outlets feed recent segments, so the search starts at the end.
+    /// The segment with `id`. Segments are kept in id order (new ones are pushed with the
+    /// largest id; splits re-sort), so this is a binary search: a world with a thousand taps
+    /// finds each tap's segment without scanning them all.
     fn segment_mut(&mut self, id: SegmentId) -> Option<&mut Segment> {
-        self.segments.iter_mut().rev().find(|s| s.id == id)
+        let i = self.segments.binary_search_by_key(&id, |s| s.id).ok()?;
+        self.segments.get_mut(i)
     }
 }

@@ -7,13 +7,14 @@ impl Streams {
     /// Removes every key particle whose fate is no longer to fall, into `removed` in order.
     ///
     /// A segment broken into runs keeps its id on its last run (the one nearest its outlet);
-    /// the runs before it get fresh ids.
+    /// the runs before it get fresh ids, and the segments stay in id order.
     pub fn remove_landed(&mut self, removed: &mut Vec<KeyParticle>) {
         let mut remove = |p: &KeyParticle| p.fate != crate::catch::Fate::Falling;
         if !self.particles().any(&mut remove) {
             return; // Nearly every step: nothing lands.
         }
         let old = core::mem::take(&mut self.segments);
+        let mut split = false;
         for segment in old {
             if !segment.particles.iter().any(&mut remove) {
                 self.segments.push(segment);
@@ -35,6 +36,7 @@ impl Streams {
                 runs.push(run);
             }
             let last = runs.len().saturating_sub(1);
+            split |= last > 0;
             for (i, particles) in runs.into_iter().enumerate() {
                 let id = if i == last {
                     segment.id
@@ -43,6 +45,10 @@ impl Streams {
                 };
                 self.segments.push(Segment { id, particles });
             }
+        }
+        if split {
+            // Pieces cut off a head got fresh (larger) ids: restore id order.
+            self.segments.sort_by_key(|s| s.id);
         }
     }
 }
