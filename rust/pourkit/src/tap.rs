@@ -65,7 +65,13 @@ impl Tap {
     /// Radius of the stream at the outlet, m, from continuity: `π r² v = Q`.
     #[must_use]
     pub fn mouth_radius(&self) -> f32 {
-        let speed = f64::from(self.params.speed.max(MIN_SPEED_FOR_RADIUS));
-        (self.params.flow_rate / (core::f64::consts::PI * speed)).sqrt() as f32
+        stream_radius(self.params.flow_rate, self.params.speed)
     }
+}
+
+/// Radius of a stream of `rate` m³/s leaving at `speed` m/s, from continuity (`π r² v = Q`),
+/// with the speed floored so a trickle still has a finite width.
+pub(crate) fn stream_radius(rate: f64, speed: f32) -> f32 {
+    let speed = f64::from(speed.max(MIN_SPEED_FOR_RADIUS));
+    (rate / (core::f64::consts::PI * speed)).sqrt() as f32
 }

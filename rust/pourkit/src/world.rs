@@ -15,7 +15,7 @@ use crate::params::{FallingModel, TapParams, WorldParams};
 use crate::pose::Pose;
 use crate::spread::{self, WorldRng};
 use crate::stream::{Emission, KeyParticle, Segment, Streams};
-use crate::tap::{OutletState, Tap};
+use crate::tap::{OutletState, Tap, stream_radius};
 
 /// The step length assumed before the first step, s. Any positive value gives the same
 /// trajectories (particles are launched consistently with it); 1/60 s is the usual frame.
@@ -422,7 +422,7 @@ impl World {
             };
             let mouth = Mouth {
                 axis: out.direction,
-                radius: mouth_radius(out.rate, out.speed),
+                radius: stream_radius(out.rate, out.speed),
             };
             let falling = (&mut self.streams, &mut self.dense);
             emit_into(
@@ -550,13 +550,6 @@ impl World {
             spilled: self.spilled.value(),
         }
     }
-}
-
-/// Radius of a stream of `rate` m³/s at `speed` m/s, from continuity (speed floored at
-/// 0.1 m/s so a trickle has a finite width).
-fn mouth_radius(rate: f64, speed: f32) -> f32 {
-    let speed = f64::from(speed.max(0.1));
-    (rate / (core::f64::consts::PI * speed)).sqrt() as f32
 }
 
 /// Liquid leaving an outlet becomes falling liquid of the world's model.
