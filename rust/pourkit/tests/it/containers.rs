@@ -6,7 +6,6 @@ use std::sync::Arc;
 use super::*;
 use pourkit::container::{Cavity, ContainerParams};
 use pourkit::glam::Quat;
-use pourkit::{ContainerId, Pose};
 
 const R: f32 = 0.04;
 const H: f32 = 0.1;
@@ -49,16 +48,6 @@ fn world_with(model: FallingModel) -> World {
         ..WorldParams::default()
     })
     .expect("world")
-}
-
-fn add(world: &mut World, cavity: Arc<Cavity>, position: Vec3, volume: f64) -> ContainerId {
-    world
-        .add_container(ContainerParams {
-            pose: Pose::try_new(position, Quat::IDENTITY).expect("pose"),
-            volume,
-            ..ContainerParams::new(cavity)
-        })
-        .expect("container")
 }
 
 #[test]

@@ -6,9 +6,9 @@ use std::f32::consts::PI;
 use std::sync::Arc;
 
 use super::*;
-use pourkit::container::{Cavity, ContainerParams};
+use pourkit::ContainerId;
+use pourkit::container::Cavity;
 use pourkit::glam::Quat;
-use pourkit::{ContainerId, Pose};
 
 const R: f32 = 0.04;
 const H: f32 = 0.1;
@@ -30,16 +30,6 @@ fn world_with(model: FallingModel) -> World {
 
 fn cup() -> Arc<Cavity> {
     Arc::new(Cavity::cup(R, H, 32).expect("cup"))
-}
-
-fn add(world: &mut World, cavity: Arc<Cavity>, position: Vec3, volume: f64) -> ContainerId {
-    world
-        .add_container(ContainerParams {
-            pose: Pose::try_new(position, Quat::IDENTITY).expect("pose"),
-            volume,
-            ..ContainerParams::new(cavity)
-        })
-        .expect("container")
 }
 
 /// The invariants of every step: the ledger balances, nothing is NaN or infinite, no volume is

@@ -42,3 +42,19 @@ pub fn tap(position: Vec3, direction: Vec3, speed: f32, flow_rate: f64) -> TapPa
         ..TapParams::default()
     }
 }
+
+/// Adds an upright container of `cavity` at `position` holding `volume` m³.
+pub fn add(
+    world: &mut World,
+    cavity: std::sync::Arc<pourkit::Cavity>,
+    position: Vec3,
+    volume: f64,
+) -> pourkit::ContainerId {
+    world
+        .add_container(pourkit::ContainerParams {
+            pose: pourkit::Pose::try_new(position, pourkit::glam::Quat::IDENTITY).expect("pose"),
+            volume,
+            ..pourkit::ContainerParams::new(cavity)
+        })
+        .expect("container")
+}
