@@ -15,7 +15,7 @@ instead.
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from os import PathLike
 from pathlib import Path
@@ -25,10 +25,10 @@ import numpy as np
 import pygltflib
 import trimesh
 from numpy.typing import NDArray
-from tqdm import tqdm
 
 import pourkit
 from pourkit._core import Mesh
+from pourkit.playback import frame_times
 
 #: Default tint of container glass, linear RGBA.
 GLASS_COLOR = (0.85, 0.92, 1.0, 0.18)
@@ -173,22 +173,9 @@ def export_frames(
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     paths = []
-    for k, _ in enumerate(_frames(world, seconds, fps, dt, progress, "GLB frames")):
+    for k, _ in enumerate(frame_times(world, seconds, fps, dt, progress, "GLB frames")):
         paths.append(export_gltf(world, folder / f"frame_{k:04d}.glb", options))
     return paths
-
-
-def _frames(world: pourkit.World, seconds: float, fps: float, dt: float, progress: bool, what: str) -> Iterator[float]:
-    """Yields the world at every frame time (the first one now), stepping it in between."""
-    if not (seconds > 0 and fps > 0 and dt > 0):
-        raise ValueError(f"seconds, fps and dt must be positive, got {seconds}, {fps}, {dt}")
-    count = int(round(seconds * fps)) + 1
-    start = world.time
-    for k in tqdm(range(count), desc=what, unit="frame", disable=not progress):
-        target = start + k / fps
-        while world.time < target - 1e-9:
-            world.step(min(dt, target - world.time))
-        yield world.time
 
 
 def export_animation(
@@ -208,7 +195,7 @@ def export_animation(
     poses: dict[pourkit.ContainerId, list[tuple[NDArray[np.float32], NDArray[np.float32]]]] = {c: [] for c in containers}
     frames: list[list[SceneMesh]] = []
     times: list[float] = []
-    for t in _frames(world, seconds, fps, dt, progress, "animation"):
+    for t in frame_times(world, seconds, fps, dt, progress, "animation"):
         times.append(t - times[0] if times else 0.0)
         for c in containers:
             poses[c].append(world.pose(c))

@@ -15,10 +15,10 @@ import imageio.v3 as iio
 import numpy as np
 from numpy.typing import NDArray
 from PIL import Image
-from tqdm import tqdm
 
 import pourkit
 from pourkit import _core
+from pourkit.playback import frame_times
 
 
 @dataclass(frozen=True)
@@ -85,15 +85,9 @@ def render_gif(
     progress: bool = True,
 ) -> Path:
     """Steps the world for ``seconds`` and writes an animated GIF of it at ``fps``."""
-    if not (seconds > 0 and fps > 0 and dt > 0):
-        raise ValueError(f"seconds, fps and dt must be positive, got {seconds}, {fps}, {dt}")
     path = Path(path)
     frames = []
-    start = world.time
-    for k in tqdm(range(int(round(seconds * fps)) + 1), desc="GIF", unit="frame", disable=not progress):
-        target = start + k / fps
-        while world.time < target - 1e-9:
-            world.step(min(dt, target - world.time))
+    for _ in frame_times(world, seconds, fps, dt, progress, "GIF"):
         frames.append(render_image(world, camera, size)[:, :, :3])
     iio.imwrite(path, np.stack(frames), duration=1000.0 / fps, loop=0)
     return path
