@@ -106,6 +106,7 @@ class Row:
     centreline_max_mm: float | None = None
     centreline_rms_mm: float | None = None
     radius_max_pct: float | None = None
+    radius_rms_pct: float | None = None
     volume_pct: float | None = None
     arrival_ms: float | None = None
     label: str = field(default="")
@@ -208,29 +209,60 @@ def rings(mesh: pourkit.Mesh, sides: int) -> NDArray[np.float64]:
     return positions[1:-1].reshape(-1, sides, 3)
 
 
+@dataclass
+class Costs:
+    """Median wall times of one frame, µs, and the mean count in flight."""
+
+    step_us: float
+    step_mesh_us: float
+    in_flight: float
+
+
+def warmed_jet(model: str, sweep: Sweep, **params: float) -> pourkit.World:
+    """The jet after its warm-up: the stream has reached the ground."""
+    world = jet_world(model, **params)
+    for _ in range(round(sweep.warm_up * sweep.hz)):
+        world.step(1.0 / sweep.hz)
+    return world
+
+
+def costs(world: pourkit.World, sweep: Sweep, mesh: Callable[[], object]) -> Costs:
+    """Times each frame's step and meshes and nothing else, so the figures are of a hot loop
+    (the error pass's numpy work, run separately, would leave the caches cold)."""
+    dt = 1.0 / sweep.hz
+    steps, totals, counts = [], [], []
+    for _ in range(round(sweep.measured * sweep.hz)):
+        t0 = time.perf_counter_ns()
+        world.step(dt)
+        t1 = time.perf_counter_ns()
+        mesh()
+        t2 = time.perf_counter_ns()
+        steps.append(t1 - t0)
+        totals.append(t2 - t0)
+        counts.append(world.key_particle_count + world.dense_particle_count)
+    return Costs(statistics.median(steps) / 1e3, statistics.median(totals) / 1e3, statistics.fmean(counts))
+
+
+def rms(values: list[float]) -> float:
+    return float(np.sqrt(np.mean(np.square(values))))
+
+
 def measure_key(join_distance: float, sides: int, smoothing: bool, sweep: Sweep) -> Row:
     """The jet with the key-particle model: costs and envelope errors."""
-    world = jet_world("key_particles", join_distance)
-    dt = 1.0 / sweep.hz
-    for _ in range(round(sweep.warm_up * sweep.hz)):
-        world.step(dt)
     rings_between = 4 if smoothing else 0
     cap_rings = 3
+    world = warmed_jet("key_particles", sweep, join_distance=join_distance)
+    cost = costs(world, sweep, lambda: world.stream_meshes(sides, rings_between, cap_rings))
+    world = warmed_jet("key_particles", sweep, join_distance=join_distance)
     path = jet_path()
-    steps: list[int] = []
-    meshes: list[int] = []
-    counts: list[int] = []
     centre_errors: list[float] = []
     radius_errors: list[float] = []
     volume_errors: list[float] = []
     for _ in range(round(sweep.measured * sweep.hz)):
-        steps.append(timed(lambda: world.step(dt)))
-        out: list[tuple[int, pourkit.Mesh]] = []
-        meshes.append(timed(lambda: out.extend(world.stream_meshes(sides, rings_between, cap_rings))))
-        counts.append(world.key_particle_count)
-        falling = world.ledger().falling
-        volume_errors.append(sum(m.volume for _, m in out) / falling - 1.0)
-        for _, mesh in out:
+        world.step(1.0 / sweep.hz)
+        meshes = world.stream_meshes(sides, rings_between, cap_rings)
+        volume_errors.append(sum(m.volume for _, m in meshes) / world.ledger().falling - 1.0)
+        for _, mesh in meshes:
             r = rings(mesh, sides)
             centres = r.mean(axis=1)
             centre_errors.extend(distance_to_path(along(centres), path))
@@ -240,18 +272,18 @@ def measure_key(join_distance: float, sides: int, smoothing: bool, sweep: Sweep)
             body = slice(cap_rings + rings_between + 1, len(r))
             want = continuity_radius(centres[body, 1])
             radius_errors.extend(np.abs(radius[body] / want - 1.0))
-    centre = np.asarray(centre_errors)
     return Row(
         model="key_particles",
         join_distance=join_distance,
         sides=sides,
         smoothing=smoothing,
-        in_flight=statistics.fmean(counts),
-        step_us=statistics.median(steps) / 1e3,
-        step_mesh_us=statistics.median(np.add(steps, meshes).tolist()) / 1e3,
-        centreline_max_mm=float(centre.max()) * 1e3,
-        centreline_rms_mm=float(np.sqrt(np.mean(centre**2))) * 1e3,
-        radius_max_pct=float(np.max(radius_errors)) * 100,
+        in_flight=cost.in_flight,
+        step_us=cost.step_us,
+        step_mesh_us=cost.step_mesh_us,
+        centreline_max_mm=max(centre_errors) * 1e3,
+        centreline_rms_mm=rms(centre_errors) * 1e3,
+        radius_max_pct=max(radius_errors) * 100,
+        radius_rms_pct=rms(radius_errors) * 100,
         volume_pct=float(np.max(np.abs(volume_errors))) * 100,
         arrival_ms=arrival_error("key_particles", join_distance=join_distance) * 1e3,
         label=f"D={join_distance * 100:g} cm, S={sides}{'' if smoothing else ', straight'}",
@@ -260,32 +292,25 @@ def measure_key(join_distance: float, sides: int, smoothing: bool, sweep: Sweep)
 
 def measure_dense(particles_per_ml: float, sweep: Sweep) -> Row:
     """The jet with the dense model: costs (meshes as camera-facing squares, as the seed drew
-    them) and the particles' distance from the ballistic path."""
-    world = jet_world("dense_particles", particles_per_ml=particles_per_ml)
-    dt = 1.0 / sweep.hz
-    for _ in range(round(sweep.warm_up * sweep.hz)):
-        world.step(dt)
-    path = jet_path()
+    them) and the distance of the particles' centre line from the ballistic path."""
     camera = render.Camera().position
-    steps: list[int] = []
-    meshes: list[int] = []
-    counts: list[int] = []
+    world = warmed_jet("dense_particles", sweep, particles_per_ml=particles_per_ml)
+    cost = costs(world, sweep, lambda: world.dense_particle_billboards(camera))
+    world = warmed_jet("dense_particles", sweep, particles_per_ml=particles_per_ml)
+    path = jet_path()
     errors: list[float] = []
     for k in range(round(sweep.measured * sweep.hz)):
-        steps.append(timed(lambda: world.step(dt)))
-        meshes.append(timed(lambda: world.dense_particle_billboards(camera)))
-        counts.append(world.dense_particle_count)
+        world.step(1.0 / sweep.hz)
         if k % 10 == 0:
             errors.extend(distance_to_path(slice_centroids(world.dense_particle_positions()), path))
-    err = np.asarray(errors)
     return Row(
         model="dense_particles",
         particles_per_ml=particles_per_ml,
-        in_flight=statistics.fmean(counts),
-        step_us=statistics.median(steps) / 1e3,
-        step_mesh_us=statistics.median(np.add(steps, meshes).tolist()) / 1e3,
-        centreline_max_mm=float(err.max()) * 1e3 if len(err) else None,
-        centreline_rms_mm=float(np.sqrt(np.mean(err**2))) * 1e3 if len(err) else None,
+        in_flight=cost.in_flight,
+        step_us=cost.step_us,
+        step_mesh_us=cost.step_mesh_us,
+        centreline_max_mm=max(errors) * 1e3 if errors else None,
+        centreline_rms_mm=rms(errors) * 1e3 if errors else None,
         arrival_ms=arrival_error("dense_particles", particles_per_ml=particles_per_ml) * 1e3,
         label=f"{particles_per_ml:g} per mL",
     )
@@ -496,59 +521,80 @@ def fmt(value: float | None, digits: int = 2) -> str:
 def sweep_table(rows: list[Row]) -> str:
     lines = [
         "| model | setting | in flight | step µs | step + mesh µs | centreline max / RMS mm "
-        "| radius max % | mesh volume % | arrival ms |",
+        "| radius max / RMS % | mesh volume % | arrival ms |",
         "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in rows:
         lines.append(
             f"| {r.model} | {r.label} | {r.in_flight:.1f} | {r.step_us:.2f} | {r.step_mesh_us:.1f} "
-            f"| {fmt(r.centreline_max_mm)} / {fmt(r.centreline_rms_mm)} | {fmt(r.radius_max_pct, 1)} "
+            f"| {fmt(r.centreline_max_mm)} / {fmt(r.centreline_rms_mm)} "
+            f"| {fmt(r.radius_max_pct, 1)} / {fmt(r.radius_rms_pct, 1)} "
             f"| {fmt(r.volume_pct)} | {fmt(r.arrival_ms, 1)} |"
         )
     return "\n".join(lines)
 
 
-def pareto(rows: list[Row]) -> list[Row]:
-    """Rows no other row beats on both step + mesh time and arrival error."""
-    return [
-        r
-        for r in rows
-        if not any(
-            o.step_mesh_us <= r.step_mesh_us
-            and (o.arrival_ms or 0) <= (r.arrival_ms or 0)
-            and (o.step_mesh_us, o.arrival_ms) != (r.step_mesh_us, r.arrival_ms)
-            for o in rows
-        )
-    ]
+#: The errors the Pareto plot sets against cost: (Row field, axis label).
+PARETO_ERRORS = (
+    ("arrival_ms", "arrival error, volume-weighted (ms)"),
+    ("centreline_max_mm", "centreline max error (mm)"),
+)
 
 
-def nums(values: Iterator[float | None] | list[float | None]) -> list[float]:
+def nums(values: list[float | None]) -> list[float]:
     """Figures for a plot: a missing one is a gap (NaN)."""
     return [math.nan if v is None else v for v in values]
 
 
+def error_of(row: Row, name: str) -> float:
+    value = getattr(row, name)
+    return math.nan if value is None else float(value)
+
+
+def pareto(rows: list[Row], error: str) -> list[Row]:
+    """Rows that no other row beats on both step + mesh time and ``error``, cheapest first."""
+    known = [r for r in rows if not math.isnan(error_of(r, error))]
+    front = [
+        r
+        for r in known
+        if not any(
+            o.step_mesh_us <= r.step_mesh_us
+            and error_of(o, error) <= error_of(r, error)
+            and (o.step_mesh_us, error_of(o, error)) != (r.step_mesh_us, error_of(r, error))
+            for o in known
+        )
+    ]
+    return sorted(front, key=lambda r: r.step_mesh_us)
+
+
 def plot_pareto(rows: list[Row], path: Path) -> None:
-    fig, ax = plt.subplots(figsize=(7, 4.5), dpi=120)
+    fig, axes = plt.subplots(1, len(PARETO_ERRORS), figsize=(12, 4.6), dpi=110)
     key = sorted((r for r in rows if r.model == "key_particles" and r.sides == 12 and r.smoothing), key=lambda r: r.step_mesh_us)
     others = [r for r in rows if r.model == "key_particles" and r not in key]
     dense = sorted((r for r in rows if r.model == "dense_particles"), key=lambda r: r.step_mesh_us)
-    if key:
-        ax.plot([r.step_mesh_us for r in key], nums([r.arrival_ms for r in key]), "o-", label="key particles (S = 12, smooth) over D")
-        for r in key:
-            ax.annotate(f"D={r.join_distance * 100:g} cm", (r.step_mesh_us, r.arrival_ms or 0), fontsize=7, xytext=(4, 4), textcoords="offset points")  # type: ignore[operator]
-    if others:
-        ax.plot([r.step_mesh_us for r in others], nums([r.arrival_ms for r in others]), ".", color="C0", alpha=0.35, label="key particles, other S / straight")
-    if dense:
-        ax.plot([r.step_mesh_us for r in dense], nums([r.arrival_ms for r in dense]), "s-", color="C3", label="dense particles over particles per mL")
-        for r in dense:
-            ax.annotate(f"{r.particles_per_ml:g}/mL", (r.step_mesh_us, r.arrival_ms or 0), fontsize=7, xytext=(4, 4), textcoords="offset points")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("time per step, simulation + meshes (µs, log)")
-    ax.set_ylabel("arrival error, volume-weighted (ms, log)")
-    ax.set_title("Speed against error: the free jet and the arrival box")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    for ax, (error, label) in zip(axes, PARETO_ERRORS, strict=True):
+        curves: tuple[tuple[list[Row], str, str, str, Callable[[Row], str] | None], ...] = (
+            (key, "o-", "C0", "key particles (S = 12, smooth) over D", lambda r: f"D={(r.join_distance or 0) * 100:g} cm"),
+            (others, ".", "C0", "key particles, other S / straight", None),
+            (dense, "s-", "C3", "dense particles over particles per mL", lambda r: f"{r.particles_per_ml:g}/mL"),
+        )
+        for group, style, color, name, tag in curves:
+            if not group:
+                continue
+            ys = [error_of(r, error) for r in group]
+            ax.plot([r.step_mesh_us for r in group], ys, style, color=color, alpha=1.0 if tag else 0.35, label=name)
+            for r, y in zip(group, ys, strict=True):
+                if tag is not None and not math.isnan(y):
+                    ax.annotate(tag(r), (r.step_mesh_us, y), fontsize=7, xytext=(4, 4), textcoords="offset points")
+        front = pareto(rows, error)
+        ax.plot([r.step_mesh_us for r in front], [error_of(r, error) for r in front], "k:", lw=1, label="Pareto front")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("time per step, simulation + meshes (µs)")
+        ax.set_ylabel(label)
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=7)
+    fig.suptitle("Speed against error (the free jet; the arrival box)")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
@@ -603,7 +649,6 @@ def plot_arrival(path: Path) -> None:
 def markdown(
     rows: list[Row], levels: list[dict[str, Any]], rates: list[dict[str, Any]], t1: list[dict[str, Any]], sweep: Sweep
 ) -> str:
-    front = pareto(rows)
     dense, key = (next(r for r in t1 if r["model"] == m) for m in ("dense_particles", "key_particles"))
     parts = [
         "# pourkit: speed against error",
@@ -631,9 +676,13 @@ def markdown(
         "",
         "![speed against error](pareto.png)",
         "",
-        "The Pareto front (no other setting is both faster and closer in arrival):",
+        "The Pareto fronts (no other setting is both cheaper and closer):",
         "",
-        *[f"- {r.model}, {r.label}: {r.step_mesh_us:.1f} µs, {fmt(r.arrival_ms, 1)} ms" for r in front],
+        *[
+            f"- {label}: "
+            + "; ".join(f"{r.model} {r.label} ({r.step_mesh_us:.1f} µs, {error_of(r, error):.2f})" for r in pareto(rows, error))
+            for error, label in PARETO_ERRORS
+        ],
         "",
         "![envelope errors](envelope.png)",
         "",
