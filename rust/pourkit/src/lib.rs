@@ -48,7 +48,7 @@ pub use glam;
 pub use handles::{ContainerId, SegmentId, TapId};
 pub use ledger::Ledger;
 pub use mesh::MeshBuffers;
-pub use params::{FallingModel, TapParams, WorldParams};
+pub use params::{FallingModel, LiquidParams, TapParams, WorldParams};
 pub use pose::{OneEuroParams, Pose, PoseTrack, TrackParams};
 pub use stream::{KeyParticle, Segment};
 pub use tap::Tap;

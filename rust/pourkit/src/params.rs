@@ -35,6 +35,8 @@ pub struct WorldParams {
     pub spread: f32,
     /// Seed of the world's random stream (spread, dense-particle jitter). Default 0.
     pub seed: u64,
+    /// How held liquid moves in its container (slosh, swirl) and what it weighs.
+    pub liquid: LiquidParams,
 }
 
 impl Default for WorldParams {
@@ -47,6 +49,7 @@ impl Default for WorldParams {
             particles_per_ml: 250.0,
             spread: 0.0,
             seed: 0,
+            liquid: LiquidParams::default(),
         }
     }
 }
@@ -55,20 +58,86 @@ impl WorldParams {
     /// Checks every field.
     ///
     /// # Errors
-    /// Non-finite numbers, `join_distance <= 0`, `particles_per_ml <= 0`, `spread < 0`.
+    /// Non-finite numbers, `join_distance <= 0`, `particles_per_ml <= 0`, `spread < 0`, and
+    /// whatever [`LiquidParams::validate`] refuses.
     pub fn validate(&self) -> Result<(), PourError> {
         error::finite_vec("gravity", &self.gravity.to_array())?;
         error::finite("ground_height", f64::from(self.ground_height))?;
         error::positive("join_distance", f64::from(self.join_distance))?;
         error::positive("particles_per_ml", self.particles_per_ml)?;
         error::non_negative("spread", f64::from(self.spread))?;
-        Ok(())
+        self.liquid.validate()
     }
 
     /// Volume of one dense particle, m³.
     #[must_use]
     pub fn dense_particle_volume(&self) -> f64 {
         1e-6 / self.particles_per_ml
+    }
+}
+
+/// How held liquid moves inside its container, and its density (see
+/// [`container`](crate::container) for the models).
+///
+/// The free surface sloshes (its first mode, a damped oscillator per horizontal axis driven by
+/// the container's acceleration) and swirls (a paraboloid when the liquid spins with its
+/// container). Both are on by default; turn them off for a surface that stays still in the
+/// world, as the closed forms of a level in a tilted cavity assume.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LiquidParams {
+    /// Whether the free surface sloshes. Default true.
+    pub slosh: bool,
+    /// Damping ratio ζ of the first sloshing mode, in `[0, 10]`. Default 0.02: above the
+    /// laminar boundary-layer estimate for water in a 4 cm cup (≈ 0.005; Stephens, Leonard &
+    /// Perry, NASA TN D-1367, 1962), since a contact line and meniscus add most of the damping
+    /// in cups. A cup then rings for seconds (amplitude 1/e after 1/(ζω) ≈ 2.4 s at 21 rad/s).
+    pub slosh_damping: f64,
+    /// Whether liquid spun with its container swirls (spins up, and its surface dips in the
+    /// middle). Default true.
+    pub swirl: bool,
+    /// Time constant of the liquid's spin-up and spin-down toward the container's spin, s
+    /// (> 0). Default 10: the Ekman spin-up time h/√(νΩ) (Greenspan & Howard, J. Fluid Mech.
+    /// 17, 1963) for 3 cm of water (ν = 1e-6 m²/s) spun at 9 rad/s.
+    pub spin_up_time: f64,
+    /// Density of the held liquid, kg/m³ (> 0), for the mass and force read-outs. Default
+    /// 1000 (water).
+    pub density: f64,
+}
+
+impl Default for LiquidParams {
+    fn default() -> Self {
+        Self {
+            slosh: true,
+            slosh_damping: 0.02,
+            swirl: true,
+            spin_up_time: 10.0,
+            density: 1000.0,
+        }
+    }
+}
+
+impl LiquidParams {
+    /// Largest damping ratio accepted: far past critical (1), where the surface creeps back.
+    pub const MAX_DAMPING: f64 = 10.0;
+
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// `slosh_damping` outside `[0, 10]` or not finite; `spin_up_time` or `density` not
+    /// finite and positive.
+    pub fn validate(&self) -> Result<(), PourError> {
+        let damping = error::finite("slosh_damping", self.slosh_damping)?;
+        if !(0.0..=Self::MAX_DAMPING).contains(&damping) {
+            return Err(PourError::OutOfRange {
+                argument: "slosh_damping",
+                value: damping,
+                min: 0.0,
+                max: Self::MAX_DAMPING,
+            });
+        }
+        error::positive("spin_up_time", self.spin_up_time)?;
+        error::positive("density", self.density)?;
+        Ok(())
     }
 }
 

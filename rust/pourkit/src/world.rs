@@ -242,6 +242,38 @@ impl World {
         self.containers.iter()
     }
 
+    /// Mass of the liquid held by container `id`, kg (at the world's liquid density).
+    ///
+    /// # Errors
+    /// `UnknownContainer`.
+    pub fn liquid_mass(&self, id: ContainerId) -> Result<f64, PourError> {
+        Ok(self.container(id)?.mass(self.params.liquid.density))
+    }
+
+    /// The force the liquid held by container `id` puts on it, N, world frame: its weight, less
+    /// its mass times its centre of mass's acceleration over the last step (see
+    /// [`Container::liquid_force`]). What a hand holding the container feels of its liquid.
+    ///
+    /// ```
+    /// use std::sync::Arc;
+    /// use pourkit::{Cavity, ContainerParams, World, WorldParams};
+    /// let mut world = World::new(WorldParams::default())?;
+    /// let mut params = ContainerParams::new(Arc::new(Cavity::cup(0.04, 0.1, 64)?));
+    /// params.volume = 200e-6;                            // 200 mL of water, at rest
+    /// let cup = world.add_container(params)?;
+    /// world.step(1.0 / 60.0)?;
+    /// let force = world.liquid_force(cup)?;
+    /// assert!((force.y + 0.2 * 9.81).abs() < 1e-5 && force.x.abs() < 1e-9);
+    /// # Ok::<(), pourkit::PourError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// `UnknownContainer`.
+    pub fn liquid_force(&self, id: ContainerId) -> Result<Vec3, PourError> {
+        let (density, gravity) = (self.params.liquid.density, self.params.gravity);
+        Ok(self.container(id)?.liquid_force(density, gravity))
+    }
+
     fn container_mut(&mut self, id: ContainerId) -> Result<&mut Container, PourError> {
         self.containers
             .get_mut(id)
@@ -309,8 +341,9 @@ impl World {
             });
         }
         let end = self.time + dt;
+        let gravity = f64::from(self.params.gravity.length());
         for c in self.containers.values_mut() {
-            c.move_to(end, dt);
+            c.move_to(end, dt, &self.params.liquid, gravity);
         }
         self.advance(h);
         let (mut spilled, mut caught) = self.land(h, None);

@@ -1,17 +1,20 @@
 //! A container as the world keeps it: a rigid body on a pose track, holding a volume of liquid
-//! under a world-horizontal plane, and pouring over its lip when that plane stands above the
-//! lowest rim point.
+//! under its free surface (a plane that the slosh tilts and the swirl bends), and pouring over
+//! its lip where that surface stands above the rim.
 
 use std::sync::Arc;
 
 use glam::{Vec3, Vec4};
 
-use super::cavity::Cavity;
+use super::cavity::{Cavity, Widen};
 use super::level::Level;
 use super::outflow::{self, Weir};
+use super::slosh::{self, Slosh};
+use super::surface::{self, Paraboloid, Surface};
 use crate::collide::CavityCollider;
 use crate::error::{self, PourError};
 use crate::ledger::Total;
+use crate::params::LiquidParams;
 use crate::pose::{Pose, PoseTrack, TrackParams};
 use crate::tap::OutletState;
 
@@ -64,15 +67,22 @@ pub struct Container {
     angular_velocity: Vec3,
     /// World up in the container's frame.
     up: Vec3,
-    /// Volume centroid of the cavity, container frame.
+    /// Unit normal of the free surface's plane in the container's frame: `up` tilted by the
+    /// slosh (equal to `up` when the surface is still).
+    normal: Vec3,
+    /// Volume centroid of the cavity, container frame: the container's centre, whose
+    /// acceleration drives the slosh, and a point of its axis.
     centroid: Vec3,
-    /// The capacity last computed and the up it was computed for: a container that has not
-    /// turned keeps it (it costs a pass over the cavity's triangles).
-    capacity_at: Option<(Vec3, f64)>,
     /// Held volume, m³: a compensated sum, since thousands of small arrivals add to it.
     volume: Total,
     color: Vec4,
+    /// The plane `normal · x = offset` under which the held volume lies, and its area.
     level: Level,
+    slosh: Slosh,
+    /// The liquid's spin about the container's axis, rad/s.
+    spin: f64,
+    /// The swirl's bend of the surface at the last re-levelling.
+    bend: Option<Paraboloid>,
     pub(crate) outlet: OutletState,
 }
 
@@ -86,6 +96,10 @@ impl PartialEq for Container {
             && self.volume == other.volume
             && self.color == other.color
             && self.level == other.level
+            && self.normal == other.normal
+            && self.slosh == other.slosh
+            && self.spin == other.spin
+            && self.bend == other.bend
             && self.outlet == other.outlet
     }
 }
@@ -116,12 +130,19 @@ impl Container {
             linear_velocity: Vec3::ZERO,
             angular_velocity: Vec3::ZERO,
             up,
-            centroid: centroid(&params.cavity),
-            capacity_at: None,
+            normal: up,
+            centroid: params
+                .cavity
+                .solid()
+                .centroid_below(Vec3::Y, f64::INFINITY)
+                .unwrap_or(Vec3::ZERO),
             cavity: params.cavity,
             volume: Total::from(params.volume),
             color: params.color,
             level,
+            slosh: Slosh::default(),
+            spin: 0.0,
+            bend: None,
             outlet: OutletState::default(),
         };
         Ok(container)
@@ -191,29 +212,133 @@ impl Container {
         self.color
     }
 
-    /// The free surface in the container's frame: the plane `up · x = offset` and its area.
+    /// The free surface's plane in the container's frame: `surface_normal() · x = offset`,
+    /// under which lies exactly the held volume, and its area.
     #[must_use]
     pub fn level(&self) -> Level {
         self.level
     }
 
-    /// World up in the container's frame (the free surface's normal there).
+    /// World up in the container's frame.
     #[must_use]
     pub fn up(&self) -> Vec3 {
         self.up
     }
 
-    /// World height of the free surface, m (the lowest point of the cavity when empty).
+    /// Unit normal of the free surface's plane in the container's frame: [`up`](Self::up)
+    /// tilted by the slosh.
     #[must_use]
-    pub fn level_height(&self) -> f64 {
-        self.level.offset + f64::from(self.pose.position.y)
+    pub fn surface_normal(&self) -> Vec3 {
+        self.normal
     }
 
-    /// Volume it can hold at its current tilt, m³: what lies under the plane through the
-    /// lowest rim point.
+    /// Unit normal of the free surface's plane in the world: straight up when it is still.
+    #[must_use]
+    pub fn surface_normal_in_world(&self) -> Vec3 {
+        self.slosh.normal()
+    }
+
+    /// The free surface in the container's frame: the plane of [`level`](Self::level), bent by
+    /// the swirl (see [`surface`](super::surface)) when the liquid spins.
+    #[must_use]
+    pub fn surface(&self) -> Surface {
+        Surface {
+            swirl: self.bend,
+            ..Surface::flat(self.normal, self.level.offset, self.level.area)
+        }
+    }
+
+    /// Slope of the sloshing surface: the horizontal world vector `s` such that the surface's
+    /// normal is `(s_x, 1, s_z)` normalised (see [`slosh`](super::slosh)).
+    #[must_use]
+    pub fn slosh_slope(&self) -> Vec3 {
+        self.slosh.slope()
+    }
+
+    /// Rate of change of [`slosh_slope`](Self::slosh_slope), 1/s.
+    #[must_use]
+    pub fn slosh_slope_rate(&self) -> Vec3 {
+        self.slosh.slope_rate()
+    }
+
+    /// The liquid's spin about the container's axis (its Y axis), rad/s, right-handed.
+    #[must_use]
+    pub fn swirl_rate(&self) -> f64 {
+        self.spin
+    }
+
+    /// Natural frequency of the first sloshing mode of what it holds now, rad/s (0 when empty;
+    /// see [`natural_frequency`](super::slosh::natural_frequency)).
+    #[must_use]
+    pub fn slosh_frequency(&self, gravity: f64) -> f64 {
+        let area = self.horizontal_area();
+        slosh::natural_frequency(area, self.volume() / area, gravity)
+    }
+
+    /// The free surface's area seen from above, m²: its plane's section projected on the
+    /// horizontal, so that the slosh's own tilt does not change its frequency (a tilted plane
+    /// through a cylinder is an ellipse whose projection is the cylinder's disc).
+    fn horizontal_area(&self) -> f64 {
+        self.level.area * f64::from(self.normal.dot(self.up))
+    }
+
+    /// World height of the free surface's plane where the vertical through the cavity's
+    /// centroid meets it, m: the still level when the surface is still (the lowest point of
+    /// the cavity when empty).
+    #[must_use]
+    pub fn level_height(&self) -> f64 {
+        let (n, c) = (self.normal.widen(), self.centroid.widen());
+        let up = self.up.widen();
+        let along = (self.level.offset - n.dot(c)) / n.dot(up);
+        f64::from(self.pose.position.y) + up.dot(c) + along
+    }
+
+    /// Volume it can hold at its current tilt with its surface still, m³: what lies under the
+    /// level plane through the lowest rim point.
     #[must_use]
     pub fn capacity(&self) -> f64 {
         self.cavity.capacity(self.up).0
+    }
+
+    /// Centre of mass of the held liquid in the world, m: the centroid of the cavity under the
+    /// surface's plane (the swirl's bend, symmetric about the axis, is left out). `None` when
+    /// empty.
+    #[must_use]
+    pub fn centre_of_mass(&self) -> Option<Vec3> {
+        if self.volume() <= 0.0 {
+            return None;
+        }
+        let solid = self.cavity.solid();
+        let local = solid.centroid_below(self.normal, self.level.offset)?;
+        Some(self.pose.point_in_world(local))
+    }
+
+    /// Mass of the held liquid, kg, at `density` kg/m³.
+    #[must_use]
+    pub fn mass(&self, density: f64) -> f64 {
+        density * self.volume()
+    }
+
+    /// The force the held liquid puts on the container, N, world frame, at `density` kg/m³ under
+    /// `gravity` (m/s², world): `m (g − a)`, `a` the acceleration of the liquid's centre of mass
+    /// over the last step (the container centre's, less the slosh's swing; see
+    /// [`slosh`](super::slosh)). At rest it is the liquid's weight.
+    #[must_use]
+    pub fn liquid_force(&self, density: f64, gravity: Vec3) -> Vec3 {
+        let (volume, area) = (self.volume(), self.horizontal_area());
+        if !(volume > 0.0 && area > 0.0) {
+            return Vec3::ZERO;
+        }
+        // R²/(4h) of the equivalent cylinder: R² = A/π, h = V/A.
+        let arm = area * area / (4.0 * std::f64::consts::PI * volume);
+        let a = self.slosh.liquid_acceleration(arm);
+        let m = self.mass(density);
+        let g = gravity.widen();
+        Vec3::new(
+            (m * (g.x - a[0])) as f32,
+            (m * (g.y - a[1])) as f32,
+            (m * (g.z - a[2])) as f32,
+        )
     }
 
     /// The rim in the world, m.
@@ -224,56 +349,129 @@ impl Container {
             .map(|&p| self.pose.point_in_world(p))
     }
 
-    /// Moves to the track's pose at `time`, the end of a step of `dt` seconds.
-    pub(crate) fn move_to(&mut self, time: f64, dt: f64) {
+    /// Moves to the track's pose at `time`, the end of a step of `dt` seconds, and lets its
+    /// liquid slosh and swirl for that step (under gravity `gravity`, m/s², positive).
+    pub(crate) fn move_to(&mut self, time: f64, dt: f64, liquid: &LiquidParams, gravity: f64) {
         self.previous_pose = self.pose;
         self.pose = self.track.pose_at(time);
         let (linear, angular) = self.previous_pose.velocity_to(&self.pose, dt);
         self.linear_velocity = linear;
         self.angular_velocity = angular;
         self.up = self.pose.vector_in_local(Vec3::Y);
+        // The centre's chord velocity: the path between two poses is a straight line.
+        let from = self.previous_pose.point_in_world(self.centroid).widen();
+        let to = self.pose.point_in_world(self.centroid).widen();
+        let velocity = [
+            (to.x - from.x) / dt,
+            (to.y - from.y) / dt,
+            (to.z - from.z) / dt,
+        ];
+        let omega = self.slosh_frequency(gravity);
+        self.slosh.advance(
+            velocity,
+            dt,
+            omega,
+            liquid.slosh_damping,
+            gravity,
+            liquid.slosh,
+        );
+        self.normal = self.pose.vector_in_local(self.slosh.normal());
+        self.spin = if liquid.swirl && self.volume() > 0.0 {
+            let axis = self.pose.vector_in_world(Vec3::Y);
+            let turning = f64::from(angular.dot(axis));
+            surface::spin_up(self.spin, turning, dt, liquid.spin_up_time)
+        } else {
+            0.0
+        };
         self.track.forget_before(time);
     }
 
-    /// Takes in `volume` of liquid of `color`.
+    /// Takes in `volume` of liquid of `color`. It brings no spin: the liquid's angular
+    /// momentum is shared with it.
     pub(crate) fn absorb(&mut self, volume: f64, color: Vec4) {
-        self.color = crate::mix::mix(self.volume.value(), self.color, volume, color).1;
+        let before = self.volume.value();
+        self.color = crate::mix::mix(before, self.color, volume, color).1;
         self.volume.add(volume);
+        let after = self.volume.value();
+        self.spin = if after > 0.0 {
+            self.spin * (before / after)
+        } else {
+            0.0
+        };
+        if before <= 0.0 {
+            self.slosh.rest();
+        }
     }
 
-    /// Pours for a step of `dt`: if the held volume stands above the lowest rim point, the weir
-    /// rate over the submerged rim for `dt`, never more than the excess. Returns the liquid
-    /// that left (world frame), and re-levels the surface.
+    /// Pours for a step of `dt`: where the free surface stands above the rim, the weir rate
+    /// over the submerged rim for `dt`, never more than the excess (the volume above the plane
+    /// at which the surface would just reach the rim). Returns the liquid that left (world
+    /// frame), and re-levels the surface.
     pub(crate) fn pour(&mut self, dt: f64, gravity: f64) -> Option<Poured> {
-        let capacity = match self.capacity_at {
-            Some((up, capacity)) if up == self.up => capacity,
-            _ => {
-                let (capacity, _) = self.cavity.capacity(self.up);
-                self.capacity_at = Some((self.up, capacity));
-                capacity
-            }
-        };
-        let excess = self.volume() - capacity;
-        let poured = if excess > 0.0 {
-            self.level = self.surface_for(self.volume());
-            let rim: Vec<Vec3> = self.rim_in_world().collect();
-            outflow::weir(&rim, self.level_height(), gravity).map(|weir| {
-                let volume = (weir.rate * dt).min(excess);
-                self.volume.add(-volume);
-                self.leaving(&weir, volume)
-            })
-        } else {
-            None
-        };
-        self.level = self.surface_for(self.volume());
+        self.relevel(gravity);
+        let poured = self.overflow(dt, gravity);
+        if poured.is_some() {
+            self.relevel(gravity);
+        }
         poured
+    }
+
+    /// Places the surface over the held volume, and bends it by the swirl.
+    fn relevel(&mut self, gravity: f64) {
+        self.level = self.surface_for(self.volume());
+        self.bend = None;
+        let flat = self.surface();
+        if self.volume() > 0.0 && flat.may_bend(self.spin, gravity, Vec3::Y) {
+            let solid = self.cavity.solid();
+            if let Some(section) = solid.section(self.normal, self.level.offset) {
+                self.bend = flat.bend(self.spin, gravity, Vec3::Y, &section);
+            }
+        }
+    }
+
+    /// The liquid leaving over the rim this step, taken from the held volume.
+    fn overflow(&mut self, dt: f64, gravity: f64) -> Option<Poured> {
+        let surface = self.surface();
+        let n = surface.normal.widen();
+        let vertical = n.dot(self.up.widen());
+        // The plane offset at which the surface just reaches the rim: its lowest rim point
+        // counted from the surface.
+        let mut touching = f64::INFINITY;
+        for &p in self.cavity.rim() {
+            touching = touching.min(n.dot(p.widen()) - surface.rise_at(p));
+        }
+        if surface.offset.is_nan() || surface.offset <= touching {
+            return None;
+        }
+        let excess = self.volume() - self.cavity.solid().volume_below(self.normal, touching);
+        if excess.is_nan() || excess <= 0.0 {
+            return None;
+        }
+        // Heads, m, measured along world up.
+        let heads: Vec<f64> = self
+            .cavity
+            .rim()
+            .iter()
+            .map(|&p| (surface.offset + surface.rise_at(p) - n.dot(p.widen())) / vertical)
+            .collect();
+        let rim: Vec<Vec3> = self.rim_in_world().collect();
+        let weir = outflow::weir(&rim, &heads, gravity)?;
+        let volume = (weir.rate * dt).min(excess);
+        if volume >= self.volume() {
+            // All of it: exactly none is left (a compensated sum less its own value can leave
+            // a residue of either sign).
+            self.volume = Total::default();
+        } else {
+            self.volume.add(-volume);
+        }
+        Some(self.leaving(&weir, volume))
     }
 
     /// The free surface holding `volume`. Past a full cavity the surface stands above the
     /// opening as if its walls went on straight up (the heap that a weir then drains).
     fn surface_for(&self, volume: f64) -> Level {
         let solid = self.cavity.solid();
-        let mut level = solid.level_for_volume(self.up, volume);
+        let mut level = solid.level_for_volume(self.normal, volume);
         let over = volume - solid.volume();
         if over > 0.0 && level.area > 0.0 {
             level.offset += over / level.area;
@@ -311,28 +509,4 @@ pub(crate) struct Poured {
     pub rate: f64,
     pub speed: f32,
     pub color: Vec4,
-}
-
-/// The volume centroid of a closed mesh: the signed tetrahedra from the origin, weighted.
-fn centroid(cavity: &Cavity) -> Vec3 {
-    let solid = cavity.solid();
-    let v = solid.vertices();
-    let (mut moment, mut volume) = ([0.0_f64; 3], 0.0_f64);
-    for t in solid.triangles() {
-        let [a, b, c] = t.map(|i| v[i as usize]);
-        let six_v = f64::from(a.dot(b.cross(c)));
-        let sum = a + b + c;
-        for k in 0..3 {
-            moment[k] += six_v * f64::from(sum[k]) / 4.0;
-        }
-        volume += six_v;
-    }
-    if volume.abs() < f64::MIN_POSITIVE {
-        return Vec3::ZERO;
-    }
-    Vec3::new(
-        (moment[0] / volume) as f32,
-        (moment[1] / volume) as f32,
-        (moment[2] / volume) as f32,
-    )
 }

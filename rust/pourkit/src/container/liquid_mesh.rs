@@ -27,6 +27,17 @@
 //! The result is an unstructured, nearly equilateral mesh whose edges average the spacing, with
 //! as many vertices as a hexagonal lattice of that spacing would have.
 //!
+//! **Swirl.** A surface bent by a swirl's [`Paraboloid`] is clipped the same way, with the
+//! paraboloid for the plane: each cut point solves the quadratic that the bent surface makes
+//! along its edge, the surface is triangulated in the plane's projection, and each interior
+//! vertex is lifted onto the paraboloid. Then the whole free surface (its boundary on the
+//! walls too) is moved by one distance along the normal so that the mesh encloses exactly the
+//! volume under the plane (the held volume): the volume of a closed mesh is linear in a common
+//! shift of any of its vertices (a triple product with the shift in two places vanishes), so
+//! one division finds it. Where that shift is more than 1 % of the dip (the liquid runs dry on
+//! the axis, or climbs over the top), the bent surface is clipped again that much higher or
+//! lower first, so the contact line follows it.
+//!
 //! **Normals.** A closed mesh by index has one normal per vertex. The surface's interior
 //! vertices get `up`. The walls' vertices, including the cut points that the surface shares,
 //! get the angle-weighted mean of their wall triangles' normals (G. Thürmer & C. A. Wüthrich,
@@ -43,6 +54,7 @@ use glam::{Vec3, Vec4};
 
 use super::body::Container;
 use super::cavity::{Solid, Vec64, Widen, plane_normal};
+use super::surface::{Paraboloid, Surface};
 use crate::mesh::MeshBuffers;
 
 /// A hash map keyed by vertex indices. Its maps are only looked into, never iterated, so the
@@ -81,6 +93,9 @@ const FINEST_SPACING: f64 = 1.0 / 128.0;
 /// half this and this, so √2 puts their mean at the spacing and the vertex count at that of a
 /// hexagonal lattice of that spacing (one vertex per (√3/2)·spacing²), within 10 % in the tests.
 const LONGEST_EDGE: f64 = std::f64::consts::SQRT_2;
+/// Most clippings of a swirl's bent surface while its offset is settled (once in a cylinder,
+/// a few where the walls slope or the liquid runs dry on the axis).
+const MAX_BEND_PASSES: usize = 8;
 /// Tolerance of the plane's 2-D predicates, as a fraction of the surface's size (squared for
 /// areas, to the fourth power for the in-circle test): far above rounding, far below a real
 /// triangle.
@@ -121,10 +136,44 @@ pub fn liquid_body(
     color: Vec4,
     surface_spacing: f32,
 ) -> MeshBuffers {
-    body(solid, up, offset, color, surface_spacing).mesh
+    body(solid, up, offset, None, color, surface_spacing).mesh
 }
 
-/// The same for a Container, in world coordinates (uses its level, up, colour and pose).
+/// The body of liquid under a [`Surface`]: as [`liquid_body`] for its plane, the free surface
+/// bent by its swirl's paraboloid if it has one, and shifted along the normal so that the mesh
+/// still encloses `solid.volume_below(surface.normal, surface.offset)` (to the rounding of its
+/// vertices to f32). A spacing that is not finite and positive gives no interior vertices to
+/// bend, so the surface is then drawn flat.
+///
+/// ```
+/// use pourkit::container::{Paraboloid, Surface, liquid_under};
+/// use pourkit::glam::{Vec3, Vec4};
+/// let cup = pourkit::Cavity::cup(0.04, 0.1, 64)?;
+/// let level = cup.solid().level_for_volume(Vec3::Y, 200e-6);
+/// let bend = Paraboloid {
+///     centre: Vec3::new(0.0, level.offset as f32, 0.0),
+///     curvature: 36.0 / 9.81,                       // spinning at 6 rad/s
+///     mean_square_radius: level.area / std::f64::consts::TAU,
+/// };
+/// let surface = Surface { swirl: Some(bend), ..Surface::flat(Vec3::Y, level.offset, level.area) };
+/// let body = liquid_under(cup.solid(), &surface, Vec4::ONE, 0.005);
+/// assert!(body.is_closed());
+/// assert!((body.enclosed_volume() - 200e-6).abs() < 1e-6 * 200e-6);
+/// # Ok::<(), pourkit::PourError>(())
+/// ```
+#[must_use]
+pub fn liquid_under(
+    solid: &Solid,
+    surface: &Surface,
+    color: Vec4,
+    surface_spacing: f32,
+) -> MeshBuffers {
+    let (normal, offset) = (surface.normal, surface.offset);
+    body(solid, normal, offset, surface.swirl, color, surface_spacing).mesh
+}
+
+/// The same for a Container, in world coordinates: [`liquid_under`] its
+/// [`surface`](Container::surface) (sloshing and swirling), in its colour, moved by its pose.
 ///
 /// An empty container gives an empty mesh; one filled past its cavity (the heap that a weir
 /// is draining) gives the whole cavity.
@@ -147,10 +196,9 @@ pub fn liquid_body(
 /// ```
 #[must_use]
 pub fn container_liquid(container: &Container, surface_spacing: f32) -> MeshBuffers {
-    liquid_body(
+    liquid_under(
         container.cavity().solid(),
-        container.up(),
-        container.level().offset,
+        &container.surface(),
         container.color(),
         surface_spacing,
     )
@@ -172,6 +220,7 @@ pub(super) fn body(
     solid: &Solid,
     up: Vec3,
     offset: f64,
+    bend: Option<Paraboloid>,
     color: Vec4,
     surface_spacing: f32,
 ) -> Body {
@@ -184,13 +233,50 @@ pub(super) fn body(
     } else if offset <= low {
         Body::default()
     } else {
-        Clip::new(
-            solid,
-            plane_normal(up),
-            offset,
-            spacing(solid, surface_spacing),
-        )
-        .build(color)
+        let spacing = spacing(solid, surface_spacing);
+        let normal = plane_normal(up);
+        let bend = bend
+            .filter(|_| spacing.is_finite())
+            .and_then(|b| Bend::new(&b, normal));
+        let clip = |offset: f64| {
+            let mut clip = Clip::new(solid, normal, offset, spacing);
+            clip.bend = bend;
+            clip
+        };
+        let flat = |clip: Clip<'_>| clip.build(color, None).0;
+        let Some(b) = bend else {
+            return flat(clip(offset));
+        };
+        // The bent surface over the plane's volume: raised or lowered until its clipping holds
+        // that volume to 1 % of its dip (a secant on the offset, from the section's area), then
+        // its vertices moved the last bit. Where no bent surface is left to move (it passes
+        // over the solid between its vertices) or it will not settle, it is drawn flat.
+        let target = solid.volume_below(up, offset);
+        let area = solid.section_area(up, offset);
+        let settled = 0.01 * b.half_curvature * b.mean_square_radius * normal.length();
+        // A surface dipping to the floor or climbing past the top can need its plane that far
+        // outside the solid.
+        let (floor, ceiling) = (low - (high - low), high + (high - low));
+        let (mut at, mut last) = (offset, None);
+        for _ in 0..MAX_BEND_PASSES {
+            let (built, volume, shifted) = clip(at).build(color, Some(target));
+            let slope = match last {
+                Some((a, v)) if (volume - v) / (at - a) > 0.0 => (volume - v) / (at - a),
+                _ => area,
+            };
+            let step = (target - volume) / slope;
+            if shifted && step.abs() <= settled {
+                return built;
+            }
+            last = Some((at, volume));
+            at += step;
+            if !(at > floor && at < ceiling && step.is_finite()) {
+                break;
+            }
+        }
+        let mut plane = clip(offset);
+        plane.bend = None;
+        flat(plane)
     }
 }
 
@@ -379,6 +465,72 @@ struct Clip<'a> {
     of_point: Vec<u32>,
     /// Per mesh edge (lower, higher point index), its cut point.
     cuts: IndexMap<(u32, u32), u32>,
+    /// The swirl's bend of the surface, if any.
+    bend: Option<Bend>,
+}
+
+/// A [`Paraboloid`] in f64: the surface is `n̂ · x = offset + rise(x)`.
+#[derive(Debug, Clone, Copy)]
+struct Bend {
+    centre: Vec64,
+    /// The plane's unit normal.
+    unit: Vec64,
+    /// Half the curvature, 1/m.
+    half_curvature: f64,
+    mean_square_radius: f64,
+}
+
+impl Bend {
+    fn new(paraboloid: &Paraboloid, normal: Vec64) -> Option<Self> {
+        let length = normal.length();
+        let usable = length > 0.0 && paraboloid.curvature.is_finite();
+        usable.then(|| Self {
+            centre: paraboloid.centre.widen(),
+            unit: normal / length,
+            half_curvature: 0.5 * paraboloid.curvature,
+            mean_square_radius: paraboloid.mean_square_radius,
+        })
+    }
+
+    /// The part of `d` across the normal.
+    fn across(&self, d: Vec64) -> Vec64 {
+        d - self.unit * self.unit.dot(d)
+    }
+
+    /// Height of the surface above its plane at `p`, m.
+    fn rise(&self, p: Vec64) -> f64 {
+        let r = self.across(p - self.centre);
+        self.half_curvature * (r.length_squared() - self.mean_square_radius)
+    }
+
+    /// Where along `pa + t (pb − pa)`, `t` in `[0, 1]`, the side function `sa + …` (which is
+    /// `sa` at `pa` and `sb` at `pb`, of opposite signs) is zero: it is `sa + B t + A t²` with
+    /// `B = n·d − 2h r₀·d⊥`, `A = −h |d⊥|²` (`h` half the curvature), solved stably.
+    fn cut(&self, pa: Vec64, pb: Vec64, normal: Vec64, sa: f64, sb: f64) -> f64 {
+        let d = pb - pa;
+        let across = self.across(d);
+        let r0 = self.across(pa - self.centre);
+        let a = -self.half_curvature * across.length_squared();
+        let b = normal.dot(d) - 2.0 * self.half_curvature * r0.dot(across);
+        let linear = sa / (sa - sb);
+        let discriminant = b * b - 4.0 * a * sa;
+        if a == 0.0 || discriminant.is_nan() || discriminant < 0.0 {
+            return linear;
+        }
+        let q = -0.5 * (b + b.signum() * discriminant.sqrt());
+        let roots = [q / a, if q == 0.0 { f64::NAN } else { sa / q }];
+        roots
+            .into_iter()
+            .filter(|t| (0.0..=1.0).contains(t))
+            .min_by(|x, y| (x - linear).abs().total_cmp(&(y - linear).abs()))
+            .unwrap_or(linear)
+    }
+
+    /// The bent surface's normal direction at `p` (not unit): the gradient of
+    /// `n̂ · x − rise(x)`.
+    fn normal_at(&self, p: Vec64) -> Vec64 {
+        self.unit - self.across(p - self.centre) * (2.0 * self.half_curvature)
+    }
 }
 
 impl<'a> Clip<'a> {
@@ -399,6 +551,16 @@ impl<'a> Clip<'a> {
             exact: Vec::new(),
             of_point: vec![NONE; solid.points.len()],
             cuts: IndexMap::default(),
+            bend: None,
+        }
+    }
+
+    /// Bends the side function by the swirl: `n · p − offset − rise(p)` per solid point.
+    fn bend_sides(&mut self) {
+        if let Some(bend) = self.bend {
+            for (side, p) in self.side.iter_mut().zip(&self.solid.points) {
+                *side -= bend.rise(*p);
+            }
         }
     }
 
@@ -428,8 +590,11 @@ impl<'a> Clip<'a> {
         }
         let (a, b) = (key.0 as usize, key.1 as usize);
         let (sa, sb) = (self.side[a], self.side[b]);
-        let t = sa / (sa - sb);
         let (pa, pb) = (self.solid.points[a], self.solid.points[b]);
+        let t = match self.bend {
+            Some(bend) => bend.cut(pa, pb, self.normal, sa, sb),
+            None => sa / (sa - sb),
+        };
         let id = self.add(pa + (pb - pa) * t, true);
         self.cuts.insert(key, id);
         id
@@ -467,7 +632,11 @@ impl<'a> Clip<'a> {
         Some(piece)
     }
 
-    fn build(mut self, color: Vec4) -> Body {
+    /// The body; with `target`, its free surface (boundary and interior) shifted along the
+    /// normal so the mesh encloses that volume, m³. Returns the body, the volume it enclosed
+    /// before that shift (f64), and whether it could be shifted (a target needs a surface).
+    fn build(mut self, color: Vec4, target: Option<f64>) -> (Body, f64, bool) {
+        self.bend_sides();
         let pieces: Vec<Piece> = (0..self.solid.corners.len())
             .filter_map(|t| self.piece(t))
             .collect();
@@ -526,13 +695,25 @@ impl<'a> Clip<'a> {
         let up = self.normal / self.normal.length();
         let mut sums = angle_weighted_normals(&self.points, &walls);
         sums.resize(self.points.len(), Vec64::ZERO);
-        for s in &mut sums[interior_start..] {
-            *s = up;
+        for (i, s) in sums.iter_mut().enumerate().skip(interior_start) {
+            *s = self.bend.map_or(up, |b| b.normal_at(self.points[i]));
         }
         walls.extend(surface);
         let normals = unit_normals(&sums, up);
+        let (mut volume, mut shifted) = (f64::NAN, true);
+        if let (Some(bend), Some(target)) = (self.bend, target) {
+            let moved: Vec<bool> = (0..self.points.len())
+                .map(|i| i >= interior_start || self.on_plane[i])
+                .collect();
+            let shift;
+            (volume, shift) = shift_to_volume(&mut self.points, &walls, &moved, bend.unit, target);
+            shifted = shift.is_some();
+            for (exact, moved) in self.exact.iter_mut().zip(&moved) {
+                *exact &= !moved;
+            }
+        }
         let positions = round_keeping_volume(&self.points, &self.exact, &walls);
-        Body {
+        let body = Body {
             mesh: MeshBuffers {
                 positions,
                 normals,
@@ -541,7 +722,8 @@ impl<'a> Clip<'a> {
             },
             surface_triangles: wall_count,
             surface_interior: interior_start,
-        }
+        };
+        (body, volume, shifted)
     }
 
     /// Triangulates the loops of directed surface edges (in output vertex ids), adding the
@@ -577,7 +759,11 @@ impl<'a> Clip<'a> {
         planar.triangulate(loops);
         planar.refine(self.spacing);
         for q in &planar.pts[boundary..] {
-            ids.push(self.add(plane.to_3d(*q), false));
+            let mut p = plane.to_3d(*q);
+            if let Some(bend) = self.bend {
+                p = p + bend.unit * bend.rise(p);
+            }
+            ids.push(self.add(p, false));
         }
         planar
             .tris
@@ -585,6 +771,38 @@ impl<'a> Clip<'a> {
             .map(|t| t.map(|i| ids[i as usize]))
             .collect()
     }
+}
+
+/// Moves the `moved` points by one distance along `unit` so that the closed mesh of `points`
+/// and `triangles` encloses `target` m³; returns the volume it enclosed before, m³, and that
+/// distance, m. Its volume is linear in the distance, with slope `Σ unit · ∂V/∂p` over the
+/// moved points; a mesh whose moved points cannot change its volume is left alone (`None`).
+fn shift_to_volume(
+    points: &mut [Vec64],
+    triangles: &[[u32; 3]],
+    moved: &[bool],
+    unit: Vec64,
+    target: f64,
+) -> (f64, Option<f64>) {
+    let centre = points.iter().copied().sum::<Vec64>() / points.len().max(1) as f64;
+    let (mut six_volume, mut six_slope) = (0.0_f64, 0.0_f64);
+    for tri in triangles {
+        let p = tri.map(|i| points[i as usize] - centre);
+        six_volume += p[0].dot(p[1].cross(p[2]));
+        for k in 0..3 {
+            if moved[tri[k] as usize] {
+                six_slope += unit.dot(p[(k + 1) % 3].cross(p[(k + 2) % 3]));
+            }
+        }
+    }
+    let shift = (6.0 * target - six_volume) / six_slope;
+    if !(shift.is_finite() && six_slope > 0.0) {
+        return (six_volume / 6.0, None);
+    }
+    for (p, _) in points.iter_mut().zip(moved).filter(|(_, m)| **m) {
+        *p = *p + unit * shift;
+    }
+    (six_volume / 6.0, Some(shift))
 }
 
 /// An orthonormal frame of the plane `normal · x = offset`: `(e1, e2, n̂)` right-handed, so
@@ -1342,7 +1560,7 @@ pub(super) mod tests {
     /// The checks every body passes: closed, finite, unit normals, one colour, surface facing
     /// up and lying in the plane. Returns its volume and surface area.
     fn check(name: &str, solid: &Solid, up: Vec3, offset: f64, spacing: f32) -> Measured {
-        let b = body(solid, up, offset, COLOR, spacing);
+        let b = body(solid, up, offset, None, COLOR, spacing);
         let m = &b.mesh;
         let what = format!("{name} up {up} offset {offset}");
         assert!(!m.is_empty(), "{what}: empty");
@@ -1453,6 +1671,65 @@ pub(super) mod tests {
     }
 
     #[test]
+    fn swirled_surfaces_stay_closed_and_keep_their_volume() {
+        // A gentle swirl and a violent one (the axis runs dry in shallow liquid), at tilts
+        // from upright to past where the bend fades out.
+        let (mut worst, mut cases, mut drawn_flat) = (0.0f64, 0, 0);
+        for (name, solid) in shapes() {
+            for degrees in [0.0, 20.0, 50.0, 70.0] {
+                let up = tilted(Vec3::new(1.0, 0.0, 0.4), degrees);
+                for fill in [0.05, 0.3, 0.7, 0.95] {
+                    for spin in [4.0, 25.0] {
+                        let want = fill * solid.volume();
+                        let level = solid.level_for_volume(up, want);
+                        let flat = Surface::flat(up, level.offset, level.area);
+                        let Some(section) = solid.section(up, level.offset) else {
+                            continue;
+                        };
+                        let Some(bend) = flat.bend(spin, 9.81, Vec3::Y, &section) else {
+                            continue;
+                        };
+                        let surface = Surface {
+                            swirl: Some(bend),
+                            ..flat
+                        };
+                        let what = format!("{name} {degrees}° {fill} {spin} rad/s");
+                        let b = body(&solid, up, level.offset, surface.swirl, COLOR, 0.008);
+                        let m = &b.mesh;
+                        assert!(m.is_closed(), "{what}: not closed");
+                        assert!(m.positions.iter().all(|p| p.is_finite()), "{what}");
+                        assert!(m.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-5));
+                        let error = (m.enclosed_volume() - want).abs() / want;
+                        assert!(error < 1e-6, "{what}: volume {}", m.enclosed_volume());
+                        // The interior lies on the paraboloid, all moved by one distance (or,
+                        // where the bent surface passed between the solid's vertices, on the
+                        // plane).
+                        let spread = |rise: &dyn Fn(Vec3) -> f64| {
+                            let (low, high) = m.positions[b.surface_interior..].iter().fold(
+                                (f64::MAX, f64::MIN),
+                                |(l, h), p| {
+                                    let x = f64::from(up.dot(*p)) - level.offset - rise(*p);
+                                    (l.min(x), h.max(x))
+                                },
+                            );
+                            high - low
+                        };
+                        let bent = spread(&|p| bend.rise(up, p)) < 1e-6;
+                        assert!(bent || spread(&|_| 0.0) < 1e-6, "{what}: neither");
+                        drawn_flat += usize::from(!bent);
+                        worst = worst.max(error);
+                        cases += 1;
+                    }
+                }
+            }
+        }
+        eprintln!(
+            "{cases} swirled bodies ({drawn_flat} drawn flat): worst volume error {worst:.2e}"
+        );
+        assert!(cases > 100 && drawn_flat < cases / 10);
+    }
+
+    #[test]
     fn vertices_and_faces_lying_in_the_plane() {
         // Offsets exactly at vertex heights: vertices on the plane, faces in it (the floor of
         // an upside-down cup or box at the top of its liquid, a box on its side).
@@ -1473,7 +1750,7 @@ pub(super) mod tests {
                 heights.dedup();
                 let (low, high) = (heights[0], heights[heights.len() - 1]);
                 assert!(
-                    body(&solid, up, low, COLOR, 0.02).mesh.is_empty(),
+                    body(&solid, up, low, None, COLOR, 0.02).mesh.is_empty(),
                     "{name} {up}"
                 );
                 let step = heights.len().div_ceil(10);
@@ -1537,7 +1814,7 @@ pub(super) mod tests {
         assert!((full.volume - solid.volume()).abs() < 1e-6 * solid.volume());
         let disk = solid.section_area(Vec3::Y, high);
         assert!((full.area - disk).abs() < 1e-6 * disk);
-        let b = body(solid, Vec3::Y, high, COLOR, 0.005);
+        let b = body(solid, Vec3::Y, high, None, COLOR, 0.005);
         assert!(b.mesh.positions.len() - b.surface_interior > 100);
         // A degenerate `up` puts everything at 0: full above, empty below.
         assert!(liquid_body(solid, Vec3::NAN, -1.0, COLOR, 0.005).is_empty());
@@ -1555,7 +1832,7 @@ pub(super) mod tests {
     /// Interior vertices, mean interior edge and the hexagonal-lattice estimate of a surface.
     fn spacing_figures(solid: &Solid, up: Vec3, fill: f64, spacing: f32) -> (usize, f64, f64) {
         let level = solid.level_for_volume(up, fill * solid.volume());
-        let b = body(solid, up, level.offset, COLOR, spacing);
+        let b = body(solid, up, level.offset, None, COLOR, spacing);
         let m = &b.mesh;
         let interior = m.positions.len() - b.surface_interior;
         let mut edges: Vec<(u32, u32)> = m.indices[b.surface_triangles..]
@@ -1599,11 +1876,11 @@ pub(super) mod tests {
         }
         // Coarsest: no interior vertices at all.
         let level = cup.solid().level_for_volume(Vec3::Y, 0.5 * cup.volume());
-        let coarse = body(cup.solid(), Vec3::Y, level.offset, COLOR, 0.0);
+        let coarse = body(cup.solid(), Vec3::Y, level.offset, None, COLOR, 0.0);
         assert_eq!(coarse.mesh.positions.len(), coarse.surface_interior);
         assert!(coarse.mesh.is_closed());
         // A very fine request is raised to 1/128 of the diagonal, not obeyed to exhaustion.
-        let fine = body(cup.solid(), Vec3::Y, level.offset, COLOR, 1e-9);
+        let fine = body(cup.solid(), Vec3::Y, level.offset, None, COLOR, 1e-9);
         assert!(fine.mesh.positions.len() < 200_000);
     }
 

@@ -1,8 +1,10 @@
-//! Containers: the cavity that holds liquid, the level of a held volume, pouring over the lip.
+//! Containers: the cavity that holds liquid, the level of a held volume, its slosh and swirl,
+//! pouring over the lip.
 //!
 //! Held liquid is a volume under a plane: given the cavity (a closed mesh in the container's
-//! frame) and the world's up direction in that frame, [`Solid::level_for_volume`] places the
-//! plane, and [`Cavity::capacity`] says how much stays in before the liquid reaches the rim.
+//! frame) and the plane's normal in that frame (world up, tilted by the slosh),
+//! [`Solid::level_for_volume`] places the plane, and [`Cavity::capacity`] says how much stays in
+//! before the liquid reaches the rim.
 //!
 //! - [`cavity`]: [`Solid`] (a validated closed mesh and its volume queries) and [`Cavity`]
 //!   (a solid plus the faces of its opening and the rim around them).
@@ -10,19 +12,30 @@
 //! - [`primitives`]: cups, beakers, cones, boxes and spheres built to exact volumes.
 //! - [`liquid_mesh`]: the held liquid as a closed mesh, its free surface finely triangulated.
 //! - [`glass_mesh`]: the container's wall around its cavity, as a closed mesh.
+//! - [`slosh`]: the first sloshing mode, a damped oscillator per horizontal axis, stepped
+//!   exactly; [`surface`]: the free surface, its plane bent by the swirl.
+//! - `centroid`: the centre of mass of the liquid under a plane
+//!   ([`Solid::centroid_below`]); `section`: a plane's cross-section, its centroid and mean
+//!   square radius ([`Solid::section`]).
 //! - `body`: [`Container`], a cavity on a pose track holding a volume; `outflow`: the weir.
 
 mod body;
 pub mod cavity;
+mod centroid;
 pub mod glass_mesh;
 pub mod level;
 pub mod liquid_mesh;
 mod outflow;
 pub mod primitives;
+mod section;
+pub mod slosh;
+pub mod surface;
 
 pub use body::{Container, ContainerParams};
 pub use cavity::{Cavity, Opening, Solid};
 pub use glass_mesh::glass;
 pub use level::Level;
-pub use liquid_mesh::{container_liquid, liquid_body};
+pub use liquid_mesh::{container_liquid, liquid_body, liquid_under};
 pub use outflow::WEIR_COEFFICIENT;
+pub use section::Section;
+pub use surface::{Paraboloid, Surface};
