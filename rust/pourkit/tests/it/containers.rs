@@ -52,7 +52,17 @@ fn world_with(model: FallingModel) -> World {
 
 #[test]
 fn tilting_a_full_cup_slowly_keeps_the_tilted_capacity_and_loses_nothing() {
-    let mut world = world_with(FallingModel::KeyParticles);
+    // The closed form is of a still surface: each 0.1 s jump of tilt would set a sloshing
+    // surface swinging over the lip, spilling below the still capacity, so slosh is off here.
+    let mut world = World::new(WorldParams {
+        particles_per_ml: 50.0,
+        liquid: pourkit::LiquidParams {
+            slosh: false,
+            ..pourkit::LiquidParams::default()
+        },
+        ..WorldParams::default()
+    })
+    .expect("world");
     // 128 sides: the faceted cup is then within 0.3 % of the round one even at 85°.
     let cavity = Arc::new(Cavity::cup(R, H, 128).expect("cup"));
     let full = cavity.volume();
