@@ -87,7 +87,10 @@ def test_a_tap_fills_a_cup_and_the_ledger_holds_it() -> None:
 
 
 def test_tilting_pours_and_the_level_follows() -> None:
-    world = pourkit.World()
+    # Tipped 60° in one frame, a sloshing surface swings over the lip and spills below the
+    # still capacity; that closed form is of a still surface, so slosh is off here (and the
+    # sloshing cup is checked to spill more, below).
+    world = pourkit.World(slosh=False)
     full = pourkit.Cup(0.04, 0.1).volume
     cup = world.add_container(pourkit.Cup(0.04, 0.1), position=(0.0, 0.5, 0.0), volume=full)
     assert world.ledger().initial == full
@@ -100,6 +103,13 @@ def test_tilting_pours_and_the_level_follows() -> None:
     assert np.allclose(position, (0.0, 0.5, 0.0)) and np.allclose(rotation, tipped(60.0), atol=1e-6)
     assert world.ledger().spilled > 0.3 * full
     assert world.ledger().relative_imbalance < 1e-12
+    sloshing = pourkit.World()
+    other = sloshing.add_container(pourkit.Cup(0.04, 0.1), position=(0.0, 0.5, 0.0), volume=full)
+    sloshing.set_pose(other, (0.0, 0.5, 0.0), tipped(60.0))
+    for _ in range(600):
+        sloshing.step(1 / 60)
+    assert sloshing.volume(other) < world.capacity(cup)
+    assert sloshing.ledger().relative_imbalance < 1e-12
 
 
 def test_tracks_from_csv_move_a_container(tmp_path: Path) -> None:

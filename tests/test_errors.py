@@ -55,6 +55,11 @@ def test_bad_tap(busy_world: pourkit.World, kwargs: dict[str, Any], argument: st
         ({"gravity": (0.0, NAN, 0.0)}, "gravity"),
         ({"ground_height": INF}, "ground_height"),
         ({"model": "fluid"}, "model"),
+        ({"slosh_damping": -0.1}, "slosh_damping"),
+        ({"slosh_damping": NAN}, "slosh_damping"),
+        ({"spin_up_time": 0.0}, "spin_up_time"),
+        ({"density": INF}, "density"),
+        ({"density": -1000.0}, "density"),
     ],
 )
 def test_bad_world(kwargs: dict[str, Any], argument: str) -> None:

@@ -155,11 +155,32 @@ class World:
         particles_per_ml: float = 250.0,
         spread: float = 0.0,
         seed: int = 0,
+        slosh: bool = True,
+        slosh_damping: float = 0.02,
+        swirl: bool = True,
+        spin_up_time: float = 10.0,
+        density: float = 1000.0,
     ) -> World:
         """``gravity`` defaults to (0, -9.81, 0) m/s²; ``join_distance`` is D, m;
-        ``spread`` is the random spread, m/s per √s (0: off); ``seed`` seeds it."""
+        ``spread`` is the random spread, m/s per √s (0: off); ``seed`` seeds it.
+
+        Held liquid sloshes (``slosh``: its first mode, damping ratio ``slosh_damping`` in
+        [0, 10]) and swirls when spun (``swirl``: its spin follows the container's with time
+        constant ``spin_up_time``, s); ``density`` (kg/m³) weighs it for the haptic read-outs."""
     @property
     def model(self) -> Literal["key_particles", "dense_particles"]: ...
+    @property
+    def slosh(self) -> bool: ...
+    @property
+    def slosh_damping(self) -> float: ...
+    @property
+    def swirl(self) -> bool: ...
+    @property
+    def spin_up_time(self) -> float:
+        """Time constant of the liquid's spin-up and spin-down, s."""
+    @property
+    def density(self) -> float:
+        """Density of held liquid, kg/m³."""
     @property
     def time(self) -> float:
         """Simulated time, s."""
@@ -246,6 +267,19 @@ class World:
         """World height of the free surface, m."""
     def capacity(self, container: ContainerId) -> float:
         """What it can hold at its current tilt, m³."""
+    def mass(self, container: ContainerId) -> float:
+        """Mass of the held liquid, kg."""
+    def center_of_mass(self, container: ContainerId) -> NDArray[np.float32] | None:
+        """(3,) centre of mass of the held liquid in the world, m (None when empty)."""
+    def liquid_force(self, container: ContainerId) -> NDArray[np.float32]:
+        """(3,) force the held liquid puts on its container, N, world frame: its weight less its
+        mass times its centre of mass's acceleration over the last step (slosh included)."""
+    def surface_normal(self, container: ContainerId) -> NDArray[np.float32]:
+        """(3,) unit normal of the (sloshing) free surface in the world."""
+    def slosh_frequency(self, container: ContainerId) -> float:
+        """Natural frequency of the first sloshing mode now, rad/s (0 when empty)."""
+    def swirl_rate(self, container: ContainerId) -> float:
+        """The liquid's spin about the container's axis, rad/s."""
     def color(self, container: ContainerId) -> NDArray[np.float32]:
         """(4,) linear RGBA of the held liquid."""
     def pose(self, container: ContainerId) -> tuple[NDArray[np.float32], NDArray[np.float32]]:

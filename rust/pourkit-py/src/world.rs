@@ -4,7 +4,9 @@
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pourkit::container::ContainerParams;
 use pourkit::glam::{Quat, Vec3, Vec4};
-use pourkit::{ContainerId, FallingModel, TapId, TapParams, TrackParams, World, WorldParams};
+use pourkit::{
+    ContainerId, FallingModel, LiquidParams, TapId, TapParams, TrackParams, World, WorldParams,
+};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -91,7 +93,13 @@ impl PyWorld {
         particles_per_ml = 250.0,
         spread = 0.0,
         seed = 0,
+        slosh = true,
+        slosh_damping = 0.02,
+        swirl = true,
+        spin_up_time = 10.0,
+        density = 1000.0,
     ))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         model: &str,
         gravity: [f32; 3],
@@ -100,6 +108,11 @@ impl PyWorld {
         particles_per_ml: f64,
         spread: f32,
         seed: u64,
+        slosh: bool,
+        slosh_damping: f64,
+        swirl: bool,
+        spin_up_time: f64,
+        density: f64,
     ) -> PyResult<Self> {
         let params = WorldParams {
             gravity: Vec3::from_array(gravity),
@@ -109,8 +122,45 @@ impl PyWorld {
             particles_per_ml,
             spread,
             seed,
+            liquid: LiquidParams {
+                slosh,
+                slosh_damping,
+                swirl,
+                spin_up_time,
+                density,
+            },
         };
         World::new(params).map(Self).map_err(to_py)
+    }
+
+    /// Whether held liquid sloshes.
+    #[getter]
+    fn slosh(&self) -> bool {
+        self.0.params().liquid.slosh
+    }
+
+    /// Damping ratio of the first sloshing mode.
+    #[getter]
+    fn slosh_damping(&self) -> f64 {
+        self.0.params().liquid.slosh_damping
+    }
+
+    /// Whether spun liquid swirls.
+    #[getter]
+    fn swirl(&self) -> bool {
+        self.0.params().liquid.swirl
+    }
+
+    /// Time constant of the liquid's spin-up, s.
+    #[getter]
+    fn spin_up_time(&self) -> f64 {
+        self.0.params().liquid.spin_up_time
+    }
+
+    /// Density of held liquid, kg/m³.
+    #[getter]
+    fn density(&self) -> f64 {
+        self.0.params().liquid.density
     }
 
     /// "key_particles" or "dense_particles".
@@ -464,6 +514,52 @@ impl PyWorld {
         self.0
             .container(container.0)
             .map(|c| c.capacity())
+            .map_err(to_py)
+    }
+
+    fn mass(&self, container: PyContainerId) -> PyResult<f64> {
+        self.0.liquid_mass(container.0).map_err(to_py)
+    }
+
+    fn center_of_mass<'py>(
+        &self,
+        py: Python<'py>,
+        container: PyContainerId,
+    ) -> PyResult<Option<Bound<'py, PyArray1<f32>>>> {
+        let c = self.0.container(container.0).map_err(to_py)?;
+        Ok(c.centre_of_mass()
+            .map(|p| convert::vector(py, p.to_array().to_vec())))
+    }
+
+    fn liquid_force<'py>(
+        &self,
+        py: Python<'py>,
+        container: PyContainerId,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let force = self.0.liquid_force(container.0).map_err(to_py)?;
+        Ok(convert::vector(py, force.to_array().to_vec()))
+    }
+
+    fn surface_normal<'py>(
+        &self,
+        py: Python<'py>,
+        container: PyContainerId,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let c = self.0.container(container.0).map_err(to_py)?;
+        Ok(convert::vector(
+            py,
+            c.surface_normal_in_world().to_array().to_vec(),
+        ))
+    }
+
+    fn slosh_frequency(&self, container: PyContainerId) -> PyResult<f64> {
+        self.0.slosh_frequency(container.0).map_err(to_py)
+    }
+
+    fn swirl_rate(&self, container: PyContainerId) -> PyResult<f64> {
+        self.0
+            .container(container.0)
+            .map(|c| c.swirl_rate())
             .map_err(to_py)
     }
 

@@ -274,6 +274,16 @@ impl World {
         Ok(self.container(id)?.liquid_force(density, gravity))
     }
 
+    /// Natural frequency of the first sloshing mode of the liquid in container `id` now, rad/s
+    /// (0 when empty; see [`natural_frequency`](crate::container::slosh::natural_frequency)).
+    ///
+    /// # Errors
+    /// `UnknownContainer`.
+    pub fn slosh_frequency(&self, id: ContainerId) -> Result<f64, PourError> {
+        let gravity = f64::from(self.params.gravity.length());
+        Ok(self.container(id)?.slosh_frequency(gravity))
+    }
+
     fn container_mut(&mut self, id: ContainerId) -> Result<&mut Container, PourError> {
         self.containers
             .get_mut(id)
