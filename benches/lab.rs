@@ -1,5 +1,6 @@
 //! A full step of the lab scene (one tap, a cup and a beaker on tracker tracks, the cup
-//! pouring into the beaker), for both models; and level-from-volume inside it.
+//! pouring into the beaker), for both models; and what the held liquid's motion (slosh and
+//! swirl) adds to a step: the lab scene, and one cup shaken and spun, each with it on and off.
 //!
 //! `cargo bench -p pourkit --bench lab`
 
@@ -8,7 +9,9 @@ use std::sync::Arc;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use pourkit::container::{Cavity, ContainerParams};
 use pourkit::glam::{Quat, Vec3};
-use pourkit::{FallingModel, OneEuroParams, Pose, TapParams, TrackParams, World, WorldParams};
+use pourkit::{
+    FallingModel, LiquidParams, OneEuroParams, Pose, TapParams, TrackParams, World, WorldParams,
+};
 
 const FRAME: f64 = 1.0 / 60.0;
 
@@ -32,11 +35,21 @@ fn track(keys: &[(f64, Vec3, f32)]) -> Vec<[f64; 8]> {
     rows
 }
 
+/// Held liquid that neither sloshes nor swirls.
+const STILL: LiquidParams = LiquidParams {
+    slosh: false,
+    slosh_damping: 0.02,
+    swirl: false,
+    spin_up_time: 10.0,
+    density: 1000.0,
+};
+
 /// The lab scene run to 7 s: the cup is tipped and pouring into the beaker.
-fn pouring_lab(model: FallingModel) -> World {
+fn pouring_lab(model: FallingModel, liquid: LiquidParams) -> World {
     let params = WorldParams {
         model,
         particles_per_ml: 250.0,
+        liquid,
         ..WorldParams::default()
     };
     let mut world = World::new(params).expect("valid params");
@@ -96,7 +109,7 @@ fn lab(c: &mut Criterion) {
         ("key_particles_D2cm", FallingModel::KeyParticles),
         ("dense_250_per_mL", FallingModel::DenseParticles),
     ] {
-        let world = pouring_lab(model);
+        let world = pouring_lab(model, LiquidParams::default());
         let stats = world.clone().step(FRAME).expect("valid step");
         assert!(stats.poured > 0.0, "the cup is pouring at 7 s");
         let in_flight = stats.key_particles + stats.dense_particles;
@@ -111,5 +124,82 @@ fn lab(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, lab);
+/// A 64-sided cup 60 % full, shaken (1.3 Hz, 1 cm) and spun (6 rad/s about its axis) by a
+/// 90 Hz track, run to 3 s: its surface sloshes and swirls.
+fn shaken_cup(liquid: LiquidParams) -> World {
+    let mut world = World::new(WorldParams {
+        liquid,
+        ..WorldParams::default()
+    })
+    .expect("valid params");
+    let cavity = Arc::new(Cavity::cup(0.04, 0.1, 64).expect("cup"));
+    let volume = 0.6 * cavity.volume();
+    let at = Vec3::new(0.0, 0.5, 0.0);
+    let cup = world
+        .add_container(ContainerParams {
+            pose: Pose::try_new(at, Quat::IDENTITY).expect("pose"),
+            volume,
+            ..ContainerParams::new(cavity)
+        })
+        .expect("cup");
+    let rows: Vec<[f64; 8]> = (0..=900)
+        .map(|i| {
+            let t = f64::from(i) / 90.0;
+            let x = 0.01 * (std::f64::consts::TAU * 1.3 * t).sin();
+            let [qx, qy, qz, qw] = Quat::from_rotation_y((6.0 * t) as f32).to_array();
+            let [px, py, pz] = at.to_array().map(f64::from);
+            [
+                t,
+                px + x,
+                py,
+                pz,
+                qx.into(),
+                qy.into(),
+                qz.into(),
+                qw.into(),
+            ]
+        })
+        .collect();
+    world.feed_container_track(cup, &rows).expect("track");
+    while world.time() < 3.0 {
+        world.step(FRAME).expect("valid step");
+    }
+    world
+}
+
+/// Slosh and swirl on against off, and each alone: the differences are what they cost a step.
+fn liquid_motion(c: &mut Criterion) {
+    let mut group = c.benchmark_group("step_liquid_motion");
+    let on = LiquidParams::default();
+    let slosh = LiquidParams { swirl: false, ..on };
+    let swirl = LiquidParams { slosh: false, ..on };
+    let mut scenes = Vec::new();
+    for (name, liquid) in [("off", STILL), ("on", on)] {
+        let world = pouring_lab(FallingModel::KeyParticles, liquid);
+        scenes.push((format!("lab_key_particles/{name}"), world));
+    }
+    for (name, liquid) in [
+        ("off", STILL),
+        ("on", on),
+        ("slosh", slosh),
+        ("swirl", swirl),
+    ] {
+        scenes.push((
+            format!("one_cup_shaken_and_spun/{name}"),
+            shaken_cup(liquid),
+        ));
+    }
+    for (name, world) in scenes {
+        group.bench_function(name, |b| {
+            b.iter_batched(
+                || world.clone(),
+                |mut w| w.step(FRAME).expect("valid step"),
+                BatchSize::SmallInput,
+            );
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, lab, liquid_motion);
 criterion_main!(benches);

@@ -9,6 +9,7 @@ use glam::{Vec3, Vec4};
 use super::cavity::{Cavity, Widen};
 use super::level::Level;
 use super::outflow::{self, Weir};
+use super::section::Section;
 use super::slosh::{self, Slosh};
 use super::surface::{self, Paraboloid, Surface};
 use crate::collide::CavityCollider;
@@ -21,6 +22,11 @@ use crate::tap::OutletState;
 /// Liquid leaving a lip starts this far outside the rim, m, so its first path does not start on
 /// the container's own surface.
 const LIP_MARGIN: f32 = 1e-3;
+/// A swirling surface's cross-section is measured again once its container has turned by more
+/// than this (the cosine of 1 mrad) ...
+const SAME_TURN: f32 = 0.999_999_5;
+/// ... or its volume has changed by more than this fraction.
+const SAME_FILL: f64 = 1e-3;
 
 /// Parameters of a container.
 #[derive(Debug, Clone)]
@@ -83,6 +89,10 @@ pub struct Container {
     spin: f64,
     /// The swirl's bend of the surface at the last re-levelling.
     bend: Option<Paraboloid>,
+    /// The surface's cross-section last measured for the swirl, and the `up` and volume it was
+    /// measured at: a container that has not turned or filled keeps it (it costs a pass over
+    /// the cavity's triangles).
+    section_at: Option<(Vec3, f64, Section)>,
     pub(crate) outlet: OutletState,
 }
 
@@ -143,6 +153,7 @@ impl Container {
             slosh: Slosh::default(),
             spin: 0.0,
             bend: None,
+            section_at: None,
             outlet: OutletState::default(),
         };
         Ok(container)
@@ -418,15 +429,35 @@ impl Container {
 
     /// Places the surface over the held volume, and bends it by the swirl.
     fn relevel(&mut self, gravity: f64) {
-        self.level = self.surface_for(self.volume());
+        let volume = self.volume();
+        self.level = self.surface_for(volume);
         self.bend = None;
         let flat = self.surface();
-        if self.volume() > 0.0 && flat.may_bend(self.spin, gravity, Vec3::Y) {
-            let solid = self.cavity.solid();
-            if let Some(section) = solid.section(self.normal, self.level.offset) {
-                self.bend = flat.bend(self.spin, gravity, Vec3::Y, &section);
-            }
+        if !(volume > 0.0 && flat.may_bend(self.spin, gravity, Vec3::Y)) {
+            return;
         }
+        let section = match self.section_at {
+            Some((up, at, section))
+                if up.dot(self.up) >= SAME_TURN && (volume - at).abs() <= SAME_FILL * at =>
+            {
+                // Its centroid carried onto today's plane (the slosh tilts it a little).
+                let n = self.normal;
+                let off = self.level.offset - f64::from(n.dot(section.centroid));
+                Section {
+                    centroid: section.centroid + n * off as f32,
+                    ..section
+                }
+            }
+            _ => {
+                let solid = self.cavity.solid();
+                let Some(section) = solid.section(self.normal, self.level.offset) else {
+                    return;
+                };
+                self.section_at = Some((self.up, volume, section));
+                section
+            }
+        };
+        self.bend = flat.bend(self.spin, gravity, Vec3::Y, &section);
     }
 
     /// The liquid leaving over the rim this step, taken from the held volume.

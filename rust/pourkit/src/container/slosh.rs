@@ -48,6 +48,11 @@ pub const FIRST_MODE: f64 = 1.841_183_8;
 /// Largest slope of the sloshing surface (the tangent of its tilt from level, ≈ 35°).
 pub const MAX_SLOPE: f64 = 0.7;
 
+/// Below this slope the surface is drawn level (a rise of 4 µm across a 4 cm cup), so a
+/// container whose liquid has settled solves its level as a still one does (one pass over the
+/// cavity for an upright cup, against two for a tilted plane).
+pub const STILL_SLOPE: f64 = 1e-4;
+
 /// The natural frequency ω, rad/s, of the first sloshing mode of liquid whose free surface has
 /// area `area` (m²) over a mean depth `depth` (m), under gravity `g` (m/s²). 0 for no liquid.
 ///
@@ -155,9 +160,13 @@ impl Slosh {
         Vec3::new(self.rate[0] as f32, 0.0, self.rate[1] as f32)
     }
 
-    /// The free surface's unit normal in the world: world up tilted by the slope.
+    /// The free surface's unit normal in the world: world up tilted by the slope, or world up
+    /// itself below [`STILL_SLOPE`].
     pub(crate) fn normal(&self) -> Vec3 {
         let [x, z] = self.slope;
+        if x * x + z * z < STILL_SLOPE * STILL_SLOPE {
+            return Vec3::Y;
+        }
         let length = (1.0 + x * x + z * z).sqrt();
         Vec3::new(
             (x / length) as f32,

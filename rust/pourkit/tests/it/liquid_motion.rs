@@ -168,8 +168,8 @@ fn an_hour_of_random_shaking_does_not_grow() {
     let mut world = world_with(LiquidParams::default());
     let volume = filled_to(&cavity, 0.04);
     let id = add(&mut world, cavity, at, volume);
-    // Eight random tones from 0.2 to 8 Hz per axis, each accelerating by 0.03 m/s², and a
-    // tracker's jitter of 0.05 mm on every frame; a tilt of up to 3° wandering the same way.
+    // Eight random tones from 0.2 to 8 Hz per axis (x, z, and a tilt of a few degrees), each
+    // accelerating by 0.03 m/s², and a tracker's jitter of 0.05 mm on every frame.
     let tones: Vec<(f64, f64, usize)> = (0..24)
         .map(|i| {
             (
@@ -186,10 +186,11 @@ fn an_hour_of_random_shaking_does_not_grow() {
     for block in &mut most {
         for _ in 0..per_block {
             let t = world.time() + dt;
+            // Faded in over 2 s, so the first ten minutes are shaken as the last.
             let mut offset = [0.0_f64; 3];
             for &(f, phase, axis) in &tones {
                 let w = 2.0 * PI * f;
-                offset[axis] += 0.03 / (w * w) * (w * t + phase).sin();
+                offset[axis] += smooth(t / 2.0) * 0.03 / (w * w) * (w * t + phase).sin();
             }
             let jitter = Vec3::from_array([0, 1, 2].map(|_| rng.random_range(-5e-5..5e-5)));
             let p = at + Vec3::new(offset[0] as f32, 0.0, offset[2] as f32) + jitter;
@@ -209,7 +210,11 @@ fn an_hour_of_random_shaking_does_not_grow() {
         most.iter().all(|&m| m < 0.8 * slosh::MAX_SLOPE),
         "never near the clamp, so the linear oscillator itself stays bounded"
     );
-    assert!(most[blocks - 1] < 1.5 * most[0], "no growth: {most:?}");
+    let first = most[0];
+    assert!(
+        most.iter().all(|&m| m < 1.25 * first),
+        "no growth: {most:?}"
+    );
     let held = world.container(id).expect("cup").volume();
     assert!(
         (held - volume).abs() < 1e-12 * volume,
