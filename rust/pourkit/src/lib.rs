@@ -1,7 +1,7 @@
 //! pourkit: liquid poured by hand, cheaply enough for every frame.
 //!
-//! Liquid is held or falling. Held liquid (in containers, a later capability) is a volume under
-//! a plane. Falling liquid, from taps, is a few *key particles* per *segment* (one unbroken
+//! Liquid is held or falling. Held liquid (in containers) is a volume under a plane that
+//! sloshes when its container accelerates and swirls when it spins. Falling liquid, from taps, is a few *key particles* per *segment* (one unbroken
 //! piece of stream), each standing for a volume: a new key particle is made only when the
 //! newest one has moved `D` from its outlet (the seed paper's generation rule). The seed's old
 //! dense particle cloud is kept as a baseline behind the same [`World`].
