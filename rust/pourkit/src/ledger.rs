@@ -65,6 +65,21 @@ impl Total {
         self.sum = t;
     }
 
+    /// Takes `x` (at most the value) away, never leaving less than nothing: taking all of it,
+    /// or a rounding that would leave a negative value, leaves exactly 0. Returns what was
+    /// taken, so a volume moved out of one total into another stays accounted for.
+    pub fn take(&mut self, x: f64) -> f64 {
+        let before = self.value();
+        if x < before {
+            self.add(-x);
+            if self.value() >= 0.0 {
+                return x;
+            }
+        }
+        *self = Self::default();
+        before
+    }
+
     pub fn value(&self) -> f64 {
         self.sum + self.compensation
     }
@@ -80,6 +95,31 @@ pub(crate) fn sum(values: impl IntoIterator<Item = f64>) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn taking_all_leaves_exactly_zero() {
+        // Three additions leave a compensation term; taking the value away plainly then ends
+        // a rounding below zero.
+        let parts = [5.026548185712104e-4, -1.4865674750185558e-5, 1e-17];
+        let mut plain = Total::default();
+        let mut taken = Total::default();
+        for x in parts {
+            plain.add(x);
+            taken.add(x);
+        }
+        let all = taken.value();
+        plain.add(-all);
+        assert_ne!(
+            plain.value(),
+            0.0,
+            "the plain subtraction leaves a rounding"
+        );
+        assert_eq!(taken.take(all), all);
+        assert_eq!(taken.value(), 0.0);
+        let mut part = Total::from(1.0);
+        assert_eq!(part.take(0.25), 0.25);
+        assert_eq!(part.value(), 0.75);
+    }
 
     #[test]
     fn compensated_total_does_not_drift() {

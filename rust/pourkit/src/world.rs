@@ -296,18 +296,22 @@ impl World {
     /// ground is spilled, open taps emit.
     ///
     /// # Errors
-    /// `dt` not finite, not positive, or too small or large for an f32 step.
+    /// `dt` not finite, not positive, or outside `[f32::MIN_POSITIVE, f32::MAX]` (too small
+    /// or large for an f32 step).
     pub fn step(&mut self, dt: f64) -> Result<StepStats, PourError> {
         error::positive("dt", dt)?;
-        let h = dt as f32;
-        if !(h > 0.0 && h.is_finite()) {
+        // The step runs in f32: `dt` in this range makes `h` a normal, finite f32 (a subnormal
+        // one is positive but keeps almost no precision).
+        let (min, max) = (f64::from(f32::MIN_POSITIVE), f64::from(f32::MAX));
+        if !(min..=max).contains(&dt) {
             return Err(PourError::OutOfRange {
                 argument: "dt",
                 value: dt,
-                min: f64::from(f32::MIN_POSITIVE),
-                max: f64::from(f32::MAX),
+                min,
+                max,
             });
         }
+        let h = dt as f32;
         let end = self.time + dt;
         for c in self.containers.values_mut() {
             c.move_to(end, dt);

@@ -258,8 +258,7 @@ impl Container {
             self.level = self.surface_for(self.volume());
             let rim: Vec<Vec3> = self.rim_in_world().collect();
             outflow::weir(&rim, self.level_height(), gravity).map(|weir| {
-                let volume = (weir.rate * dt).min(excess);
-                self.volume.add(-volume);
+                let volume = self.volume.take((weir.rate * dt).min(excess));
                 self.leaving(&weir, volume)
             })
         } else {

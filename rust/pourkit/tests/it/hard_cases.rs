@@ -34,7 +34,7 @@ fn cup() -> Arc<Cavity> {
 
 /// The invariants of every step: the ledger balances, nothing is NaN or infinite, no volume is
 /// negative.
-fn sane(world: &World) {
+pub fn sane(world: &World) {
     let l = world.ledger();
     assert!(
         l.relative_imbalance() < 1e-12,

@@ -1,0 +1,78 @@
+//! Regression tests for what the properties (`properties.rs`) and the fuzz target
+//! (`fuzz/fuzz_targets/step.rs`) found, each named after what broke.
+
+use std::f32::consts::PI;
+use std::sync::Arc;
+
+use super::hard_cases::sane;
+use super::*;
+use pourkit::Cavity;
+use pourkit::glam::Quat;
+
+fn shapes() -> Vec<Cavity> {
+    vec![
+        Cavity::cup(0.04, 0.1, 32).expect("cup"),
+        Cavity::beaker(0.0579, 0.0628, 0.0014, 19).expect("beaker"),
+        Cavity::beaker(0.0582, 0.1473, 0.0722, 19).expect("beaker"),
+        Cavity::cone(0.0, 0.05, 0.1, 16).expect("cone"),
+        Cavity::cone(0.06, 0.02, 0.1, 24).expect("flask"),
+        Cavity::cuboid(Vec3::new(0.2, 0.1, 0.3)).expect("box"),
+    ]
+}
+
+#[test]
+fn an_emptied_container_held_a_negative_volume() {
+    // Upside down, capacity is 0 and a long step lets the weir pour all that is left. After
+    // a few partial pours the compensated sum of the held volume has a non-zero compensation
+    // term, and taking all of it away ended a rounding below zero (-7.6e-20 m³ in a beaker).
+    for model in [FallingModel::KeyParticles, FallingModel::DenseParticles] {
+        for cavity in shapes() {
+            for partial in 1..40 {
+                let mut world = World::new(WorldParams {
+                    model,
+                    particles_per_ml: 1.0,
+                    ..WorldParams::default()
+                })
+                .expect("world");
+                let at = Vec3::new(0.0, 0.4, 0.0);
+                let id = add(&mut world, Arc::new(cavity.clone()), at, cavity.volume());
+                world
+                    .set_container_pose(id, at, Quat::from_rotation_z(0.3 + 0.05 * partial as f32))
+                    .expect("pose");
+                for _ in 0..partial {
+                    world.step(1.0 / 60.0).expect("step");
+                }
+                world
+                    .set_container_pose(id, at, Quat::from_rotation_x(PI))
+                    .expect("pose");
+                for _ in 0..3 {
+                    world.step(0.5).expect("step");
+                    sane(&world); // the held volume is not negative
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn a_step_shorter_than_the_smallest_normal_f32_was_accepted() {
+    // The error names [f32::MIN_POSITIVE, f32::MAX] s, but a dt that rounds to a subnormal f32
+    // passed the check (`h > 0`) and stepped the world.
+    for model in [FallingModel::KeyParticles, FallingModel::DenseParticles] {
+        let mut world = free_fall_world(model);
+        world.add_tap(TapParams::default()).expect("tap");
+        world.step(1.0 / 60.0).expect("step");
+        let before = world.clone();
+        let min = f64::from(f32::MIN_POSITIVE);
+        for dt in [min * 0.5, 5.877471754111438e-39, 1e-40, 1e-45, 1e-39] {
+            let e = world.step(dt).expect_err("a subnormal f32 step");
+            assert!(
+                matches!(e, pourkit::PourError::OutOfRange { argument: "dt", .. }),
+                "{e}"
+            );
+            assert!(world == before, "dt = {dt:e} changed the world");
+        }
+        world.step(min).expect("the smallest normal f32 step");
+        sane(&world);
+    }
+}
