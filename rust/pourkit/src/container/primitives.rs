@@ -6,7 +6,7 @@
 //! exactly π r² h. Ring vertex `k` sits at angle `2πk/N` counter-clockwise from +X seen from
 //! above, at `(R cos φ, y, −R sin φ)`.
 
-use std::f64::consts::TAU;
+use std::f64::consts::{PI, TAU};
 
 use glam::Vec3;
 
@@ -17,6 +17,8 @@ use crate::error::{self, PourError};
 const MAX_SEGMENTS: u32 = 1 << 16;
 /// Half-width of a beaker's spout, radians: the rim dips over ±20° around +X.
 const SPOUT_HALF_WIDTH: f64 = 20.0 * std::f64::consts::PI / 180.0;
+/// A cone's bottom ring with edges under this fraction of its size is a point.
+const POINT: f64 = 1e-9;
 
 fn count(argument: &'static str, value: u32, min: u32) -> Result<(), PourError> {
     crate::error::count_in(argument, value, min, MAX_SEGMENTS)
@@ -154,7 +156,9 @@ impl Cavity {
     /// A truncated cone from `bottom_radius` at y = 0 to `top_radius` at `height`, m: a flask
     /// when the top is narrower, a cone with its point at the bottom when `bottom_radius` is 0.
     /// The radii are area-scaled as for [`cup`](Self::cup), so it holds the round frustum's
-    /// π h (r₀² + r₀r₁ + r₁²)/3. `4·segments` triangles (`2·segments` with a point).
+    /// π h (r₀² + r₀r₁ + r₁²)/3. `4·segments` triangles (`2·segments` with a point). A bottom
+    /// radius whose ring edges would be under 1e-9 of the larger of `top_radius` and `height`
+    /// (about 1e-9 m for a 10 cm cone of 64 segments) is taken as 0.
     ///
     /// # Errors
     /// `bottom_radius` not finite or negative; `top_radius` (the opening) and `height` not
@@ -170,8 +174,15 @@ impl Cavity {
         error::positive("height", f64::from(height))?;
         count("segments", segments, 3)?;
         let scale = area_scale(segments);
+        let mut bottom = f64::from(bottom_radius) * scale;
+        // A bottom ring whose edges are this small beside the cone's size would make side
+        // triangles of no area (refused by `Solid::from_mesh`): it is a point.
+        let edge = 2.0 * bottom * (PI / f64::from(segments)).sin();
+        if edge < POINT * f64::from(top_radius.max(height)) {
+            bottom = 0.0;
+        }
         let (vertices, triangles) = tube(
-            f64::from(bottom_radius) * scale,
+            bottom,
             f64::from(top_radius) * scale,
             segments,
             |_| height,

@@ -396,6 +396,12 @@ fn tap_params() -> impl Strategy<Value = TapParams> {
 fn shape() -> impl Strategy<Value = Shape> {
     let radius = || 0.02f32..0.08;
     let height = || 0.05f32..0.15;
+    // A point, a bottom too small to make a ring (down to f32's smallest), or a ring.
+    let bottom = prop_oneof![
+        Just(0.0_f32),
+        log_uniform(1e-45, 1e-6).prop_map(|r| r as f32),
+        0.0f32..0.08
+    ];
     prop_oneof![
         (radius(), height()).prop_map(|(radius, height)| Shape::Cup { radius, height }),
         (radius(), height(), 0.0f32..0.5).prop_map(|(radius, height, spout)| Shape::Beaker {
@@ -403,7 +409,7 @@ fn shape() -> impl Strategy<Value = Shape> {
             height,
             spout
         }),
-        (0.0f32..0.08, radius(), height()).prop_map(|(bottom, top, height)| Shape::Cone {
+        (bottom, radius(), height()).prop_map(|(bottom, top, height)| Shape::Cone {
             bottom,
             top,
             height

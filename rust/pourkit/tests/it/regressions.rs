@@ -76,3 +76,22 @@ fn a_step_shorter_than_the_smallest_normal_f32_was_accepted() {
         sane(&world);
     }
 }
+
+#[test]
+fn a_cone_with_a_tiny_bottom_radius_was_refused_as_a_bad_mesh() {
+    // Found from Python (hypothesis): a bottom radius of 1.4e-45 m, valid by the docs (not
+    // negative), made side triangles of no area and the mesh check refused the cone.
+    let point = Cavity::cone(0.0, 0.0625, 0.125, 8).expect("a cone with a point");
+    for bottom in [1.4e-45_f32, 1e-38, 1e-20, 1e-12, 1e-10] {
+        for segments in [3, 8, 64, 1024] {
+            let cone = Cavity::cone(bottom, 0.0625, 0.125, segments)
+                .unwrap_or_else(|e| panic!("bottom {bottom:e}, {segments} segments: {e}"));
+            if segments == 8 {
+                assert_eq!(cone.volume(), point.volume(), "{bottom:e}");
+            }
+        }
+    }
+    // Above the threshold the bottom ring stays.
+    let flat = Cavity::cone(1e-3, 0.0625, 0.125, 8).expect("a truncated cone");
+    assert!(flat.volume() > point.volume());
+}
