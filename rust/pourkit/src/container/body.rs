@@ -487,14 +487,8 @@ impl Container {
             .collect();
         let rim: Vec<Vec3> = self.rim_in_world().collect();
         let weir = outflow::weir(&rim, &heads, gravity)?;
-        let volume = (weir.rate * dt).min(excess);
-        if volume >= self.volume() {
-            // All of it: exactly none is left (a compensated sum less its own value can leave
-            // a residue of either sign).
-            self.volume = Total::default();
-        } else {
-            self.volume.add(-volume);
-        }
+        // All of it leaves exactly none behind (`Total::take`).
+        let volume = self.volume.take((weir.rate * dt).min(excess));
         Some(self.leaving(&weir, volume))
     }
 

@@ -7,6 +7,8 @@ mod generation;
 mod hard_cases;
 mod ledger;
 mod liquid_motion;
+mod properties;
+mod regressions;
 mod trajectory;
 mod validation;
 
