@@ -24,15 +24,17 @@ use crate::integrate::Motion;
 const WALL_MARGIN: f32 = 5e-4;
 
 /// What becomes of a falling particle this step.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) enum Fate {
     /// Still falling.
     #[default]
     Falling,
-    /// Joins the liquid held by this container.
-    Joins(ContainerId),
-    /// Reached the ground.
-    Spilled,
+    /// Joins the liquid held by this container. `Some(t)`: its path met the held liquid's
+    /// surface (or, empty, the floor) at fraction `t` of the step's path, where it may splash;
+    /// `None`: it ran into a wall first.
+    Joins(ContainerId, Option<f32>),
+    /// Reached the ground at fraction `t` of the step's path.
+    Spilled(f32),
 }
 
 /// Where a falling particle is with respect to the containers.
@@ -60,6 +62,8 @@ impl Whereabouts {
 pub(crate) struct Obstacles<'a> {
     /// Every container, in the world's order.
     pub containers: Vec<(ContainerId, &'a Container)>,
+    /// The same, by id.
+    pub by_id: &'a SlotMap<ContainerId, Container>,
     /// Which of them a path may meet.
     pub broadphase: Broadphase,
     pub ground: &'a Ground,
@@ -71,12 +75,12 @@ pub(crate) struct Obstacles<'a> {
 impl<'a> Obstacles<'a> {
     /// The obstacles of a world whose containers have moved for this step.
     pub fn new(
-        containers: &'a SlotMap<ContainerId, Container>,
+        containers_by_id: &'a SlotMap<ContainerId, Container>,
         ground: &'a Ground,
         gravity: Vec3,
         step: f32,
     ) -> Self {
-        let containers: Vec<(ContainerId, &Container)> = containers.iter().collect();
+        let containers: Vec<(ContainerId, &Container)> = containers_by_id.iter().collect();
         let swept: Vec<(Vec3, Vec3)> = containers
             .iter()
             .map(|(_, c)| {
@@ -91,6 +95,7 @@ impl<'a> Obstacles<'a> {
         Self {
             broadphase: Broadphase::new(&swept),
             containers,
+            by_id: containers_by_id,
             ground,
             gravity,
             step,
@@ -131,7 +136,7 @@ impl<'a> Obstacles<'a> {
             let Some(hit) = hit else {
                 if at.inside == Some(id) {
                     if f64::from(motion.position.y) <= c.level_height() {
-                        return Fate::Joins(id);
+                        return Fate::Joins(id, Some(crossing(motion, c.level_height())));
                     }
                 } else if at.source != Some(id) {
                     if let Some((point, normal, opening)) = c.collider.inside(to) {
@@ -153,15 +158,27 @@ impl<'a> Obstacles<'a> {
                     // The rest of the path is inside: does it reach the wall or the surface?
                     let nudge = (to - from) * 1e-4;
                     let wall = c.collider.first_hit(hit.point + nudge, to);
-                    if wall.is_some_and(|w| !w.opening)
-                        || f64::from(motion.position.y) <= c.level_height()
-                    {
-                        return Fate::Joins(id);
+                    let wall = wall
+                        .filter(|w| !w.opening)
+                        .map(|w| hit.fraction + (1.0 - hit.fraction) * w.fraction);
+                    let level = c.level_height();
+                    if f64::from(motion.position.y) <= level {
+                        let t = crossing(motion, level).max(hit.fraction);
+                        return Fate::Joins(id, surface_first(t, wall));
+                    }
+                    if wall.is_some() {
+                        return Fate::Joins(id, None);
                     }
                     return Fate::Falling;
                 }
                 (true, false) => at.inside = None,
-                (false, false) => return Fate::Joins(id),
+                (false, false) => {
+                    let level = c.level_height();
+                    let t = (f64::from(motion.position.y) <= level)
+                        .then(|| crossing(motion, level))
+                        .and_then(|t| surface_first(t, Some(hit.fraction)));
+                    return Fate::Joins(id, t);
+                }
                 (false, true) => {
                     if at.source == Some(id) {
                         continue;
@@ -171,14 +188,10 @@ impl<'a> Obstacles<'a> {
                 }
             }
         }
-        if self
-            .ground
-            .hit_fraction(motion.previous, motion.position)
-            .is_some()
-        {
-            return Fate::Spilled;
+        match self.ground.hit_fraction(motion.previous, motion.position) {
+            Some(t) => Fate::Spilled(t),
+            None => Fate::Falling,
         }
-        Fate::Falling
     }
 
     /// Puts a particle that hit the outside of `c`'s wall at `point` (container frame) back just
@@ -194,6 +207,29 @@ impl<'a> Obstacles<'a> {
             relative -= into * normal;
         }
         *motion = Motion::launch(position, wall + relative, self.gravity, self.step);
+    }
+}
+
+/// Fraction of `motion`'s path at which it comes down to `height` (world), in `[0, 1]`.
+fn crossing(motion: &Motion, height: f64) -> f32 {
+    let (from, to) = (f64::from(motion.previous.y), f64::from(motion.position.y));
+    if from <= height || from <= to {
+        return 0.0;
+    }
+    ((from - height) / (from - to)).clamp(0.0, 1.0) as f32
+}
+
+/// How far past a wall (as a fraction of the path) a surface crossing still counts as first: an
+/// empty container's floor is both, to rounding.
+const FLOOR_TOLERANCE: f32 = 1e-3;
+
+/// `Some(surface)` when the path meets the surface (at `surface`) no later than the wall (at
+/// `wall`, if any): only liquid that lands on held liquid or a floor splashes.
+fn surface_first(surface: f32, wall: Option<f32>) -> Option<f32> {
+    match wall {
+        Some(w) if surface > w + FLOOR_TOLERANCE => None,
+        Some(w) => Some(surface.min(w)),
+        None => Some(surface),
     }
 }
 

@@ -162,3 +162,22 @@ pub(crate) fn count_in(
         })
     }
 }
+
+/// Checks a scalar is finite and lies in `[min, max]`.
+pub(crate) fn in_range(
+    argument: &'static str,
+    value: f64,
+    min: f64,
+    max: f64,
+) -> Result<f64, PourError> {
+    if (min..=max).contains(&finite(argument, value)?) {
+        Ok(value)
+    } else {
+        Err(PourError::OutOfRange {
+            argument,
+            value,
+            min,
+            max,
+        })
+    }
+}

@@ -6,6 +6,11 @@
 //! newest one has moved `D` from its outlet (the seed paper's generation rule). The seed's old
 //! dense particle cloud is kept as a baseline behind the same [`World`].
 //!
+//! Where falling liquid lands fast on held liquid or the ground, a few seeded *droplets* (lone
+//! key particles, [`World::droplets`]) splash up with a small part of its volume and fall back;
+//! a segment that no outlet feeds any more breaks into drops where it has stretched past the
+//! Rayleigh–Plateau length ([`SplashParams`], [`BreakUpParams`]; both on by default).
+//!
 //! Particles move under gravity by time-corrected position Verlet, so a trajectory does not
 //! depend on the frame timing. Volumes are f64 and the [`Ledger`] balances at every step:
 //! emitted = held + falling + spilled. The same calls give the same state, bit for bit.
@@ -48,7 +53,7 @@ pub use glam;
 pub use handles::{ContainerId, SegmentId, TapId};
 pub use ledger::Ledger;
 pub use mesh::MeshBuffers;
-pub use params::{FallingModel, TapParams, WorldParams};
+pub use params::{BreakUpParams, FallingModel, SplashParams, TapParams, WorldParams};
 pub use pose::{OneEuroParams, Pose, PoseTrack, TrackParams};
 pub use stream::{KeyParticle, Segment};
 pub use tap::Tap;

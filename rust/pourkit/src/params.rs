@@ -33,8 +33,12 @@ pub struct WorldParams {
     /// Random spread of falling liquid, m/s per √s (velocity diffusion; see
     /// [`spread`](crate::spread)). Default 0: off.
     pub spread: f32,
-    /// Seed of the world's random stream (spread, dense-particle jitter). Default 0.
+    /// Seed of the world's random stream (spread, dense-particle jitter, splashes). Default 0.
     pub seed: u64,
+    /// Droplets thrown up where falling liquid lands fast. Default on.
+    pub splash: SplashParams,
+    /// Falling segments no longer fed by an outlet breaking into drops. Default on.
+    pub break_up: BreakUpParams,
 }
 
 impl Default for WorldParams {
@@ -47,6 +51,8 @@ impl Default for WorldParams {
             particles_per_ml: 250.0,
             spread: 0.0,
             seed: 0,
+            splash: SplashParams::default(),
+            break_up: BreakUpParams::default(),
         }
     }
 }
@@ -55,13 +61,16 @@ impl WorldParams {
     /// Checks every field.
     ///
     /// # Errors
-    /// Non-finite numbers, `join_distance <= 0`, `particles_per_ml <= 0`, `spread < 0`.
+    /// Non-finite numbers, `join_distance <= 0`, `particles_per_ml <= 0`, `spread < 0`; what
+    /// [`SplashParams::validate`] and [`BreakUpParams::validate`] refuse.
     pub fn validate(&self) -> Result<(), PourError> {
         error::finite_vec("gravity", &self.gravity.to_array())?;
         error::finite("ground_height", f64::from(self.ground_height))?;
         error::positive("join_distance", f64::from(self.join_distance))?;
         error::positive("particles_per_ml", self.particles_per_ml)?;
         error::non_negative("spread", f64::from(self.spread))?;
+        self.splash.validate()?;
+        self.break_up.validate()?;
         Ok(())
     }
 
@@ -133,4 +142,119 @@ pub(crate) fn unit_direction(argument: &'static str, value: Vec3) -> Result<Vec3
             argument,
             value: value.to_array(),
         })
+}
+
+/// Splashes (see [`splash`](crate::splash) for the model): where falling liquid moves into held
+/// liquid or the ground faster than `threshold_speed`, a few droplets leave the impact point,
+/// carrying `volume_fraction` of what landed, and fall back like any falling liquid.
+///
+/// Error names are the Python keywords: `splash_` and the field.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SplashParams {
+    /// Whether landing liquid splashes. Default true.
+    pub enabled: bool,
+    /// Impact speed above which landing liquid splashes, m/s: the speed at which it moves into
+    /// the surface (down, relative to the held liquid or the ground). Default 1.
+    pub threshold_speed: f32,
+    /// Fraction of a splashing impact's volume that the droplets carry, in `[0, 0.5]`; the rest
+    /// joins as before. Default 0.03.
+    pub volume_fraction: f64,
+    /// Volume of one droplet thrown at the threshold speed, m³; faster impacts throw droplets
+    /// smaller in proportion to `threshold_speed / speed`, so more of them. Default 5e-8 (50 µL:
+    /// a drop of 2.3 mm radius; 19 µL, 1.7 mm, at the 2.6 m/s of a 35 cm fall).
+    pub droplet_volume: f64,
+    /// Most droplets one impact throws, in `[1, 64]`. Default 4.
+    pub max_droplets: u32,
+    /// Mean droplet speed over the impact speed, in `[0, 2]`; each droplet's is drawn from half
+    /// to one and a half times it. Default 0.3.
+    pub speed_fraction: f32,
+    /// Widest droplet direction: horizontal over vertical speed, the tangent of the cone's
+    /// half-angle (around up), in `[0, 10]`. Default 0.6 (31°).
+    pub cone_slope: f32,
+}
+
+impl Default for SplashParams {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            threshold_speed: 1.0,
+            volume_fraction: 0.03,
+            droplet_volume: 5e-8,
+            max_droplets: 4,
+            speed_fraction: 0.3,
+            cone_slope: 0.6,
+        }
+    }
+}
+
+impl SplashParams {
+    /// The defaults, turned off: no impact splashes.
+    #[must_use]
+    pub fn off() -> Self {
+        Self {
+            enabled: false,
+            ..Self::default()
+        }
+    }
+
+    /// Checks every field, also when disabled.
+    ///
+    /// # Errors
+    /// Non-finite numbers, `threshold_speed <= 0`, `droplet_volume <= 0`, and the ranges above.
+    pub fn validate(&self) -> Result<(), PourError> {
+        error::positive("splash_threshold_speed", f64::from(self.threshold_speed))?;
+        error::in_range("splash_volume_fraction", self.volume_fraction, 0.0, 0.5)?;
+        error::positive("splash_droplet_volume", self.droplet_volume)?;
+        error::count_in("splash_max_droplets", self.max_droplets, 1, 64)?;
+        error::in_range(
+            "splash_speed_fraction",
+            f64::from(self.speed_fraction),
+            0.0,
+            2.0,
+        )?;
+        error::in_range("splash_cone_slope", f64::from(self.cone_slope), 0.0, 10.0)?;
+        Ok(())
+    }
+}
+
+/// Break-up (see [`splash`](crate::splash)): a falling segment that no outlet feeds any more
+/// breaks between two neighbouring key particles wherever the thread of liquid between them is
+/// longer than `length` times its radius.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BreakUpParams {
+    /// Whether unfed segments break into drops. Default true.
+    pub enabled: bool,
+    /// Break-up length over the thread's radius, in `[1, 1000]`. Default 9.02: the wavelength
+    /// of Rayleigh–Plateau's fastest-growing disturbance of an inviscid thread, `2π / 0.697`.
+    /// (Python keyword: `break_up_length`.)
+    pub length: f32,
+}
+
+impl Default for BreakUpParams {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            length: 9.02,
+        }
+    }
+}
+
+impl BreakUpParams {
+    /// The defaults, turned off: no segment breaks.
+    #[must_use]
+    pub fn off() -> Self {
+        Self {
+            enabled: false,
+            ..Self::default()
+        }
+    }
+
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// A non-finite `length` or one outside `[1, 1000]`.
+    pub fn validate(&self) -> Result<(), PourError> {
+        error::in_range("break_up_length", f64::from(self.length), 1.0, 1000.0)?;
+        Ok(())
+    }
 }

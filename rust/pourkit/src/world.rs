@@ -14,7 +14,7 @@ use crate::ledger::{self, Ledger, Total};
 use crate::params::{FallingModel, TapParams, WorldParams};
 use crate::pose::Pose;
 use crate::spread::{self, WorldRng};
-use crate::stream::{Emission, KeyParticle, Segment, Streams};
+use crate::stream::{Emission, KeyParticle, Landing, Segment, Splasher, Streams};
 use crate::tap::{OutletState, Tap, stream_radius};
 
 /// The step length assumed before the first step, s. Any positive value gives the same
@@ -38,6 +38,32 @@ pub struct StepStats {
     pub caught: f64,
     /// Volume that left containers over their lips during the step, m³.
     pub poured: f64,
+    /// Splash droplets in flight after the step.
+    pub droplets: usize,
+    /// Impacts that threw droplets during the step.
+    pub splashes: usize,
+    /// Volume the splashes of the step threw, m³.
+    pub splashed: f64,
+    /// Breaks of unfed segments into drops during the step (each adds a segment).
+    pub break_ups: usize,
+}
+
+/// What the landing of particles did in one pass.
+#[derive(Debug, Clone, Copy, Default)]
+struct Landed {
+    spilled: f64,
+    caught: f64,
+    splashes: usize,
+    splashed: f64,
+}
+
+impl Landed {
+    fn add(&mut self, other: Landed) {
+        self.spilled += other.spilled;
+        self.caught += other.caught;
+        self.splashes += other.splashes;
+        self.splashed += other.splashed;
+    }
 }
 
 /// A scene of liquid: taps, containers, falling liquid and the ground, advanced by
@@ -313,16 +339,15 @@ impl World {
             c.move_to(end, dt);
         }
         self.advance(h);
-        let (mut spilled, mut caught) = self.land(h, None);
+        let mut landed = self.land(h, None);
         let placed = self.dense.len();
         let poured = self.pour(dt, h);
         let emitted = self.emit(dt, h);
         if self.dense.len() > placed {
             // Dense particles are placed along their first step's path: test that path too.
-            let (s, c) = self.land(h, Some(placed));
-            spilled += s;
-            caught += c;
+            landed.add(self.land(h, Some(placed)));
         }
+        let break_ups = self.streams.break_up(&self.params.break_up);
         self.time = end;
         self.last_step = h;
         Ok(StepStats {
@@ -330,9 +355,13 @@ impl World {
             segments: self.streams.segments().len(),
             dense_particles: self.dense.len(),
             emitted,
-            spilled,
-            caught,
+            spilled: landed.spilled,
+            caught: landed.caught,
             poured,
+            droplets: self.streams.droplets().len(),
+            splashes: landed.splashes,
+            splashed: landed.splashed,
+            break_ups,
         })
     }
 
@@ -349,41 +378,72 @@ impl World {
     }
 
     /// Resolves particles' paths against containers and the ground: caught liquid joins its
-    /// container, spilled liquid leaves. With `fresh_from`, only the dense particles from that
-    /// index on (placed during this step) are resolved. Returns `(spilled, caught)`.
-    fn land(&mut self, h: f32, fresh_from: Option<usize>) -> (f64, f64) {
+    /// container, spilled liquid leaves, and what lands fast on either splashes (a part of it
+    /// thrown back up as droplets). With `fresh_from`, only the dense particles from that index
+    /// on (placed during this step) are resolved.
+    fn land(&mut self, h: f32, fresh_from: Option<usize>) -> Landed {
         let fresh = fresh_from.is_some();
         let skip = fresh_from.unwrap_or(0);
         let obstacles = Obstacles::new(&self.containers, &self.ground, self.params.gravity, h);
+        let mut splasher = Splasher {
+            params: &self.params.splash,
+            gravity: self.params.gravity,
+            step: h,
+            rng: &mut self.rng,
+        };
         let mut arrivals = Arrivals::default();
         let mut spilled = Total::default();
+        let (mut splashes, mut splashed) = (0, Total::default());
         if !fresh {
             for p in self.streams.particles_mut() {
                 p.fate = obstacles.resolve(&mut p.motion, &mut p.at, false);
             }
-            let mut landed = Vec::new();
-            self.streams.remove_landed(&mut landed);
-            for p in &landed {
+            let (mut landed, mut droplets) = (Vec::new(), Vec::new());
+            self.streams.remove_landed(&mut landed, &mut droplets);
+            // Droplets land like any key particle, but do not splash again.
+            let splashing = landed.iter().map(|p| (p, splasher.params.enabled));
+            for (p, splashing) in splashing.chain(droplets.iter().map(|p| (p, false))) {
+                let landing = splashing.then(|| Landing::of(p.fate, &p.motion, &obstacles));
+                let thrown = landing.flatten().map_or(0.0, |at| {
+                    splasher.splash(&mut self.streams, &at, p.volume(), p.color())
+                });
+                if thrown > 0.0 {
+                    splashes += 1;
+                    splashed.add(thrown);
+                }
                 match p.fate {
-                    Fate::Joins(c) => arrivals.push(c, p.volume(), p.color()),
-                    Fate::Spilled => spilled.add(p.volume()),
+                    Fate::Joins(c, _) => arrivals.push(c, p.volume() - thrown, p.color()),
+                    Fate::Spilled(_) => spilled.add(p.volume() - thrown),
                     Fate::Falling => {}
                 }
             }
         }
         let mut index = 0;
+        let streams = &mut self.streams;
         self.dense.particles.retain_mut(|p| {
             index += 1;
             if index <= skip {
                 return true;
             }
-            match obstacles.resolve(&mut p.motion, &mut p.at, fresh) {
+            let fate = obstacles.resolve(&mut p.motion, &mut p.at, fresh);
+            let landing = splasher
+                .params
+                .enabled
+                .then(|| Landing::of(fate, &p.motion, &obstacles));
+            if let Some(at) = landing.flatten() {
+                if splasher.splash_whole(streams, &at, p.volume, p.color) {
+                    splashes += 1;
+                    splashed.add(p.volume);
+                    return false;
+                }
+            }
+            match fate {
                 Fate::Falling => true,
-                Fate::Joins(c) => {
+                Fate::Joins(c, _) => {
                     arrivals.push(c, p.volume, p.color);
                     false
                 }
-                Fate::Spilled => {
+                Fate::Spilled(_) => {
                     spilled.add(p.volume);
                     false
                 }
@@ -398,7 +458,12 @@ impl World {
         }
         let spilled = spilled.value();
         self.spilled.add(spilled);
-        (spilled, caught.value())
+        Landed {
+            spilled,
+            caught: caught.value(),
+            splashes,
+            splashed: splashed.value(),
+        }
     }
 
     /// Lets every container pour over its lip for a frame of `dt`; returns the volume poured.
@@ -494,10 +559,18 @@ impl World {
         self.streams.segments()
     }
 
-    /// Number of key particles in flight.
+    /// Number of key particles in flight in segments (splash droplets not counted).
     #[must_use]
     pub fn key_particle_count(&self) -> usize {
         self.streams.particle_count()
+    }
+
+    /// Splash droplets in flight, oldest first: lone key particles, in both models (see
+    /// [`SplashParams`](crate::SplashParams)). Their velocities come from
+    /// [`World::key_particle_velocity`].
+    #[must_use]
+    pub fn droplets(&self) -> &[KeyParticle] {
+        self.streams.droplets()
     }
 
     /// Velocity of a key particle of this world now, m/s.

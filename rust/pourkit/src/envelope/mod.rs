@@ -5,8 +5,8 @@
 //! ([`key_radii`]), through a smooth curve, with rounded ends ahead of the head and behind the
 //! tail, or hanging from the outlet while it still flows (design.md §1, "Envelope"). The
 //! envelope is built to hold the segment's volume, so what is drawn is what the ledger counts.
-//! The seed's old dense particles are drawn as [`billboards`] (its look) or small closed
-//! [`spheres`].
+//! Splash droplets, lone key particles, are closed round drops ([`world_droplets`]). The seed's
+//! old dense particles are drawn as [`billboards`] (its look) or small closed [`spheres`].
 //!
 //! ```
 //! use pourkit::envelope::world_envelopes;
@@ -156,6 +156,32 @@ pub fn world_envelopes(world: &World, params: &EnvelopeParams) -> Vec<(SegmentId
             (segment.id(), segment_envelope(&points, outlet, params))
         })
         .collect()
+}
+
+/// Every splash droplet of `world` ([`World::droplets`]) as one mesh: each droplet the
+/// envelope of a lone key particle, a closed round drop of its volume with its caps along its
+/// velocity (`params.rings_between` plays no part). Empty when none is in flight.
+///
+/// ```
+/// use pourkit::envelope::world_droplets;
+/// use pourkit::{EnvelopeParams, World, WorldParams};
+/// let world = World::new(WorldParams::default())?;
+/// assert!(world_droplets(&world, &EnvelopeParams::default()).is_empty());
+/// # Ok::<(), pourkit::PourError>(())
+/// ```
+#[must_use]
+pub fn world_droplets(world: &World, params: &EnvelopeParams) -> MeshBuffers {
+    let mut mesh = MeshBuffers::default();
+    for p in world.droplets() {
+        let drop = StreamPoint {
+            position: p.position(),
+            velocity: world.key_particle_velocity(p),
+            volume: p.volume(),
+            color: p.color(),
+        };
+        append_segment_envelope(&mut mesh, &[drop], None, params);
+    }
+    mesh
 }
 
 #[cfg(test)]

@@ -62,12 +62,14 @@ impl Streams {
                     }
                     _ => segment.particles.push(new_particle()),
                 }
+                segment.fed = true;
             }
             None => {
                 let id = self.fresh_id();
                 self.segments.push(Segment {
                     id,
                     particles: vec![new_particle()],
+                    fed: true,
                 });
                 outlet.segment = Some(id);
             }

@@ -1,12 +1,17 @@
 //! Falling liquid as key particles grouped in segments (the seed's new model).
 //!
 //! A segment is one unbroken piece of falling liquid, its key particles ordered from the head
-//! (oldest, furthest from the outlet) to the tail (newest, at the outlet).
+//! (oldest, furthest from the outlet) to the tail (newest, at the outlet). Splash droplets are
+//! lone key particles kept beside the segments ([`splash`]); segments that no outlet feeds
+//! break into drops ([`break_up`]).
 
+mod break_up;
 mod generate;
+mod splash;
 mod split;
 
 pub(crate) use generate::Emission;
+pub(crate) use splash::{Landing, Splasher};
 
 use glam::{Vec3, Vec4};
 
@@ -66,6 +71,9 @@ impl KeyParticle {
 pub struct Segment {
     id: SegmentId,
     particles: Vec<KeyParticle>,
+    /// Whether an outlet fed it during this step (set by the generation rule, read and cleared
+    /// by the break-up check at the end of the step).
+    fed: bool,
 }
 
 impl Segment {
@@ -82,11 +90,13 @@ impl Segment {
     }
 }
 
-/// Every segment of a world, in id order.
+/// Every segment of a world, in id order, and the splash droplets in flight.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct Streams {
     segments: Vec<Segment>,
     next_id: u64,
+    /// Splash droplets, oldest first: each a lone key particle that does not splash again.
+    droplets: Vec<KeyParticle>,
 }
 
 impl Streams {
@@ -94,22 +104,34 @@ impl Streams {
         &self.segments
     }
 
+    /// Key particles of segments (droplets not counted).
     pub fn particle_count(&self) -> usize {
         self.segments.iter().map(|s| s.particles.len()).sum()
     }
 
+    /// Volume of the segments and the droplets, m³.
     pub fn volume(&self) -> f64 {
         crate::ledger::sum(self.particles().map(KeyParticle::volume))
     }
 
+    /// Every key particle of the segments, then every droplet.
     pub fn particles(&self) -> impl Iterator<Item = &KeyParticle> {
-        self.segments.iter().flat_map(|s| s.particles.iter())
+        let segments = self.segments.iter().flat_map(|s| s.particles.iter());
+        segments.chain(self.droplets.iter())
     }
 
+    /// [`Streams::particles`], to move or resolve.
     pub fn particles_mut(&mut self) -> impl Iterator<Item = &mut KeyParticle> {
-        self.segments
+        let segments = self
+            .segments
             .iter_mut()
-            .flat_map(|s| s.particles.iter_mut())
+            .flat_map(|s| s.particles.iter_mut());
+        segments.chain(self.droplets.iter_mut())
+    }
+
+    /// Splash droplets in flight, oldest first.
+    pub fn droplets(&self) -> &[KeyParticle] {
+        &self.droplets
     }
 
     fn fresh_id(&mut self) -> SegmentId {
