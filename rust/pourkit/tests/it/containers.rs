@@ -118,10 +118,14 @@ fn a_tap_fills_a_cup_at_its_rate_until_it_overflows() {
             (rate / q - 1.0).abs() < 0.01,
             "{model:?}: fills at {rate:e} m³/s, tap {q:e}"
         );
-        assert_eq!(
-            world.ledger().spilled,
-            0.0,
-            "{model:?}: nothing spilled before it is full"
+        // Splashes are on (the default): a few droplets thrown from the cup's surface land
+        // outside it (0.06 % of the emitted volume with key particles), never more than the
+        // splashed fraction.
+        let l = world.ledger();
+        let splashed = WorldParams::default().splash.volume_fraction;
+        assert!(
+            l.spilled < 0.1 * splashed * l.emitted,
+            "{model:?}: only splash droplets spill before it is full: {l:?}"
         );
         let capacity = world.container(id).expect("cup").capacity();
         let v30 = volume_at(&mut world, 30.0);

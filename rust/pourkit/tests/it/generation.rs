@@ -128,7 +128,13 @@ fn fast_flat_jet_keeps_about_path_length_over_d_key_particles() {
 
 #[test]
 fn closing_and_reopening_a_tap_makes_two_segments() {
-    let mut world = World::new(WorldParams::default()).expect("world");
+    // Break-up off: it would part the closed-off piece into drops (splash.rs tests that); this
+    // test is about the generation rule's pieces.
+    let mut world = World::new(WorldParams {
+        break_up: pourkit::BreakUpParams::off(),
+        ..WorldParams::default()
+    })
+    .expect("world");
     let id = world
         .add_tap(tap(Vec3::new(0.0, 1.0, 0.0), Vec3::NEG_Y, 0.5, 30e-6))
         .expect("tap");

@@ -6,6 +6,7 @@ mod determinism;
 mod generation;
 mod hard_cases;
 mod ledger;
+mod splash;
 mod trajectory;
 mod validation;
 
