@@ -1,5 +1,6 @@
 //! A full step of the lab scene (one tap, a cup and a beaker on tracker tracks, the cup
-//! pouring into the beaker), for both models; and level-from-volume inside it.
+//! pouring into the beaker), for both models; and the cost of splashes and break-up in it, on
+//! against off.
 //!
 //! `cargo bench -p pourkit --bench lab`
 
@@ -8,7 +9,10 @@ use std::sync::Arc;
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use pourkit::container::{Cavity, ContainerParams};
 use pourkit::glam::{Quat, Vec3};
-use pourkit::{FallingModel, OneEuroParams, Pose, TapParams, TrackParams, World, WorldParams};
+use pourkit::{
+    BreakUpParams, FallingModel, OneEuroParams, Pose, SplashParams, TapParams, TrackParams, World,
+    WorldParams,
+};
 
 const FRAME: f64 = 1.0 / 60.0;
 
@@ -34,10 +38,17 @@ fn track(keys: &[(f64, Vec3, f32)]) -> Vec<[f64; 8]> {
 
 /// The lab scene run to 7 s: the cup is tipped and pouring into the beaker.
 fn pouring_lab(model: FallingModel) -> World {
-    let params = WorldParams {
+    lab_with(WorldParams {
         model,
-        particles_per_ml: 250.0,
         ..WorldParams::default()
+    })
+}
+
+/// The lab scene with `params` (250 dense particles per mL), run to 7 s.
+fn lab_with(params: WorldParams) -> World {
+    let params = WorldParams {
+        particles_per_ml: 250.0,
+        ..params
     };
     let mut world = World::new(params).expect("valid params");
     world
@@ -111,5 +122,85 @@ fn lab(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, lab);
+/// Steps per measured run of the splash group: one second of the pour, so the cost counts the
+/// droplets and drops of every moment of it, not of one frame.
+const SPLASH_STEPS: u32 = 60;
+
+/// The lab scene from 7 s to 8 s with splashes and break-up on and off: the difference per step
+/// is what they cost. Each run is [`SPLASH_STEPS`] steps: divide its time by that.
+fn splash(c: &mut Criterion) {
+    let mut group = c.benchmark_group("lab_scene_splash_60_steps");
+    group.sample_size(30);
+    let (on, off) = (SplashParams::default(), SplashParams::off());
+    let (up, whole) = (BreakUpParams::default(), BreakUpParams::off());
+    let cases = [
+        (
+            "key_particles/both_off",
+            FallingModel::KeyParticles,
+            off,
+            whole,
+        ),
+        (
+            "key_particles/splash_on",
+            FallingModel::KeyParticles,
+            on,
+            whole,
+        ),
+        (
+            "key_particles/break_up_on",
+            FallingModel::KeyParticles,
+            off,
+            up,
+        ),
+        ("key_particles/both_on", FallingModel::KeyParticles, on, up),
+        (
+            "dense_250_per_mL/both_off",
+            FallingModel::DenseParticles,
+            off,
+            whole,
+        ),
+        (
+            "dense_250_per_mL/both_on",
+            FallingModel::DenseParticles,
+            on,
+            up,
+        ),
+    ];
+    for (name, model, splash, break_up) in cases {
+        let world = lab_with(WorldParams {
+            model,
+            splash,
+            break_up,
+            ..WorldParams::default()
+        });
+        let (mut w, mut splashes, mut breaks, mut droplets) = (world.clone(), 0, 0, 0);
+        for _ in 0..SPLASH_STEPS {
+            let s = w.step(FRAME).expect("valid step");
+            (splashes, breaks, droplets) = (
+                splashes + s.splashes,
+                breaks + s.break_ups,
+                droplets + s.droplets,
+            );
+        }
+        eprintln!(
+            "{name}: {splashes} splashes, {breaks} break-ups, {:.1} droplets in flight on average over {SPLASH_STEPS} steps",
+            f64::from(droplets as u32) / f64::from(SPLASH_STEPS)
+        );
+        group.bench_function(name, |b| {
+            b.iter_batched(
+                || world.clone(),
+                |mut w| {
+                    for _ in 0..SPLASH_STEPS {
+                        w.step(FRAME).expect("valid step");
+                    }
+                    w
+                },
+                BatchSize::SmallInput,
+            );
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, lab, splash);
 criterion_main!(benches);
