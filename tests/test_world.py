@@ -54,7 +54,8 @@ def test_key_particle_follows_the_closed_form_parabola() -> None:
 
 
 def test_closing_and_reopening_makes_two_segments() -> None:
-    world = pourkit.World()
+    # Break-up off: it would part the closed-off piece into drops (test_splash.py checks that).
+    world = pourkit.World(break_up=False)
     tap = world.add_tap((0.0, 1.0, 0.0))
     for _ in range(10):
         world.step(1 / 60)
@@ -102,8 +103,10 @@ def test_dense_model_carries_particle_volumes() -> None:
     volumes = world.dense_particle_volumes()
     assert np.all(volumes == world.dense_particle_volume)
     assert world.dense_particle_volume == pytest.approx(pourkit.ML / 100.0)
-    # All but less than one particle's worth of what is falling is in particles.
-    assert 0.0 <= world.ledger().falling - volumes.sum() < world.dense_particle_volume
+    # All but less than one particle's worth of what is falling is in particles, or in the
+    # splash droplets they threw up.
+    in_particles = volumes.sum() + world.droplet_volumes().sum()
+    assert 0.0 <= world.ledger().falling - in_particles < world.dense_particle_volume
     assert world.key_particle_count == 0
 
 

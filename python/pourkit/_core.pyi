@@ -155,9 +155,25 @@ class World:
         particles_per_ml: float = 250.0,
         spread: float = 0.0,
         seed: int = 0,
+        splash: bool = True,
+        splash_threshold_speed: float = 1.0,
+        splash_volume_fraction: float = 0.03,
+        splash_droplet_volume: float = 5e-8,
+        splash_max_droplets: int = 4,
+        splash_speed_fraction: float = 0.3,
+        splash_cone_slope: float = 0.6,
+        break_up: bool = True,
+        break_up_length: float = 9.02,
     ) -> World:
         """``gravity`` defaults to (0, -9.81, 0) m/s²; ``join_distance`` is D, m;
-        ``spread`` is the random spread, m/s per √s (0: off); ``seed`` seeds it."""
+        ``spread`` is the random spread, m/s per √s (0: off); ``seed`` seeds it and the splashes.
+
+        ``splash``: liquid landing on held liquid or the ground faster than
+        ``splash_threshold_speed`` (m/s) throws up to ``splash_max_droplets`` droplets carrying
+        ``splash_volume_fraction`` of it, each ``splash_droplet_volume`` m³ at the threshold
+        speed (smaller as the impact is faster), at ``splash_speed_fraction`` of the impact speed
+        in a cone of slope ``splash_cone_slope`` around up. ``break_up``: a segment no outlet
+        feeds breaks where it is longer than ``break_up_length`` radii of its thread."""
     @property
     def model(self) -> Literal["key_particles", "dense_particles"]: ...
     @property
@@ -169,6 +185,12 @@ class World:
     @property
     def dense_particle_volume(self) -> float:
         """Volume of one dense particle, m³."""
+    @property
+    def splash(self) -> bool:
+        """Whether landing liquid splashes."""
+    @property
+    def break_up(self) -> bool:
+        """Whether unfed segments break into drops."""
     def add_tap(
         self,
         position: _Vec3,
@@ -196,6 +218,9 @@ class World:
     def segment_count(self) -> int: ...
     @property
     def dense_particle_count(self) -> int: ...
+    @property
+    def droplet_count(self) -> int:
+        """Splash droplets in flight (not counted in ``key_particle_count``)."""
     def key_particle_positions(self) -> NDArray[np.float32]:
         """(K, 3) positions, m, segment by segment, head first."""
     def key_particle_velocities(self) -> NDArray[np.float32]:
@@ -208,6 +233,14 @@ class World:
         """(K,) id of the segment of each key particle."""
     def segment_ids(self) -> NDArray[np.uint64]:
         """(S,) ids of the segments, in the order their key particles are listed."""
+    def droplet_positions(self) -> NDArray[np.float32]:
+        """(M, 3) positions of the splash droplets, m, oldest first."""
+    def droplet_velocities(self) -> NDArray[np.float32]:
+        """(M, 3) velocities, m/s."""
+    def droplet_volumes(self) -> NDArray[np.float64]:
+        """(M,) volumes, m³ (counted as falling on the ledger)."""
+    def droplet_colors(self) -> NDArray[np.float32]:
+        """(M, 4) linear RGBA."""
     def dense_particle_positions(self) -> NDArray[np.float32]:
         """(N, 3) positions, m."""
     def dense_particle_volumes(self) -> NDArray[np.float64]:
@@ -254,6 +287,8 @@ class World:
         """(linear m/s, angular rad/s) over the last step."""
     def stream_meshes(self, sides: int = 12, rings_between: int = 4, cap_rings: int = 3) -> list[tuple[int, Mesh]]:
         """The envelope of each segment of falling liquid: (segment id, closed mesh)."""
+    def droplet_mesh(self, sides: int = 12, cap_rings: int = 3) -> Mesh:
+        """Every splash droplet as one mesh: each a closed round drop of its volume."""
     def liquid_mesh(self, container: ContainerId, surface_spacing: float = 0.005) -> Mesh:
         """The held liquid as a closed mesh, world coordinates."""
     def glass_mesh(

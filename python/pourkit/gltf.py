@@ -5,7 +5,7 @@ colours without a material, and viewers then ignore alpha, so each primitive the
 material with ``alphaMode: BLEND`` through pygltflib: glass is a faint tint, liquid keeps its
 vertex colours (glTF multiplies them by the material's base colour, here white).
 
-A run is written as one GLB that plays: every frame's liquid (held bodies, streams, particles)
+A run is written as one GLB that plays: every frame's liquid (held bodies, streams, droplets, particles)
 is a node whose scale is animated with STEP interpolation (1 while its frame shows, 0 otherwise);
 containers are one node each, moved by translation and rotation channels. Morph targets would
 need the same vertex count in every frame, which a stream that grows, breaks and lands does not
@@ -74,7 +74,8 @@ def to_trimesh(mesh: Mesh) -> trimesh.Trimesh:
 
 
 def liquid_meshes(world: pourkit.World, options: MeshOptions | None = None) -> list[SceneMesh]:
-    """Held liquid, streams and dense particles of ``world`` now, in world coordinates."""
+    """Held liquid, streams, splash droplets (one mesh, named "droplets", drawn like streams) and
+    dense particles of ``world`` now, in world coordinates."""
     o = options or MeshOptions()
     out: list[SceneMesh] = []
     for c in world.containers():
@@ -83,6 +84,8 @@ def liquid_meshes(world: pourkit.World, options: MeshOptions | None = None) -> l
             out.append(SceneMesh(f"{world.container_name(c)} liquid", "liquid", body))
     for segment, mesh in world.stream_meshes(sides=o.sides, rings_between=o.rings_between, cap_rings=o.cap_rings):
         out.append(SceneMesh(f"stream {segment}", "stream", mesh))
+    if world.droplet_count:
+        out.append(SceneMesh("droplets", "stream", world.droplet_mesh(sides=o.sides, cap_rings=o.cap_rings)))
     if world.dense_particle_count:
         if o.dense_style == "spheres":
             particles = world.dense_particle_spheres(radius=o.particle_size / 2)

@@ -4,7 +4,10 @@
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pourkit::container::ContainerParams;
 use pourkit::glam::{Quat, Vec3, Vec4};
-use pourkit::{ContainerId, FallingModel, TapId, TapParams, TrackParams, World, WorldParams};
+use pourkit::{
+    BreakUpParams, ContainerId, FallingModel, SplashParams, TapId, TapParams, TrackParams, World,
+    WorldParams,
+};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
@@ -91,7 +94,17 @@ impl PyWorld {
         particles_per_ml = 250.0,
         spread = 0.0,
         seed = 0,
+        splash = true,
+        splash_threshold_speed = 1.0,
+        splash_volume_fraction = 0.03,
+        splash_droplet_volume = 5e-8,
+        splash_max_droplets = 4,
+        splash_speed_fraction = 0.3,
+        splash_cone_slope = 0.6,
+        break_up = true,
+        break_up_length = 9.02,
     ))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         model: &str,
         gravity: [f32; 3],
@@ -100,6 +113,15 @@ impl PyWorld {
         particles_per_ml: f64,
         spread: f32,
         seed: u64,
+        splash: bool,
+        splash_threshold_speed: f32,
+        splash_volume_fraction: f64,
+        splash_droplet_volume: f64,
+        splash_max_droplets: u32,
+        splash_speed_fraction: f32,
+        splash_cone_slope: f32,
+        break_up: bool,
+        break_up_length: f32,
     ) -> PyResult<Self> {
         let params = WorldParams {
             gravity: Vec3::from_array(gravity),
@@ -109,6 +131,19 @@ impl PyWorld {
             particles_per_ml,
             spread,
             seed,
+            splash: SplashParams {
+                enabled: splash,
+                threshold_speed: splash_threshold_speed,
+                volume_fraction: splash_volume_fraction,
+                droplet_volume: splash_droplet_volume,
+                max_droplets: splash_max_droplets,
+                speed_fraction: splash_speed_fraction,
+                cone_slope: splash_cone_slope,
+            },
+            break_up: BreakUpParams {
+                enabled: break_up,
+                length: break_up_length,
+            },
         };
         World::new(params).map(Self).map_err(to_py)
     }
@@ -135,6 +170,18 @@ impl PyWorld {
     #[getter]
     fn dense_particle_volume(&self) -> f64 {
         self.0.params().dense_particle_volume()
+    }
+
+    /// Whether landing liquid splashes.
+    #[getter]
+    fn splash(&self) -> bool {
+        self.0.params().splash.enabled
+    }
+
+    /// Whether unfed segments break into drops.
+    #[getter]
+    fn break_up(&self) -> bool {
+        self.0.params().break_up.enabled
     }
 
     #[pyo3(signature = (
@@ -208,6 +255,11 @@ impl PyWorld {
         self.0.dense_particle_count()
     }
 
+    #[getter]
+    fn droplet_count(&self) -> usize {
+        self.0.droplets().len()
+    }
+
     fn key_particle_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec3_array(py, self.key_particles().map(|p| p.position()))
     }
@@ -238,6 +290,23 @@ impl PyWorld {
 
     fn segment_ids<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
         convert::vector(py, self.0.segments().iter().map(|s| s.id().0).collect())
+    }
+
+    fn droplet_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
+        convert::vec3_array(py, self.0.droplets().iter().map(|p| p.position()))
+    }
+
+    fn droplet_velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
+        let droplets = self.0.droplets().iter();
+        convert::vec3_array(py, droplets.map(|p| self.0.key_particle_velocity(p)))
+    }
+
+    fn droplet_volumes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        convert::vector(py, self.0.droplets().iter().map(|p| p.volume()).collect())
+    }
+
+    fn droplet_colors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
+        convert::vec4_array(py, self.0.droplets().iter().map(|p| p.color()))
     }
 
     fn dense_particle_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
@@ -271,6 +340,18 @@ impl PyWorld {
             .into_iter()
             .map(|(id, m)| (id.0, PyMesh(m)))
             .collect())
+    }
+
+    /// Every splash droplet as one mesh: each a closed round drop of its volume.
+    #[pyo3(signature = (sides = 12, cap_rings = 3))]
+    fn droplet_mesh(&self, sides: u32, cap_rings: u32) -> PyResult<PyMesh> {
+        let params = pourkit::EnvelopeParams {
+            sides,
+            cap_rings,
+            ..pourkit::EnvelopeParams::default()
+        };
+        params.validate().map_err(to_py)?;
+        Ok(PyMesh(pourkit::envelope::world_droplets(&self.0, &params)))
     }
 
     /// The liquid held by `container` as a closed mesh in world coordinates (empty when it is
@@ -498,7 +579,7 @@ impl PyWorld {
 
     fn __repr__(&self) -> String {
         format!(
-            "World(model={:?}, time={}, taps={}, containers={}, key_particles={}, segments={}, dense_particles={})",
+            "World(model={:?}, time={}, taps={}, containers={}, key_particles={}, segments={}, dense_particles={}, droplets={})",
             model_name(self.0.params().model),
             self.0.time(),
             self.0.taps().count(),
@@ -506,6 +587,7 @@ impl PyWorld {
             self.0.key_particle_count(),
             self.0.segments().len(),
             self.0.dense_particle_count(),
+            self.0.droplets().len(),
         )
     }
 }
