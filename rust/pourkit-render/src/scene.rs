@@ -1,9 +1,9 @@
-//! What to draw of a [`World`]: the ground, each container's glass and liquid, the streams,
-//! and the dense particles.
+//! What to draw of a [`World`]: the ground, each container's glass and liquid, the streams and
+//! their splash droplets, and the dense particles.
 
 use glam::{Vec3, Vec4};
 use pourkit::container::{container_liquid, glass};
-use pourkit::envelope::{billboards, world_envelopes};
+use pourkit::envelope::{billboards, world_droplets, world_envelopes};
 use pourkit::{EnvelopeParams, MeshBuffers, World};
 
 use crate::camera::Camera;
@@ -26,7 +26,8 @@ pub const SURFACE_SPACING: f32 = 0.005;
 ///   target, at the world's ground height);
 /// - each container's glass ([`glass`] of its cavity, [`GLASS_THICKNESS`] thick, tinted
 ///   [`GLASS_TINT`], moved to its pose) and held liquid ([`container_liquid`]);
-/// - each stream segment's envelope ([`world_envelopes`] with default parameters);
+/// - each stream segment's envelope ([`world_envelopes`] with default parameters) and the splash
+///   droplets as one mesh of closed drops ([`world_droplets`]);
 /// - the dense particles as camera-facing squares of side `particle_size`, m ([`billboards`]).
 ///
 /// Empty meshes (an empty cup, no particles) are left out.
@@ -76,6 +77,10 @@ pub fn world_meshes(
     for (_, envelope) in world_envelopes(world, &EnvelopeParams::default()) {
         meshes.push((envelope, Material::Liquid));
     }
+    meshes.push((
+        world_droplets(world, &EnvelopeParams::default()),
+        Material::Liquid,
+    ));
     let positions: Vec<Vec3> = world.dense_particle_positions().collect();
     let colors: Vec<Vec4> = world.dense_particle_colors().collect();
     meshes.push((

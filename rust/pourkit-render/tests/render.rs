@@ -259,6 +259,26 @@ fn world_with_a_tap_and_a_cup_renders_liquid_inside_the_rim() {
 }
 
 #[test]
+fn world_meshes_draw_splash_droplets_as_liquid() {
+    let mut world = World::new(WorldParams::default()).expect("default parameters are valid");
+    world.add_tap(TapParams::default()).expect("a valid tap");
+    let mut steps = 0;
+    while world.droplets().is_empty() {
+        world.step(1.0 / 60.0).expect("the step succeeds");
+        steps += 1;
+        assert!(steps < 120, "a tap 35 cm up splashes on the ground");
+    }
+    let camera = camera(Vec3::new(0.0, 0.3, 0.6), Vec3::ZERO, 320, 240);
+    let drops = pourkit::envelope::world_droplets(&world, &pourkit::EnvelopeParams::default());
+    let meshes = world_meshes(&world, &camera, 0.004);
+    assert!(
+        meshes
+            .iter()
+            .any(|(m, k)| *k == Material::Liquid && *m == drops)
+    );
+}
+
+#[test]
 fn save_png_round_trips() {
     let mut renderer = renderer();
     let camera = camera(Vec3::new(0.0, 0.0, 0.5), Vec3::ZERO, 33, 17);
