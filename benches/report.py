@@ -15,6 +15,9 @@ plots into a folder (default ``benches/report/``). Every error is against a clos
   upright and tilted;
 - frame rates: the lab scene at 30, 60, 90, 144 Hz and random frame times against 1000 Hz.
 
+The sweep's scenes run with splashes and break-up off (the closed forms know neither); the lab
+scene runs with them on, as a world is made, and their cost is shown on against off.
+
 Times are wall times of the Python calls (``World.step``, ``World.stream_meshes``, …) on this
 machine: medians over the measured frames.
 """
@@ -198,7 +201,14 @@ def timed(call: Callable[[], object]) -> int:
 
 
 def jet_world(model: str, join_distance: float = 0.02, particles_per_ml: float = 250.0) -> pourkit.World:
-    world = pourkit.World(model=model, join_distance=join_distance, particles_per_ml=particles_per_ml)  # type: ignore[arg-type]
+    """The free jet, splashes and break-up off: the references know neither."""
+    world = pourkit.World(
+        model=model,  # type: ignore[arg-type]
+        join_distance=join_distance,
+        particles_per_ml=particles_per_ml,
+        splash=False,
+        break_up=False,
+    )
     world.add_tap(tuple(JET_POSITION), direction=tuple(JET_VELOCITY), speed=0.5, flow_rate=JET_FLOW)
     return world
 
@@ -318,7 +328,7 @@ def measure_dense(particles_per_ml: float, sweep: Sweep) -> Row:
 
 def arrival_curve(model: str, hz: float = 60.0, **params: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Frame times and the box's held volume at each, from the tap opening at t = 0."""
-    world = pourkit.World(model=model, **params)  # type: ignore[arg-type]
+    world = pourkit.World(model=model, splash=False, break_up=False, **params)  # type: ignore[arg-type]
     world.add_tap((0.0, ARRIVAL_HEIGHT, 0.0), speed=ARRIVAL_SPEED, flow_rate=JET_FLOW)
     box = world.add_container(pourkit.Box(*ARRIVAL_BOX))
     steps = round(ARRIVAL_SECONDS * hz)
@@ -511,6 +521,45 @@ def table1(sweep: Sweep) -> list[dict[str, Any]]:
     return out
 
 
+# --- splashes and break-up ----------------------------------------------------------------------
+
+#: (name, splash, break_up) of the settings compared.
+SPLASH_SETTINGS = (("both off", False, False), ("splash", True, False), ("break-up", False, True), ("both on", True, True))
+
+
+def splash_costs(sweep: Sweep, repeats: int = 3) -> list[dict[str, Any]]:
+    """The lab scene's pour (the Table 1 window) with splashes and break-up on and off: the
+    median step time (the least of ``repeats`` runs, against the shared machine's noise), the
+    droplets in flight and the segments."""
+    out = []
+    start, end = sweep.table1_window
+    dt = 1.0 / 60
+    for model in ("key_particles", "dense_particles"):
+        for name, splash, break_up in SPLASH_SETTINGS:
+            medians, droplets, segments = [], [], []
+            for _ in range(repeats):
+                ppm = sweep.table1_particles_per_ml
+                world = lab_scene(model, join_distance=0.02, particles_per_ml=ppm, splash=splash, break_up=break_up).world
+                while world.time < start - 1e-9:
+                    world.step(dt)
+                steps = []
+                while world.time < end - 1e-9:
+                    steps.append(timed(lambda: world.step(dt)))
+                    droplets.append(world.droplet_count)
+                    segments.append(world.segment_count)
+                medians.append(statistics.median(steps) / 1e3)
+            out.append(
+                {
+                    "model": model,
+                    "setting": name,
+                    "step_us": min(medians),
+                    "droplets": statistics.fmean(droplets),
+                    "segments": statistics.fmean(segments),
+                }
+            )
+    return out
+
+
 # --- writing -----------------------------------------------------------------------------------
 
 
@@ -646,8 +695,27 @@ def plot_arrival(path: Path) -> None:
     plt.close(fig)
 
 
+def splash_table(splashes: list[dict[str, Any]]) -> list[str]:
+    """Rows of the splash section, each with its extra cost against both off."""
+    off = {r["model"]: r["step_us"] for r in splashes if r["setting"] == "both off"}
+    return [
+        "| model | splash, break-up | step µs | extra µs | droplets in flight | segments |",
+        "|---|---|---|---|---|---|",
+        *[
+            f"| {r['model']} | {r['setting']} | {r['step_us']:.2f} | {r['step_us'] - off[r['model']]:+.2f} "
+            f"| {r['droplets']:.1f} | {r['segments']:.1f} |"
+            for r in splashes
+        ],
+    ]
+
+
 def markdown(
-    rows: list[Row], levels: list[dict[str, Any]], rates: list[dict[str, Any]], t1: list[dict[str, Any]], sweep: Sweep
+    rows: list[Row],
+    levels: list[dict[str, Any]],
+    rates: list[dict[str, Any]],
+    t1: list[dict[str, Any]],
+    sweep: Sweep,
+    splashes: list[dict[str, Any]] | None = None,
 ) -> str:
     dense, key = (next(r for r in t1 if r["model"] == m) for m in ("dense_particles", "key_particles"))
     parts = [
@@ -727,6 +795,17 @@ def markdown(
         "the seed measured 65 → 110 fps (1.69×) on its GPU.",
         "",
     ]
+    if splashes:
+        parts += [
+            "## Splashes and break-up: what they cost",
+            "",
+            f"The lab scene's pour ({sweep.table1_window[0]:g}–{sweep.table1_window[1]:g} s at 60 Hz; dense at "
+            f"{sweep.table1_particles_per_ml:g} per mL), `World.step` from Python: the least of three medians. "
+            "The same scene from Rust without Python's overhead: `cargo bench -p pourkit --bench lab`.",
+            "",
+            *splash_table(splashes),
+            "",
+        ]
     return "\n".join(parts)
 
 
@@ -740,21 +819,22 @@ def run(out: Path, sweep: Sweep) -> str:
     ]
     jobs += [(lambda n=n: measure_dense(n, sweep)) for n in sweep.particles_per_ml]  # type: ignore[misc]
     rows = [job() for job in tqdm(jobs, desc="sweep", unit="setting")]
-    with tqdm(total=3, desc="levels, frame rates, table 1") as bar:
+    with tqdm(total=4, desc="levels, frame rates, table 1, splashes") as bar:
         levels = level_errors()
         bar.update()
         rates = frame_rate_table(sweep)
         bar.update()
         t1 = table1(sweep)
         bar.update()
+        splashes = splash_costs(sweep)
+        bar.update()
     plot_pareto(rows, out / "pareto.png")
     plot_envelope(rows, out / "envelope.png")
     plot_arrival(out / "arrival.png")
-    text = markdown(rows, levels, rates, t1, sweep)
+    text = markdown(rows, levels, rates, t1, sweep, splashes)
     (out / "report.md").write_text(text)
-    (out / "report.json").write_text(
-        json.dumps({"sweep": [asdict(r) for r in rows], "levels": levels, "frame_rates": rates, "table1": t1}, indent=2) + "\n"
-    )
+    figures = {"sweep": [asdict(r) for r in rows], "levels": levels, "frame_rates": rates, "table1": t1, "splashes": splashes}
+    (out / "report.json").write_text(json.dumps(figures, indent=2) + "\n")
     return text
 
 

@@ -32,7 +32,9 @@ def test_render_image_is_rgba_and_shows_liquid() -> None:
 
 
 def test_stream_appears_where_the_camera_says() -> None:
-    world = pourkit.World()
+    # Splashes off: this measures where the stream itself is drawn, and droplets thrown off the
+    # ground land in other columns (test_splash.py checks that they are drawn).
+    world = pourkit.World(splash=False)
     world.add_tap((0.0, 0.3, 0.0), flow_rate=60 * pourkit.ML, color=(0.1, 0.3, 1.0, 0.9))
     for _ in range(30):
         world.step(1 / 60)
