@@ -126,77 +126,75 @@ fn lab(c: &mut Criterion) {
 /// droplets and drops of every moment of it, not of one frame.
 const SPLASH_STEPS: u32 = 60;
 
+/// `world` stepped [`SPLASH_STEPS`] times.
+fn pour_on(mut world: World) -> World {
+    for _ in 0..SPLASH_STEPS {
+        world.step(FRAME).expect("valid step");
+    }
+    world
+}
+
 /// The lab scene from 7 s to 8 s with splashes and break-up on and off: the difference per step
-/// is what they cost. Each run is [`SPLASH_STEPS`] steps: divide its time by that.
+/// is what they cost. Each criterion run is [`SPLASH_STEPS`] steps: divide its time by that.
+///
+/// On a shared machine the same bench moves by tens of per cent between runs, more than the
+/// features cost, so the group first prints the least time per step of many runs of each case
+/// taken in turn (the least is what the code costs; noise only adds).
 fn splash(c: &mut Criterion) {
-    let mut group = c.benchmark_group("lab_scene_splash_60_steps");
-    group.sample_size(30);
     let (on, off) = (SplashParams::default(), SplashParams::off());
     let (up, whole) = (BreakUpParams::default(), BreakUpParams::off());
+    let (key, dense) = (FallingModel::KeyParticles, FallingModel::DenseParticles);
     let cases = [
-        (
-            "key_particles/both_off",
-            FallingModel::KeyParticles,
-            off,
-            whole,
-        ),
-        (
-            "key_particles/splash_on",
-            FallingModel::KeyParticles,
-            on,
-            whole,
-        ),
-        (
-            "key_particles/break_up_on",
-            FallingModel::KeyParticles,
-            off,
-            up,
-        ),
-        ("key_particles/both_on", FallingModel::KeyParticles, on, up),
-        (
-            "dense_250_per_mL/both_off",
-            FallingModel::DenseParticles,
-            off,
-            whole,
-        ),
-        (
-            "dense_250_per_mL/both_on",
-            FallingModel::DenseParticles,
-            on,
-            up,
-        ),
+        ("key_particles/both_off", key, off, whole, 200),
+        ("key_particles/splash_on", key, on, whole, 200),
+        ("key_particles/break_up_on", key, off, up, 200),
+        ("key_particles/both_on", key, on, up, 200),
+        ("dense_250_per_mL/both_off", dense, off, whole, 8),
+        ("dense_250_per_mL/both_on", dense, on, up, 8),
     ];
-    for (name, model, splash, break_up) in cases {
-        let world = lab_with(WorldParams {
-            model,
-            splash,
-            break_up,
-            ..WorldParams::default()
-        });
-        let (mut w, mut splashes, mut breaks, mut droplets) = (world.clone(), 0, 0, 0);
+    let worlds: Vec<World> = cases
+        .iter()
+        .map(|&(_, model, splash, break_up, _)| {
+            lab_with(WorldParams {
+                model,
+                splash,
+                break_up,
+                ..WorldParams::default()
+            })
+        })
+        .collect();
+    let mut least = vec![f64::INFINITY; cases.len()];
+    for round in 0..200 {
+        for (i, world) in worlds.iter().enumerate() {
+            if round < cases[i].4 {
+                let w = world.clone();
+                let start = std::time::Instant::now();
+                std::hint::black_box(pour_on(w));
+                least[i] = least[i].min(start.elapsed().as_secs_f64() / f64::from(SPLASH_STEPS));
+            }
+        }
+    }
+    for (i, (name, ..)) in cases.iter().enumerate() {
+        let (mut w, mut splashes, mut breaks, mut droplets) = (worlds[i].clone(), 0, 0, 0);
         for _ in 0..SPLASH_STEPS {
             let s = w.step(FRAME).expect("valid step");
-            (splashes, breaks, droplets) = (
-                splashes + s.splashes,
-                breaks + s.break_ups,
-                droplets + s.droplets,
-            );
+            (splashes, breaks) = (splashes + s.splashes, breaks + s.break_ups);
+            droplets += s.droplets;
         }
+        let off = least[if i < 4 { 0 } else { 4 }];
         eprintln!(
-            "{name}: {splashes} splashes, {breaks} break-ups, {:.1} droplets in flight on average over {SPLASH_STEPS} steps",
+            "{name}: least {:.2} µs a step ({:+.2} µs against both off) of {} runs; {splashes} splashes, {breaks} break-ups, {:.1} droplets in flight on average",
+            least[i] * 1e6,
+            (least[i] - off) * 1e6,
+            cases[i].4,
             f64::from(droplets as u32) / f64::from(SPLASH_STEPS)
         );
-        group.bench_function(name, |b| {
-            b.iter_batched(
-                || world.clone(),
-                |mut w| {
-                    for _ in 0..SPLASH_STEPS {
-                        w.step(FRAME).expect("valid step");
-                    }
-                    w
-                },
-                BatchSize::SmallInput,
-            );
+    }
+    let mut group = c.benchmark_group("lab_scene_splash_60_steps");
+    group.sample_size(30);
+    for ((name, ..), world) in cases.iter().zip(&worlds) {
+        group.bench_function(*name, |b| {
+            b.iter_batched(|| world.clone(), pour_on, BatchSize::SmallInput);
         });
     }
     group.finish();

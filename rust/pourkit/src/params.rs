@@ -144,9 +144,15 @@ pub(crate) fn unit_direction(argument: &'static str, value: Vec3) -> Result<Vec3
         })
 }
 
-/// Splashes (see [`splash`](crate::splash) for the model): where falling liquid moves into held
-/// liquid or the ground faster than `threshold_speed`, a few droplets leave the impact point,
-/// carrying `volume_fraction` of what landed, and fall back like any falling liquid.
+/// Splashes: where falling liquid moves into held liquid or the ground faster than
+/// `threshold_speed`, a few droplets leave the impact point, carrying `volume_fraction` of what
+/// landed, and fall back like any falling liquid ([`World::droplets`](crate::World::droplets)).
+///
+/// A key particle of volume `V` landing at speed `u` throws `n = f V u / (v_d u_s)` droplets
+/// (`f` = `volume_fraction`, `v_d` = `droplet_volume`, `u_s` = `threshold_speed`), rounded up
+/// or down at random so that the mean is right, at most `max_droplets`; none when `n` rounds to
+/// 0. A dense particle landing that fast is thrown back up whole with probability `f`. The
+/// README's model section says why.
 ///
 /// Error names are the Python keywords: `splash_` and the field.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -217,9 +223,10 @@ impl SplashParams {
     }
 }
 
-/// Break-up (see [`splash`](crate::splash)): a falling segment that no outlet feeds any more
-/// breaks between two neighbouring key particles wherever the thread of liquid between them is
-/// longer than `length` times its radius.
+/// Break-up: a falling segment that no outlet feeds any more breaks between two neighbouring key
+/// particles `a`, `b` at distance `d` wherever the thread of liquid between them is longer than
+/// `length` times its radius `r = sqrt((V_a + V_b) / (2π d))`; volume only moves between
+/// segments.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BreakUpParams {
     /// Whether unfed segments break into drops. Default true.

@@ -4,9 +4,9 @@
 //! An impact splashes when the liquid moves into the surface (down, relative to the container's
 //! liquid at that point, or to the ground) faster than `u_s`
 //! ([`SplashParams::threshold_speed`]), a stand-in for the splashing thresholds measured for
-//! drops (Mundo, Sommerfeld & Tropea, Int. J. Multiphase Flow 21, 1995: `K = We^½ Re^¼ > 57.7`,
-//! which for millimetre water drops is an impact speed of about 1 m/s). Liquid that runs into a
-//! wall does not splash; an empty container's floor does.
+//! drops (Mundo, Sommerfeld & Tropea, Int. J. Multiphase Flow 21, 1995: `K = We^½ Re^¼ > 57.7`
+//! on a solid surface, which for water drops of 4 to 2 mm is an impact speed of 1 to 1.5 m/s).
+//! Liquid that runs into a wall does not splash; an empty container's floor does.
 //!
 //! A key particle of volume `V` landing at speed `u > u_s` throws droplets carrying `f V`
 //! (`f` = [`SplashParams::volume_fraction`]; the rest joins as before). Faster impacts make
