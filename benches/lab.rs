@@ -1,6 +1,7 @@
 //! A full step of the lab scene (one tap, a cup and a beaker on tracker tracks, the cup
-//! pouring into the beaker), for both models; and what the held liquid's motion (slosh and
-//! swirl) adds to a step: the lab scene, and one cup shaken and spun, each with it on and off.
+//! pouring into the beaker), for both models; what the held liquid's motion (slosh and swirl)
+//! adds to a step (the lab scene, and one cup shaken and spun, each with it on and off); and the
+//! cost of splashes and break-up in it, on against off.
 //!
 //! `cargo bench -p pourkit --bench lab`
 
@@ -10,7 +11,8 @@ use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
 use pourkit::container::{Cavity, ContainerParams};
 use pourkit::glam::{Quat, Vec3};
 use pourkit::{
-    FallingModel, LiquidParams, OneEuroParams, Pose, TapParams, TrackParams, World, WorldParams,
+    BreakUpParams, FallingModel, LiquidParams, OneEuroParams, Pose, SplashParams, TapParams,
+    TrackParams, World, WorldParams,
 };
 
 const FRAME: f64 = 1.0 / 60.0;
@@ -44,13 +46,21 @@ const STILL: LiquidParams = LiquidParams {
     density: 1000.0,
 };
 
+
 /// The lab scene run to 7 s: the cup is tipped and pouring into the beaker.
 fn pouring_lab(model: FallingModel, liquid: LiquidParams) -> World {
-    let params = WorldParams {
+    lab_with(WorldParams {
         model,
-        particles_per_ml: 250.0,
         liquid,
         ..WorldParams::default()
+    })
+}
+
+/// The lab scene with `params` (250 dense particles per mL), run to 7 s.
+fn lab_with(params: WorldParams) -> World {
+    let params = WorldParams {
+        particles_per_ml: 250.0,
+        ..params
     };
     let mut world = World::new(params).expect("valid params");
     world
@@ -201,5 +211,83 @@ fn liquid_motion(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, lab, liquid_motion);
+/// Steps per measured run of the splash group: one second of the pour, so the cost counts the
+/// droplets and drops of every moment of it, not of one frame.
+const SPLASH_STEPS: u32 = 60;
+
+/// `world` stepped [`SPLASH_STEPS`] times.
+fn pour_on(mut world: World) -> World {
+    for _ in 0..SPLASH_STEPS {
+        world.step(FRAME).expect("valid step");
+    }
+    world
+}
+
+/// The lab scene from 7 s to 8 s with splashes and break-up on and off: the difference per step
+/// is what they cost. Each criterion run is [`SPLASH_STEPS`] steps: divide its time by that.
+///
+/// On a shared machine the same bench moves by tens of per cent between runs, more than the
+/// features cost, so the group first prints the least time per step of many runs of each case
+/// taken in turn (the least is what the code costs; noise only adds).
+fn splash(c: &mut Criterion) {
+    let (on, off) = (SplashParams::default(), SplashParams::off());
+    let (up, whole) = (BreakUpParams::default(), BreakUpParams::off());
+    let (key, dense) = (FallingModel::KeyParticles, FallingModel::DenseParticles);
+    let cases = [
+        ("key_particles/both_off", key, off, whole, 200),
+        ("key_particles/splash_on", key, on, whole, 200),
+        ("key_particles/break_up_on", key, off, up, 200),
+        ("key_particles/both_on", key, on, up, 200),
+        ("dense_250_per_mL/both_off", dense, off, whole, 8),
+        ("dense_250_per_mL/both_on", dense, on, up, 8),
+    ];
+    let worlds: Vec<World> = cases
+        .iter()
+        .map(|&(_, model, splash, break_up, _)| {
+            lab_with(WorldParams {
+                model,
+                splash,
+                break_up,
+                ..WorldParams::default()
+            })
+        })
+        .collect();
+    let mut least = vec![f64::INFINITY; cases.len()];
+    for round in 0..200 {
+        for (i, world) in worlds.iter().enumerate() {
+            if round < cases[i].4 {
+                let w = world.clone();
+                let start = std::time::Instant::now();
+                std::hint::black_box(pour_on(w));
+                least[i] = least[i].min(start.elapsed().as_secs_f64() / f64::from(SPLASH_STEPS));
+            }
+        }
+    }
+    for (i, (name, ..)) in cases.iter().enumerate() {
+        let (mut w, mut splashes, mut breaks, mut droplets) = (worlds[i].clone(), 0, 0, 0);
+        for _ in 0..SPLASH_STEPS {
+            let s = w.step(FRAME).expect("valid step");
+            (splashes, breaks) = (splashes + s.splashes, breaks + s.break_ups);
+            droplets += s.droplets;
+        }
+        let off = least[if i < 4 { 0 } else { 4 }];
+        eprintln!(
+            "{name}: least {:.2} µs a step ({:+.2} µs against both off) of {} runs; {splashes} splashes, {breaks} break-ups, {:.1} droplets in flight on average",
+            least[i] * 1e6,
+            (least[i] - off) * 1e6,
+            cases[i].4,
+            f64::from(droplets as u32) / f64::from(SPLASH_STEPS)
+        );
+    }
+    let mut group = c.benchmark_group("lab_scene_splash_60_steps");
+    group.sample_size(30);
+    for ((name, ..), world) in cases.iter().zip(&worlds) {
+        group.bench_function(*name, |b| {
+            b.iter_batched(|| world.clone(), pour_on, BatchSize::SmallInput);
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, lab, liquid_motion, splash);
 criterion_main!(benches);

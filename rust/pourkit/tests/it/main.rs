@@ -9,6 +9,7 @@ mod ledger;
 mod liquid_motion;
 mod properties;
 mod regressions;
+mod splash;
 mod trajectory;
 mod validation;
 
