@@ -46,7 +46,6 @@ const STILL: LiquidParams = LiquidParams {
     density: 1000.0,
 };
 
-
 /// The lab scene run to 7 s: the cup is tipped and pouring into the beaker.
 fn pouring_lab(model: FallingModel, liquid: LiquidParams) -> World {
     lab_with(WorldParams {

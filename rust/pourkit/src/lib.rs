@@ -53,9 +53,7 @@ pub use glam;
 pub use handles::{ContainerId, SegmentId, TapId};
 pub use ledger::Ledger;
 pub use mesh::MeshBuffers;
-pub use params::{
-    BreakUpParams, FallingModel, LiquidParams, SplashParams, TapParams, WorldParams,
-};
+pub use params::{BreakUpParams, FallingModel, LiquidParams, SplashParams, TapParams, WorldParams};
 pub use pose::{OneEuroParams, Pose, PoseTrack, TrackParams};
 pub use stream::{KeyParticle, Segment};
 pub use tap::Tap;
