@@ -130,6 +130,16 @@ impl LiquidParams {
     /// Largest damping ratio accepted: far past critical (1), where the surface creeps back.
     pub const MAX_DAMPING: f64 = 10.0;
 
+    /// The defaults with slosh and swirl off: the surface stays level in the world.
+    #[must_use]
+    pub fn still() -> Self {
+        Self {
+            slosh: false,
+            swirl: false,
+            ..Self::default()
+        }
+    }
+
     /// Checks every field.
     ///
     /// # Errors

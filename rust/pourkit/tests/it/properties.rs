@@ -29,8 +29,8 @@ use pourkit::container::container_liquid;
 use pourkit::envelope::world_envelopes;
 use pourkit::glam::{Quat, Vec4};
 use pourkit::{
-    Cavity, ContainerId, ContainerParams, EnvelopeParams, MeshBuffers, OneEuroParams, Pose,
-    PourError, StepStats, TapId, TrackParams,
+    Cavity, ContainerId, ContainerParams, EnvelopeParams, LiquidParams, MeshBuffers, OneEuroParams,
+    Pose, PourError, StepStats, TapId, TrackParams,
 };
 
 /// The seed every run starts from, unless `PROPTEST_RNG_SEED` is set.
@@ -355,14 +355,20 @@ fn world_params() -> impl Strategy<Value = WorldParams> {
         log_uniform(0.5, 20.0),
         prop_oneof![Just(0.0_f32), 0.0f32..0.5],
         any::<u64>(),
+        any::<bool>(),
     )
         .prop_map(
-            |(model, join_distance, particles_per_ml, spread, seed)| WorldParams {
+            |(model, join_distance, particles_per_ml, spread, seed, still)| WorldParams {
                 model,
                 join_distance: join_distance as f32,
                 particles_per_ml,
                 spread,
                 seed,
+                liquid: if still {
+                    LiquidParams::still()
+                } else {
+                    LiquidParams::default()
+                },
                 ..WorldParams::default()
             },
         )
@@ -646,8 +652,12 @@ fn step_is_accounted(before: &Before, world: &World, stats: &StepStats) {
         let c = world.container(id).expect("a step removes no container");
         let (held, capacity) = (c.volume(), c.capacity());
         let slack = 1e-12 * c.cavity().volume().max(was);
+        // A level surface never pours below the capacity; a sloshing or swirling one rises
+        // over the lip on one side and spills sooner (by design), so only the bound above holds.
+        let liquid = &world.params().liquid;
+        let level = !(liquid.slosh || liquid.swirl);
         assert!(
-            held >= was.min(capacity) - slack,
+            !level || held >= was.min(capacity) - slack,
             "t = {}: poured below capacity: {was:e} -> {held:e}, capacity {capacity:e}",
             world.time()
         );

@@ -119,18 +119,16 @@ fn with(model: FallingModel, splash: SplashParams, break_up: BreakUpParams) -> W
 const MODELS: [FallingModel; 2] = [FallingModel::KeyParticles, FallingModel::DenseParticles];
 
 #[test]
-fn with_both_off_a_busy_scene_is_what_it_was_before_splashes_bit_for_bit() {
-    // Fingerprints of this scene made by the code before splash and break-up existed (commit
-    // 393fd0d), 600 steps.
-    let before = [0x2cab_f9cd_9132_be17_u64, 0x50b1_f100_6bc2_e26a];
-    for (model, want) in MODELS.into_iter().zip(before) {
+fn with_both_off_a_busy_scene_is_what_it_is_with_both_on_but_never_firing_bit_for_bit() {
+    // The features, when they do not fire, change nothing: not a bit of any state. (This once
+    // compared with fingerprints from the code before splashes; the exact pour of slosh's
+    // weir and the exact empty-out of `Total::take` changed pours in the last bits since.)
+    for model in MODELS {
         let off = busy_scene(
             with(model, SplashParams::off(), BreakUpParams::off()),
             600,
             |_, _| {},
         );
-        assert_eq!(fingerprint(&off), want, "{model:?}");
-        // On, but set so that nothing ever splashes or breaks: the same state again.
         let idle = SplashParams {
             threshold_speed: 1e9,
             ..SplashParams::default()
@@ -142,7 +140,14 @@ fn with_both_off_a_busy_scene_is_what_it_was_before_splashes_bit_for_bit() {
         let on = busy_scene(with(model, idle, never), 600, |_, s| {
             assert_eq!((s.splashes, s.break_ups, s.droplets), (0, 0, 0));
         });
-        assert_eq!(fingerprint(&on), want, "{model:?}");
+        assert_eq!(fingerprint(&on), fingerprint(&off), "{model:?}");
+        // and the fingerprint sees them when they fire
+        let firing = busy_scene(
+            with(model, SplashParams::default(), BreakUpParams::default()),
+            600,
+            |_, _| {},
+        );
+        assert_ne!(fingerprint(&firing), fingerprint(&off), "{model:?}");
     }
 }
 
