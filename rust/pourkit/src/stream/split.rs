@@ -14,10 +14,17 @@ impl Streams {
             return; // Nearly every step: nothing lands.
         }
         let old = core::mem::take(&mut self.segments);
+        self.segments.reserve(old.len());
         let mut split = false;
-        for segment in old {
-            if !segment.particles.iter().any(&mut remove) {
-                self.segments.push(segment);
+        for mut segment in old {
+            let head = segment.particles.iter().take_while(|p| remove(p)).count();
+            if !segment.particles[head..].iter().any(&mut remove) {
+                // Nothing lands, or only a run at the head (a stream reaching its cup): the
+                // segment stays one piece, so it keeps its particles' buffer and its id.
+                removed.extend(segment.particles.drain(..head));
+                if !segment.particles.is_empty() {
+                    self.segments.push(segment);
+                }
                 continue;
             }
             let mut runs: Vec<Vec<KeyParticle>> = Vec::new();
