@@ -60,37 +60,47 @@ impl Whereabouts {
 pub(crate) struct Obstacles<'a> {
     /// Every container, in the world's order.
     pub containers: Vec<(ContainerId, &'a Container)>,
-    /// Which of them a path may meet.
-    pub broadphase: Broadphase,
+    /// Which of them a path may meet: updated with [`swept_bounds`] for this step.
+    pub broadphase: &'a Broadphase,
+    /// The candidates of the path being resolved: one buffer for all paths of a step, not one
+    /// allocation per path.
+    near: Vec<u32>,
     pub ground: &'a Ground,
     pub gravity: Vec3,
     /// Length of the step just taken, s.
     pub step: f32,
 }
 
+/// Each container's world bounds swept from its previous to its current pose, in the world's
+/// order: what the broadphase is built over.
+pub(crate) fn swept_bounds(
+    containers: &SlotMap<ContainerId, Container>,
+) -> impl Iterator<Item = (Vec3, Vec3)> + '_ {
+    containers.values().map(|c| {
+        let bounds = c.collider().bounds();
+        let now = world_bounds(&c.pose(), bounds);
+        if c.previous_pose() == c.pose() {
+            return now; // Standing still: one pose to bound.
+        }
+        let before = world_bounds(&c.previous_pose(), bounds);
+        (before.0.min(now.0), before.1.max(now.1))
+    })
+}
+
 impl<'a> Obstacles<'a> {
-    /// The obstacles of a world whose containers have moved for this step.
+    /// The obstacles of a world whose containers have moved for this step, `broadphase` having
+    /// been updated with their [`swept_bounds`].
     pub fn new(
         containers: &'a SlotMap<ContainerId, Container>,
+        broadphase: &'a Broadphase,
         ground: &'a Ground,
         gravity: Vec3,
         step: f32,
     ) -> Self {
-        let containers: Vec<(ContainerId, &Container)> = containers.iter().collect();
-        let swept: Vec<(Vec3, Vec3)> = containers
-            .iter()
-            .map(|(_, c)| {
-                let bounds = c.collider.bounds();
-                let (a, b) = (
-                    world_bounds(&c.previous_pose(), bounds),
-                    world_bounds(&c.pose(), bounds),
-                );
-                (a.0.min(b.0), a.1.max(b.1))
-            })
-            .collect();
         Self {
-            broadphase: Broadphase::new(&swept),
-            containers,
+            containers: containers.iter().collect(),
+            broadphase,
+            near: Vec::new(),
             ground,
             gravity,
             step,
@@ -100,15 +110,21 @@ impl<'a> Obstacles<'a> {
     /// Applies the rules above to one particle after it has moved. A `fresh` particle was
     /// placed during this step (its path runs from its outlet to where it was put), so both
     /// ends of its path are taken in the containers' current frames.
-    pub fn resolve(&self, motion: &mut Motion, at: &mut Whereabouts, fresh: bool) -> Fate {
+    pub fn resolve(&mut self, motion: &mut Motion, at: &mut Whereabouts, fresh: bool) -> Fate {
         if self.broadphase.is_exhaustive() {
             return self.resolve_among(self.containers.iter().copied(), motion, at, fresh);
         }
-        let mut near = Vec::new();
+        let mut near = std::mem::take(&mut self.near);
         self.broadphase
             .candidates(motion.previous, motion.position, &mut near);
-        let near = near.iter().map(|&i| self.containers[i as usize]);
-        self.resolve_among(near, motion, at, fresh)
+        let fate = self.resolve_among(
+            near.iter().map(|&i| self.containers[i as usize]),
+            motion,
+            at,
+            fresh,
+        );
+        self.near = near;
+        fate
     }
 
     fn resolve_among(
@@ -122,7 +138,7 @@ impl<'a> Obstacles<'a> {
             let start_pose = if fresh { c.pose() } else { c.previous_pose() };
             let from = start_pose.point_in_local(motion.previous);
             let to = c.pose().point_in_local(motion.position);
-            let hit = c.collider.first_hit(from, to);
+            let hit = c.collider().first_hit(from, to);
             if at.inside.is_some_and(|inside| inside != id) && !hit.is_some_and(|h| h.entering) {
                 // Inside another container: only one standing in it (nested) can catch it,
                 // through its opening, or turn it, with its outer wall.
@@ -134,10 +150,10 @@ impl<'a> Obstacles<'a> {
                         return Fate::Joins(id);
                     }
                 } else if at.source != Some(id) {
-                    if let Some((point, normal, opening)) = c.collider.inside(to) {
+                    if let Some((point, normal, opening)) = c.collider().inside(to) {
                         // A path that crossed no face and starts inside too was in the cavity
                         // all along (it left a container or tap standing in it).
-                        if opening || c.collider.inside(from).is_some() {
+                        if opening || c.collider().inside(from).is_some() {
                             at.inside = Some(id);
                         } else {
                             self.run_down(motion, c, point, normal);
@@ -152,7 +168,7 @@ impl<'a> Obstacles<'a> {
                     at.inside = Some(id);
                     // The rest of the path is inside: does it reach the wall or the surface?
                     let nudge = (to - from) * 1e-4;
-                    let wall = c.collider.first_hit(hit.point + nudge, to);
+                    let wall = c.collider().first_hit(hit.point + nudge, to);
                     if wall.is_some_and(|w| !w.opening)
                         || f64::from(motion.position.y) <= c.level_height()
                     {

@@ -4,7 +4,7 @@
 //! steps; testing it in each container's moving frame is what lets a moving cup catch a stream.
 
 use glam::Vec3;
-use parry3d::bounding_volume::Aabb;
+use parry3d::bounding_volume::{Aabb, BoundingVolume};
 use parry3d::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d::query::{PointQueryWithLocation, Ray, RayCast};
 use parry3d::shape::{FeatureId, HalfSpace, TriMesh, TriMeshFlags};
@@ -55,6 +55,38 @@ mod tests {
             None
         );
     }
+
+    #[test]
+    fn no_ray_cast_is_skipped_that_would_hit() {
+        use crate::container::Cavity;
+        use rand::{Rng, SeedableRng};
+        let shapes = [
+            Cavity::cup(0.04, 0.1, 64).expect("cup"),
+            Cavity::beaker(0.045, 0.1, 0.008, 64).expect("beaker"),
+            Cavity::cone(0.02, 0.05, 0.1, 32).expect("cone"),
+            Cavity::cuboid(Vec3::new(0.1, 0.05, 0.2)).expect("box"),
+        ];
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(7);
+        for cavity in &shapes {
+            let collider = cavity.collider();
+            let (lo, hi) = collider.clear.expect("a clear box in the middle");
+            let (b_lo, b_hi) = collider.bounds();
+            // It fills most of the height (down to a beaker's spout), and some of the width
+            // (a quarter of a cone's, whose faces' bounds reach in to its narrow bottom).
+            assert!((hi - lo).y > 0.85 * (b_hi - b_lo).y, "{lo} {hi}");
+            assert!((hi - lo).x > 0.25 * (b_hi - b_lo).x, "{lo} {hi}");
+            for _ in 0..2000 {
+                let mut point = || {
+                    let s = Vec3::new(rng.random(), rng.random(), rng.random());
+                    lo + (hi - lo) * s
+                };
+                let (from, to) = (point(), point());
+                let ray = Ray::new(from, to - from);
+                assert!(collider.mesh.cast_local_ray(&ray, 1.0, false).is_none());
+                assert!(collider.first_hit(from, to).is_none());
+            }
+        }
+    }
 }
 
 /// A container's cavity as parry sees it: the closed mesh, which faces are its opening, and
@@ -66,6 +98,10 @@ pub(crate) struct CavityCollider {
     normals: Vec<Vec3>,
     /// The mesh's bounds, grown a little: a path that misses them needs no ray cast.
     bounds: (Vec3, Vec3),
+    /// A box that no face comes near, if there is one (see [`clear_box`]): a path within it
+    /// crosses no face either, so it needs no ray cast. Liquid falling through the middle of a
+    /// cup toward its surface is about half the paths that a pour tests.
+    clear: Option<(Vec3, Vec3)>,
 }
 
 /// Where a path first meets a cavity's surface.
@@ -84,10 +120,11 @@ pub(crate) struct SurfaceHit {
 }
 
 impl CavityCollider {
+    /// The collider of the closed `solid` whose triangles flagged in `opening` are its opening.
+    ///
     /// # Errors
     /// parry refuses the mesh (it was validated as a closed mesh already, so this is rare).
-    pub fn new(cavity: &crate::container::Cavity) -> Result<Self, crate::PourError> {
-        let solid = cavity.solid();
+    pub fn new(solid: &crate::Solid, opening: &[bool]) -> Result<Self, crate::PourError> {
         let vertices = solid.vertices().to_vec();
         let triangles = solid.triangles().to_vec();
         let normals = triangles
@@ -97,12 +134,20 @@ impl CavityCollider {
                 (b - a).cross(c - a).normalize_or_zero()
             })
             .collect();
-        let opening = (0..triangles.len()).map(|i| cavity.is_opening(i)).collect();
+        let opening = opening.to_vec();
         let (lo, hi) = vertices.iter().fold(
             (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
             |(lo, hi), &v| (lo.min(v), hi.max(v)),
         );
         let margin = Vec3::splat(1e-3 + 1e-4 * (hi - lo).max_element());
+        let faces: Vec<(Vec3, Vec3)> = triangles
+            .iter()
+            .map(|t| {
+                let [a, b, c] = t.map(|i| vertices[i as usize]);
+                (a.min(b).min(c), a.max(b).max(c))
+            })
+            .collect();
+        let clear = clear_box(&faces, (lo, hi), 1e-4 * (hi - lo).max_element());
         // Oriented: parry keeps pseudo-normals, so it can tell a point inside the cavity.
         let mesh =
             TriMesh::with_flags(vertices, triangles, TriMeshFlags::ORIENTED).map_err(|e| {
@@ -115,6 +160,7 @@ impl CavityCollider {
             opening,
             normals,
             bounds: (lo - margin, hi + margin),
+            clear,
         })
     }
 
@@ -151,6 +197,12 @@ impl CavityCollider {
         if !self.near(from, to) || from == to {
             return None;
         }
+        if let Some((lo, hi)) = self.clear
+            && from.min(to).cmpge(lo).all()
+            && from.max(to).cmple(hi).all()
+        {
+            return None;
+        }
         let dir = to - from;
         let ray = Ray::new(from, dir);
         let hit = self.mesh.cast_local_ray_and_get_normal(&ray, 1.0, false)?;
@@ -169,29 +221,89 @@ impl CavityCollider {
     }
 }
 
+/// A box inside `bounds` that keeps at least `margin` from the bounds of every face in `faces`,
+/// grown from the middle of `bounds`: first across (x and z in proportion, as far as the walls
+/// let it), then down and up (to the floor and the opening, for an upright container). `None`
+/// when the middle itself is near a face.
+///
+/// A path inside it cannot cross a face: any point of a face lies in that face's bounds, which
+/// stay `margin` away, far more than the rounding of a ray cast.
+fn clear_box(faces: &[(Vec3, Vec3)], bounds: (Vec3, Vec3), margin: f32) -> Option<(Vec3, Vec3)> {
+    let free = |lo: Vec3, hi: Vec3| {
+        faces.iter().all(|&(a, b)| {
+            (a - Vec3::splat(margin)).cmpgt(hi).any() || (b + Vec3::splat(margin)).cmplt(lo).any()
+        })
+    };
+    let (middle, half) = ((bounds.0 + bounds.1) * 0.5, (bounds.1 - bounds.0) * 0.5);
+    let across = |s: f32| {
+        let reach = half * Vec3::new(s, 0.0, s);
+        (middle - reach, middle + reach)
+    };
+    let s = largest(|s| {
+        let (lo, hi) = across(s);
+        free(lo, hi)
+    })?;
+    let (lo, hi) = across(s);
+    let down = largest(|s| free(lo - Vec3::Y * (s * half.y), hi))?;
+    let lo = lo - Vec3::Y * (down * half.y);
+    let up = largest(|s| free(lo, hi + Vec3::Y * (s * half.y)))?;
+    let hi = hi + Vec3::Y * (up * half.y);
+    (lo.cmplt(hi).all()).then_some((lo, hi))
+}
+
+/// The largest `s` in `[0, 1]` (to about 1e-6) where `fits(s)`, for a `fits` that holds up to
+/// some value and not beyond; `None` when it does not hold at 0.
+fn largest(fits: impl Fn(f32) -> bool) -> Option<f32> {
+    if !fits(0.0) {
+        return None;
+    }
+    if fits(1.0) {
+        return Some(1.0);
+    }
+    let (mut yes, mut no) = (0.0f32, 1.0f32);
+    for _ in 0..20 {
+        let s = 0.5 * (yes + no);
+        if fits(s) { yes = s } else { no = s }
+    }
+    Some(yes)
+}
+
 /// Which containers a particle's path may meet, so a world of many cups tests each path against
 /// the few near it rather than all of them: a parry BVH over each container's bounds swept from
-/// its previous to its current pose, rebuilt every step.
-#[derive(Debug)]
+/// its previous to its current pose. The world keeps it from step to step and rebuilds it only
+/// when some bounds change, since containers mostly stand still.
+#[derive(Debug, Clone, Default)]
 pub(crate) struct Broadphase {
-    bvh: Option<Bvh>,
-    count: usize,
+    /// The bounds the tree was built over, in container order.
+    swept: Vec<(Vec3, Vec3)>,
+    /// The tree, and the bounds of all its leaves (a path outside them needs no walk).
+    bvh: Option<(Bvh, Aabb)>,
 }
 
 /// Below this many containers, testing each is cheaper than building a tree.
 const BROADPHASE_MIN_CONTAINERS: usize = 8;
 
 impl Broadphase {
-    /// `swept` holds each container's world bounds over the step, in container order.
-    pub fn new(swept: &[(Vec3, Vec3)]) -> Self {
-        let bvh = (swept.len() >= BROADPHASE_MIN_CONTAINERS).then(|| {
-            let leaves: Vec<Aabb> = swept.iter().map(|&(lo, hi)| Aabb::new(lo, hi)).collect();
-            Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves)
-        });
-        Self {
-            bvh,
-            count: swept.len(),
+    /// Takes each container's world bounds over the step, in container order, and rebuilds the
+    /// tree unless they equal those it was built over. The candidates of a path depend only on
+    /// the bounds (they are sorted), not on the shape of the tree, so keeping it changes nothing.
+    pub fn update(&mut self, swept: impl Iterator<Item = (Vec3, Vec3)>) {
+        let swept: Vec<(Vec3, Vec3)> = swept.collect();
+        if swept == self.swept {
+            return;
         }
+        self.swept = swept;
+        self.bvh = (self.swept.len() >= BROADPHASE_MIN_CONTAINERS).then(|| {
+            let leaves: Vec<Aabb> = self
+                .swept
+                .iter()
+                .map(|&(lo, hi)| Aabb::new(lo, hi))
+                .collect();
+            let all = leaves
+                .iter()
+                .fold(Aabb::new_invalid(), |all, leaf| all.merged(leaf));
+            (Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves), all)
+        });
     }
 
     /// Whether every container is a candidate (too few for a tree).
@@ -204,9 +316,12 @@ impl Broadphase {
     pub fn candidates(&self, from: Vec3, to: Vec3, out: &mut Vec<u32>) {
         out.clear();
         match &self.bvh {
-            None => out.extend(0..self.count as u32),
-            Some(bvh) => {
+            None => out.extend(0..self.swept.len() as u32),
+            Some((bvh, all)) => {
                 let path = Aabb::new(from.min(to), from.max(to));
+                if !all.intersects(&path) {
+                    return; // Far from every container (most of a stream): no walk.
+                }
                 out.extend(bvh.intersect_aabb(&path));
                 out.sort_unstable();
             }

@@ -4,8 +4,8 @@ use glam::{Quat, Vec3, Vec4};
 use rand::SeedableRng;
 use slotmap::SlotMap;
 
-use crate::catch::{Arrivals, Fate, Obstacles};
-use crate::collide::Ground;
+use crate::catch::{Arrivals, Fate, Obstacles, swept_bounds};
+use crate::collide::{Broadphase, Ground};
 use crate::container::{Container, ContainerParams};
 use crate::dense::{DenseCloud, Mouth};
 use crate::error::{self, PourError};
@@ -65,6 +65,8 @@ pub struct World {
     last_step: f32,
     taps: SlotMap<TapId, Tap>,
     containers: SlotMap<ContainerId, Container>,
+    /// Which containers each path may meet, kept from step to step (a cache: not compared).
+    broadphase: Broadphase,
     streams: Streams,
     dense: DenseCloud,
     ground: Ground,
@@ -104,6 +106,7 @@ impl World {
             last_step: NOMINAL_FIRST_STEP,
             taps: SlotMap::with_key(),
             containers: SlotMap::with_key(),
+            broadphase: Broadphase::default(),
             streams: Streams::default(),
             dense: DenseCloud::default(),
             ground: Ground::new(params.ground_height),
@@ -354,7 +357,14 @@ impl World {
     fn land(&mut self, h: f32, fresh_from: Option<usize>) -> (f64, f64) {
         let fresh = fresh_from.is_some();
         let skip = fresh_from.unwrap_or(0);
-        let obstacles = Obstacles::new(&self.containers, &self.ground, self.params.gravity, h);
+        self.broadphase.update(swept_bounds(&self.containers));
+        let mut obstacles = Obstacles::new(
+            &self.containers,
+            &self.broadphase,
+            &self.ground,
+            self.params.gravity,
+            h,
+        );
         let mut arrivals = Arrivals::default();
         let mut spilled = Total::default();
         if !fresh {

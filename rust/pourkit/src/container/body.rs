@@ -56,7 +56,6 @@ impl ContainerParams {
 pub struct Container {
     name: String,
     cavity: Arc<Cavity>,
-    pub(crate) collider: Arc<CavityCollider>,
     track: PoseTrack,
     pose: Pose,
     previous_pose: Pose,
@@ -73,6 +72,10 @@ pub struct Container {
     volume: Total,
     color: Vec4,
     level: Level,
+    /// The up and the volume, bit for bit, that `level` was solved for: a container that has
+    /// neither turned nor taken in or poured out liquid keeps its level (a solve is a pass or
+    /// more over the cavity's triangles).
+    level_at: ([u32; 3], u64),
     pub(crate) outlet: OutletState,
 }
 
@@ -104,12 +107,10 @@ impl Container {
         error::unit_interval("color", &params.color.to_array())?;
         let pose = Pose::try_new(params.pose.position, params.pose.rotation)?;
         let track = PoseTrack::new(pose, params.track)?;
-        let collider = Arc::new(CavityCollider::new(&params.cavity)?);
         let up = pose.vector_in_local(Vec3::Y);
         let level = params.cavity.solid().level_for_volume(up, params.volume);
         let container = Self {
             name: params.name,
-            collider,
             track,
             pose,
             previous_pose: pose,
@@ -122,6 +123,7 @@ impl Container {
             volume: Total::from(params.volume),
             color: params.color,
             level,
+            level_at: level_key(up, params.volume),
             outlet: OutletState::default(),
         };
         Ok(container)
@@ -137,6 +139,11 @@ impl Container {
     #[must_use]
     pub fn cavity(&self) -> &Arc<Cavity> {
         &self.cavity
+    }
+
+    /// Its cavity as the particle paths meet it (shared by every container of its shape).
+    pub(crate) fn collider(&self) -> &CavityCollider {
+        self.cavity.collider()
     }
 
     /// Pose now: world_from_container.
@@ -217,7 +224,7 @@ impl Container {
     }
 
     /// The rim in the world, m.
-    pub fn rim_in_world(&self) -> impl ExactSizeIterator<Item = Vec3> + '_ {
+    pub fn rim_in_world(&self) -> impl ExactSizeIterator<Item = Vec3> + Clone + '_ {
         self.cavity
             .rim()
             .iter()
@@ -255,9 +262,8 @@ impl Container {
         };
         let excess = self.volume() - capacity;
         let poured = if excess > 0.0 {
-            self.level = self.surface_for(self.volume());
-            let rim: Vec<Vec3> = self.rim_in_world().collect();
-            outflow::weir(&rim, self.level_height(), gravity).map(|weir| {
+            self.relevel();
+            outflow::weir(self.rim_in_world(), self.level_height(), gravity).map(|weir| {
                 let volume = (weir.rate * dt).min(excess);
                 self.volume.add(-volume);
                 self.leaving(&weir, volume)
@@ -265,20 +271,27 @@ impl Container {
         } else {
             None
         };
-        self.level = self.surface_for(self.volume());
+        self.relevel();
         poured
     }
 
-    /// The free surface holding `volume`. Past a full cavity the surface stands above the
-    /// opening as if its walls went on straight up (the heap that a weir then drains).
-    fn surface_for(&self, volume: f64) -> Level {
+    /// Puts the free surface where it holds the volume now, unless up and volume are those it
+    /// was last solved for. Past a full cavity the surface stands above the opening as if its
+    /// walls went on straight up (the heap that a weir then drains).
+    fn relevel(&mut self) {
+        let volume = self.volume();
+        let key = level_key(self.up, volume);
+        if key == self.level_at {
+            return;
+        }
         let solid = self.cavity.solid();
         let mut level = solid.level_for_volume(self.up, volume);
         let over = volume - solid.volume();
         if over > 0.0 && level.area > 0.0 {
             level.offset += over / level.area;
         }
-        level
+        self.level = level;
+        self.level_at = key;
     }
 
     /// The liquid of volume `volume` leaving over the lip of `weir`: horizontally away from
@@ -299,6 +312,11 @@ impl Container {
             color: self.color,
         }
     }
+}
+
+/// The bits of an up and a volume: equal keys give the same level, bit for bit.
+fn level_key(up: Vec3, volume: f64) -> ([u32; 3], u64) {
+    (up.to_array().map(f32::to_bits), volume.to_bits())
 }
 
 /// Liquid that left a container over its lip during one step.

@@ -15,6 +15,7 @@ use std::ops::{Add, Div, Index, Mul, Neg, Sub};
 use glam::Vec3;
 
 use super::level::Sweep;
+use crate::collide::CavityCollider;
 use crate::error::PourError;
 
 /// A triangle narrower than this fraction of its longest edge has zero area: it cannot carry
@@ -58,6 +59,9 @@ pub struct Solid {
     pub(super) moments: Vec<f64>,
     /// Per triangle, `N = (b - a) × (c - a)`: twice its outward area vector.
     pub(super) area_vectors: Vec<Vec64>,
+    /// The solid seen along its own +Y, made once: a container stands upright most of the
+    /// time, and making a sweep costs more than the pass over it that solves a level.
+    pub(super) upright: Sweep,
 }
 
 fn bad(reason: String) -> PourError {
@@ -157,7 +161,7 @@ impl Solid {
             moments.iter_mut().for_each(|m| *m = -*m);
             volume = -volume;
         }
-        Ok(Self {
+        let mut solid = Self {
             vertices,
             triangles,
             volume,
@@ -166,7 +170,10 @@ impl Solid {
             corners,
             moments,
             area_vectors,
-        })
+            upright: Sweep::default(),
+        };
+        solid.upright = Sweep::reused(&solid, Vec3::Y);
+        Ok(solid)
     }
 
     /// The vertices, m, as given.
@@ -205,7 +212,7 @@ impl Solid {
     /// ```
     #[must_use]
     pub fn volume_below(&self, normal: Vec3, offset: f64) -> f64 {
-        Sweep::new(self, normal).volume_below(offset, self.volume)
+        self.sweep(normal).volume_below(offset, self.volume)
     }
 
     /// Area, m², of the cross-section `normal · x = offset`: the derivative of
@@ -226,7 +233,7 @@ impl Solid {
     /// ```
     #[must_use]
     pub fn section_area(&self, normal: Vec3, offset: f64) -> f64 {
-        Sweep::new(self, normal).section_area(offset)
+        self.sweep(normal).section_area(offset)
     }
 
     /// `(min, max)` of `normal · x` over the vertices that the triangles use, in f64.
@@ -425,12 +432,22 @@ const TOP_TOLERANCE: f64 = 1e-6;
 /// assert!((upright - cup.volume()).abs() < 1e-15 && tilted < upright);
 /// # Ok::<(), pourkit::PourError>(())
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Cavity {
     solid: Solid,
     /// Per triangle, whether it is part of the opening.
     opening: Vec<bool>,
     rim: Vec<Vec3>,
+    /// The mesh as parry sees it, made once with the cavity: every container of this shape
+    /// shares it (it is most of a container's memory).
+    collider: CavityCollider,
+}
+
+/// Equal when the meshes and openings are (the rest is made from them).
+impl PartialEq for Cavity {
+    fn eq(&self, other: &Self) -> bool {
+        self.solid == other.solid && self.opening == other.opening && self.rim == other.rim
+    }
 }
 
 impl Cavity {
@@ -440,7 +457,8 @@ impl Cavity {
     /// [`PourError::BadMesh`] for what [`Solid::from_mesh`] refuses, and for: no opening faces
     /// (none found by [`Opening::Top`], or an empty list); an opening index out of range; an
     /// opening whose boundary is not one simple closed loop (two loops, a loop that touches
-    /// itself at a vertex, or no boundary because the opening is the whole mesh).
+    /// itself at a vertex, or no boundary because the opening is the whole mesh); a mesh that
+    /// parry3d refuses (rare once the checks above pass).
     pub fn from_mesh(
         vertices: Vec<Vec3>,
         triangles: Vec<[u32; 3]>,
@@ -481,10 +499,12 @@ impl Cavity {
             }
         }
         let rim = rim_loop(&solid, &flags)?;
+        let collider = CavityCollider::new(&solid, &flags)?;
         Ok(Self {
             solid,
             opening: flags,
             rim,
+            collider,
         })
     }
 
@@ -508,6 +528,11 @@ impl Cavity {
     #[must_use]
     pub fn rim(&self) -> &[Vec3] {
         &self.rim
+    }
+
+    /// The cavity as the particle paths meet it.
+    pub(crate) fn collider(&self) -> &CavityCollider {
+        &self.collider
     }
 
     /// Volume of the whole cavity with the opening closed, m³.

@@ -20,7 +20,11 @@
 //! pass), and otherwise extrapolating that cubic (or, where it does not reach the target, a
 //! Newton step from the slab's end), inside a bracket that only shrinks, with bisection when
 //! it stalls: two or three passes typically, five at most in the tests. The heights are
-//! computed once per call, so a pass is a few multiplications per triangle.
+//! computed once per call, so a pass is a few multiplications per triangle; along the solid's
+//! own +Y (an upright container) they are computed once with the solid, and a solve costs its
+//! passes alone.
+
+use std::borrow::Cow;
 
 use glam::Vec3;
 
@@ -63,7 +67,7 @@ impl Solid {
     /// [`level_for_volume`](Self::level_for_volume), and how many passes over the triangles it
     /// took (for tests of its cost).
     pub(super) fn level_and_passes(&self, normal: Vec3, volume: f64) -> (Level, u32) {
-        let sweep = Sweep::new(self, normal);
+        let sweep = self.sweep(normal);
         let total = self.volume();
         if volume.is_nan() || volume <= 0.0 {
             return (level(sweep.lowest, sweep.section_area(sweep.lowest)), 1);
@@ -72,6 +76,16 @@ impl Solid {
             return (level(sweep.highest, sweep.section_area(sweep.highest)), 1);
         }
         sweep.solve(volume, total)
+    }
+
+    /// The solid seen along `normal`: the sweep made with the solid when `normal` is +Y bit for
+    /// bit (so every result is the same as with a new sweep), else a new one.
+    pub(super) fn sweep(&self, normal: Vec3) -> Cow<'_, Sweep> {
+        if normal.to_array().map(f32::to_bits) == Vec3::Y.to_array().map(f32::to_bits) {
+            Cow::Borrowed(&self.upright)
+        } else {
+            Cow::Owned(Sweep::new(self, normal))
+        }
     }
 }
 
@@ -97,7 +111,7 @@ const MAX_PASSES: u32 = 200;
 const TOLERANCE: f64 = 1e-13;
 
 /// One triangle seen along a normal.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Span {
     /// Its vertex heights, sorted, m.
     h: [f64; 3],
@@ -105,11 +119,17 @@ struct Span {
     moment: f64,
     /// `m = n·N / |n|²`.
     tilt: f64,
+    /// `1 / ((h1 − h0)(h2 − h0))` and `1 / ((h2 − h0)(h2 − h1))`, the scales of the area
+    /// fraction below and above `h1`, divided once in a sweep that many passes use
+    /// ([`Sweep::reused`]); zero in a sweep made for a few passes, which divides in the pass,
+    /// and only for the triangles that the plane cuts. (A pass uses one only where its gaps
+    /// are not zero; elsewhere it may be infinite.)
+    scale: [f64; 2],
 }
 
 /// A solid seen along one normal: the heights of its vertices and triangles, computed once so
 /// that each pass over the triangles is a few multiplications per triangle.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub(super) struct Sweep {
     heights: Vec<f64>,
     spans: Vec<Span>,
@@ -117,6 +137,8 @@ pub(super) struct Sweep {
     highest: f64,
     /// `n · centre`: `t − shift` is the plane's offset from the centre.
     shift: f64,
+    /// Whether each span's `scale` is divided out (see [`Sweep::reused`]).
+    divided: bool,
 }
 
 impl Sweep {
@@ -154,6 +176,7 @@ impl Sweep {
                     h: [a, b, d],
                     moment,
                     tilt: n.dot(*area) * inverse,
+                    scale: [0.0; 2],
                 }
             })
             .collect();
@@ -163,7 +186,20 @@ impl Sweep {
             lowest,
             highest,
             shift: n.dot(solid.centre),
+            divided: false,
         }
+    }
+
+    /// [`new`](Self::new), with each triangle's scales divided out once: for a sweep kept and
+    /// used for many passes (the same divisions, so the same results bit for bit).
+    pub(super) fn reused(solid: &Solid, normal: Vec3) -> Self {
+        let mut sweep = Self::new(solid, normal);
+        for span in &mut sweep.spans {
+            let [h0, h1, h2] = span.h;
+            span.scale = [1.0 / ((h1 - h0) * (h2 - h0)), 1.0 / ((h2 - h0) * (h2 - h1))];
+        }
+        sweep.divided = true;
+        sweep
     }
 
     pub(super) fn volume_below(&self, offset: f64, total: f64) -> f64 {
@@ -192,6 +228,16 @@ impl Sweep {
     /// `[V, V', V''/2, V'''/6]` at `t`: the exact cubic of `V` on the slab of vertex heights
     /// that starts at `t` (`Above`) or ends there (`Below`).
     fn taylor(&self, t: f64, side: Side) -> [f64; 4] {
+        if self.divided {
+            self.pass::<true>(t, side)
+        } else {
+            self.pass::<false>(t, side)
+        }
+    }
+
+    /// [`taylor`](Self::taylor), with the spans' scales taken as divided out (`DIVIDED`) or
+    /// divided here: two loops, so neither tests which for every triangle.
+    fn pass<const DIVIDED: bool>(&self, t: f64, side: Side) -> [f64; 4] {
         let r = t - self.shift;
         let (mut s0, mut s1, mut s2, mut s3) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
         for span in &self.spans {
@@ -210,15 +256,23 @@ impl Sweep {
                 s1 -= m;
                 continue;
             }
-            // The area fraction below t and its first two derivatives. Each branch divides only
-            // by gaps that its condition makes non-zero.
+            // The area fraction below t and its first two derivatives. Each branch uses only
+            // the scale (or divides only by the gaps) that its condition makes non-zero.
             let (f, f1, f2) = if past1 {
                 let u = h2 - t;
-                let k = 1.0 / ((h2 - h0) * (h2 - h1));
+                let k = if DIVIDED {
+                    span.scale[1]
+                } else {
+                    1.0 / ((h2 - h0) * (h2 - h1))
+                };
                 (1.0 - u * u * k, 2.0 * u * k, -2.0 * k)
             } else {
                 let u = t - h0;
-                let k = 1.0 / ((h1 - h0) * (h2 - h0));
+                let k = if DIVIDED {
+                    span.scale[0]
+                } else {
+                    1.0 / ((h1 - h0) * (h2 - h0))
+                };
                 (u * u * k, 2.0 * u * k, 2.0 * k)
             };
             s0 += c * f;
@@ -397,6 +451,35 @@ mod tests {
 
     fn oblique() -> Vec3 {
         Vec3::new(1.0, 0.4, 0.7)
+    }
+
+    #[test]
+    fn the_kept_upright_sweep_gives_what_a_new_one_gives_bit_for_bit() {
+        let cup = Cavity::cup(0.04, 0.1, 64).expect("valid cup");
+        let beaker = Cavity::beaker(0.045, 0.1, 0.008, 64).expect("valid beaker");
+        for solid in [
+            cup.solid(),
+            beaker.solid(),
+            &Solid::sphere(0.05, 12, 8).expect("sphere"),
+        ] {
+            let (kept, new) = (&solid.upright, Sweep::new(solid, Vec3::Y));
+            assert!(kept.divided && !new.divided);
+            let (low, high) = (new.lowest, new.highest);
+            for i in 0..=100 {
+                let t = low + (high - low) * f64::from(i) / 100.0;
+                for side in [Side::Above, Side::Below] {
+                    let bits = |c: [f64; 4]| c.map(f64::to_bits);
+                    assert_eq!(bits(kept.taylor(t, side)), bits(new.taylor(t, side)), "{t}");
+                }
+                if i == 0 || i == 100 {
+                    continue; // A solve is for volumes strictly between empty and full.
+                }
+                let v = solid.volume() * f64::from(i) / 100.0;
+                let (a, b) = (kept.solve(v, solid.volume()), new.solve(v, solid.volume()));
+                assert_eq!(a.0.offset.to_bits(), b.0.offset.to_bits());
+                assert_eq!(a.0.area.to_bits(), b.0.area.to_bits());
+            }
+        }
     }
 
     // ---- Box: slicing and polygon clipping, a method that shares nothing with the sweep ----

@@ -27,12 +27,13 @@ pub(crate) struct Weir {
 
 /// The weir flow over the closed `rim` (world positions, in order) under a free surface at
 /// world height `level`, with gravity `g` (m/s², positive). `None` when no rim point is under
-/// the surface.
-pub(crate) fn weir(rim: &[Vec3], level: f64, g: f64) -> Option<Weir> {
+/// the surface. The rim is an iterator (walked twice), so a pouring container need not collect
+/// its rim into a new buffer every step.
+pub(crate) fn weir(rim: impl Iterator<Item = Vec3> + Clone, level: f64, g: f64) -> Option<Weir> {
     let (mut flux, mut depth, mut length) = (0.0_f64, 0.0_f64, 0.0_f64);
     let mut lip: Option<(f64, Vec3)> = None;
-    for (i, &a) in rim.iter().enumerate() {
-        let b = rim[(i + 1) % rim.len()];
+    let next = rim.clone().cycle().skip(1);
+    for (a, b) in rim.zip(next) {
         let (ha, hb) = (level - f64::from(a.y), level - f64::from(b.y));
         if ha > lip.map_or(0.0, |(h, _)| h) {
             lip = Some((ha, a));
@@ -95,7 +96,7 @@ mod tests {
             Vec3::new(0.1, 1.0, 0.0),
             Vec3::new(0.0, 1.0, 0.0),
         ];
-        let w = weir(&rim, h, 9.81).expect("submerged");
+        let w = weir(rim.into_iter(), h, 9.81).expect("submerged");
         let sides = 2.0 * 0.4 * h;
         let want = 0.62 * (2.0 / 3.0) * (2.0 * 9.81_f64).sqrt() * (b + sides) * h.powf(1.5);
         assert!((w.rate / want - 1.0).abs() < 1e-6, "{} vs {want}", w.rate);
@@ -126,6 +127,6 @@ mod tests {
             Vec3::new(0.1, 0.1, 0.0),
             Vec3::new(0.0, 0.1, 0.1),
         ];
-        assert!(weir(&rim, 0.05, 9.81).is_none());
+        assert!(weir(rim.into_iter(), 0.05, 9.81).is_none());
     }
 }
