@@ -65,7 +65,6 @@ impl ContainerParams {
 pub struct Container {
     name: String,
     cavity: Arc<Cavity>,
-    pub(crate) collider: Arc<CavityCollider>,
     track: PoseTrack,
     pose: Pose,
     previous_pose: Pose,
@@ -93,6 +92,10 @@ pub struct Container {
     /// measured at: a container that has not turned or filled keeps it (it costs a pass over
     /// the cavity's triangles).
     section_at: Option<(Vec3, f64, Section)>,
+    /// The surface normal and the volume, bit for bit, that `level` was solved for: a container
+    /// whose surface has neither turned nor taken in or poured out liquid keeps its level (a
+    /// solve is a pass or more over the cavity's triangles).
+    level_at: ([u32; 3], u64),
     pub(crate) outlet: OutletState,
 }
 
@@ -128,12 +131,10 @@ impl Container {
         error::unit_interval("color", &params.color.to_array())?;
         let pose = Pose::try_new(params.pose.position, params.pose.rotation)?;
         let track = PoseTrack::new(pose, params.track)?;
-        let collider = Arc::new(CavityCollider::new(&params.cavity)?);
         let up = pose.vector_in_local(Vec3::Y);
         let level = params.cavity.solid().level_for_volume(up, params.volume);
         let container = Self {
             name: params.name,
-            collider,
             track,
             pose,
             previous_pose: pose,
@@ -154,6 +155,7 @@ impl Container {
             spin: 0.0,
             bend: None,
             section_at: None,
+            level_at: level_key(up, params.volume),
             outlet: OutletState::default(),
         };
         Ok(container)
@@ -169,6 +171,11 @@ impl Container {
     #[must_use]
     pub fn cavity(&self) -> &Arc<Cavity> {
         &self.cavity
+    }
+
+    /// The collision mesh of its cavity (shared by every container of that shape).
+    pub(crate) fn collider(&self) -> &CavityCollider {
+        self.cavity.collider()
     }
 
     /// Pose now: world_from_container.
@@ -430,7 +437,11 @@ impl Container {
     /// Places the surface over the held volume, and bends it by the swirl.
     fn relevel(&mut self, gravity: f64) {
         let volume = self.volume();
-        self.level = self.surface_for(volume);
+        let key = level_key(self.normal, volume);
+        if key != self.level_at {
+            self.level = self.surface_for(volume);
+            self.level_at = key;
+        }
         self.bend = None;
         let flat = self.surface();
         if !(volume > 0.0 && flat.may_bend(self.spin, gravity, Vec3::Y)) {
@@ -522,6 +533,11 @@ impl Container {
             color: self.color,
         }
     }
+}
+
+/// What `level` was solved for, bit for bit: the surface normal and the volume.
+fn level_key(normal: Vec3, volume: f64) -> ([u32; 3], u64) {
+    (normal.to_array().map(f32::to_bits), volume.to_bits())
 }
 
 /// Liquid that left a container over its lip during one step.

@@ -29,8 +29,12 @@ impl Streams {
             return; // Nearly every step: nothing lands.
         }
         self.rebuild(|segment, runs| {
-            if !segment.particles.iter().any(landed) {
-                return false;
+            let head = segment.particles.iter().take_while(|p| landed(p)).count();
+            if !segment.particles[head..].iter().any(landed) {
+                // Nothing lands, or only a run at the head (a stream reaching its cup): the
+                // segment stays one piece, so it keeps its particles' buffer and its id.
+                removed.extend(segment.particles.drain(..head));
+                return segment.particles.is_empty();
             }
             let mut run = Vec::new();
             for p in segment.particles.drain(..) {
