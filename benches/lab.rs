@@ -1,6 +1,7 @@
 //! A full step of the lab scene (one tap, a cup and a beaker on tracker tracks, the cup
 //! pouring into the beaker), for both models; and what the held liquid's motion (slosh and
-//! swirl) adds to a step: the lab scene, and one cup shaken and spun, each with it on and off.
+//! swirl) adds to a step: the lab scene, and one cup shaken and spun, each with it on and off;
+//! and what colour spread adds to a step of the lab scene (`-- step_color_spread`).
 //!
 //! `cargo bench -p pourkit --bench lab`
 
@@ -42,6 +43,8 @@ const STILL: LiquidParams = LiquidParams {
     swirl: false,
     spin_up_time: 10.0,
     density: 1000.0,
+    color_spread: true,
+    mixing_speed: 0.02,
 };
 
 /// The lab scene run to 7 s: the cup is tipped and pouring into the beaker.
@@ -201,5 +204,29 @@ fn liquid_motion(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, lab, liquid_motion);
+/// Colour spread on against off in the lab scene while pouring (the beaker is taking in the
+/// cup's liquid, so its fresh part is growing and mixing): the difference is what it costs a
+/// step. Building the held-liquid mesh with the plume painted on is in the `level` bench's
+/// mesh figures' order (one pass over the vertices).
+fn color_spread(c: &mut Criterion) {
+    let mut group = c.benchmark_group("step_color_spread");
+    let on = LiquidParams::default();
+    let off = LiquidParams {
+        color_spread: false,
+        ..on
+    };
+    for (name, liquid) in [("off", off), ("on", on)] {
+        let world = pouring_lab(FallingModel::KeyParticles, liquid);
+        group.bench_function(format!("lab_key_particles/{name}"), |b| {
+            b.iter_batched(
+                || world.clone(),
+                |mut w| w.step(FRAME).expect("valid step"),
+                BatchSize::SmallInput,
+            );
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, lab, liquid_motion, color_spread);
 criterion_main!(benches);

@@ -12,13 +12,14 @@
 //!   outside (no teapot effect): a pouring stream leaves the lip;
 //! - across the ground: it is spilled.
 
-use glam::{Vec3, Vec4};
+use glam::Vec3;
 use slotmap::SlotMap;
 
 use crate::collide::{Broadphase, Ground, world_bounds};
 use crate::container::Container;
 use crate::handles::ContainerId;
 use crate::integrate::Motion;
+use crate::mix::Composition;
 
 /// How far outside a wall a particle that hit it is put back, m.
 const WALL_MARGIN: f32 = 5e-4;
@@ -197,16 +198,19 @@ impl<'a> Obstacles<'a> {
     }
 }
 
+/// Liquid arriving in a container: its volume, what it is, and where it joins (world, m).
+pub(crate) type Arrival = (ContainerId, f64, Composition, Vec3);
+
 /// Volume arriving in containers during a step, to be added once every particle is resolved.
 #[derive(Debug, Default)]
-pub(crate) struct Arrivals(Vec<(ContainerId, f64, Vec4)>);
+pub(crate) struct Arrivals(Vec<Arrival>);
 
 impl Arrivals {
-    pub fn push(&mut self, container: ContainerId, volume: f64, color: Vec4) {
-        self.0.push((container, volume, color));
+    pub fn push(&mut self, arrival: Arrival) {
+        self.0.push(arrival);
     }
 
-    pub fn drain(&mut self) -> impl Iterator<Item = (ContainerId, f64, Vec4)> + '_ {
+    pub fn drain(&mut self) -> impl Iterator<Item = Arrival> + '_ {
         self.0.drain(..)
     }
 }

@@ -57,6 +57,18 @@ pub enum PourError {
     /// The container id does not name a container of this world.
     #[error("unknown container {0}")]
     UnknownContainer(ContainerId),
+    /// No species of this name (or index) is registered in this world.
+    #[error("unknown species {0:?}")]
+    UnknownSpecies(String),
+    /// A species could not be registered: its name is taken or empty, or the world already
+    /// has [`MAX_SPECIES`](crate::MAX_SPECIES).
+    #[error("bad species {name:?}: {reason}")]
+    BadSpecies {
+        /// The name asked for.
+        name: String,
+        /// Why it was refused.
+        reason: &'static str,
+    },
     /// A cavity mesh was refused: not watertight, inconsistently oriented, degenerate, or
     /// without an opening. `reason` says which and where (a vertex, edge or face index).
     #[error("bad cavity mesh: {reason}")]

@@ -4,6 +4,7 @@
 use glam::{Vec3, Vec4};
 
 use crate::error::{self, PourError};
+use crate::mix::{Concentrations, MAX_SPECIES};
 
 /// How falling liquid is represented. Both give the same ledger; they differ in cost and look.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -76,7 +77,8 @@ impl WorldParams {
     }
 }
 
-/// How held liquid moves inside its container, and its density (see
+/// How held liquid moves inside its container, how arriving liquid spreads through it, and
+/// its density (see
 /// [`container`](crate::container) for the models).
 ///
 /// The free surface sloshes (its first mode, a damped oscillator per horizontal axis driven by
@@ -102,6 +104,17 @@ pub struct LiquidParams {
     /// Density of the held liquid, kg/m³ (> 0), for the mass and force read-outs. Default
     /// 1000 (water).
     pub density: f64,
+    /// Whether liquid that arrives shows where it came in and then spreads through the held
+    /// body (see [`plume`](crate::container::plume)); off, the held liquid shows its exact
+    /// mix at once. Either way, what it holds and pours is the exact volume-weighted mix.
+    /// Default true.
+    pub color_spread: bool,
+    /// Speed of the mixing, m/s (> 0): the front of arriving liquid spreads at this speed, and
+    /// it mixes into the held body with time constant `τ = h / mixing_speed`, `h` the mean
+    /// depth (volume over surface area, at least 1 mm). Default 0.02: a cup 8 cm deep mixes in
+    /// τ = 4 s, as a pour of water into water looks (chosen by eye; a jet's entrainment
+    /// stirs a cup at a few cm/s).
+    pub mixing_speed: f64,
 }
 
 impl Default for LiquidParams {
@@ -112,6 +125,8 @@ impl Default for LiquidParams {
             swirl: true,
             spin_up_time: 10.0,
             density: 1000.0,
+            color_spread: true,
+            mixing_speed: 0.02,
         }
     }
 }
@@ -123,8 +138,8 @@ impl LiquidParams {
     /// Checks every field.
     ///
     /// # Errors
-    /// `slosh_damping` outside `[0, 10]` or not finite; `spin_up_time` or `density` not
-    /// finite and positive.
+    /// `slosh_damping` outside `[0, 10]` or not finite; `spin_up_time`, `density` or
+    /// `mixing_speed` not finite and positive.
     pub fn validate(&self) -> Result<(), PourError> {
         let damping = error::finite("slosh_damping", self.slosh_damping)?;
         if !(0.0..=Self::MAX_DAMPING).contains(&damping) {
@@ -137,6 +152,7 @@ impl LiquidParams {
         }
         error::positive("spin_up_time", self.spin_up_time)?;
         error::positive("density", self.density)?;
+        error::positive("mixing_speed", self.mixing_speed)?;
         Ok(())
     }
 }
@@ -154,6 +170,9 @@ pub struct TapParams {
     pub flow_rate: f64,
     /// Colour of the liquid, linear RGBA in `[0, 1]`. Default pale blue, alpha 0.5.
     pub color: Vec4,
+    /// Concentration of each species of the world in the liquid, amount per m³, by species
+    /// index (see [`World::add_species`](crate::World::add_species)). Default none.
+    pub species: Concentrations,
     /// Whether it flows. Default true.
     pub open: bool,
 }
@@ -166,6 +185,7 @@ impl Default for TapParams {
             speed: 0.5,
             flow_rate: 30e-6,
             color: Vec4::new(0.55, 0.75, 0.95, 0.5),
+            species: [0.0; MAX_SPECIES],
             open: true,
         }
     }
@@ -175,16 +195,27 @@ impl TapParams {
     /// Checks every field.
     ///
     /// # Errors
-    /// Non-finite numbers, a zero direction, a negative speed or flow rate, a colour outside
-    /// `[0, 1]`.
+    /// Non-finite numbers, a zero direction, a negative speed, flow rate or concentration, a
+    /// colour outside `[0, 1]`.
     pub fn validate(&self) -> Result<(), PourError> {
         error::finite_vec("position", &self.position.to_array())?;
         unit_direction("direction", self.direction)?;
         error::non_negative("speed", f64::from(self.speed))?;
         error::non_negative("flow_rate", self.flow_rate)?;
         error::unit_interval("color", &self.color.to_array())?;
-        Ok(())
+        concentrations(&self.species)
     }
+}
+
+/// Checks species concentrations: finite and not negative.
+///
+/// # Errors
+/// `NotFinite` or `Negative` for `species`.
+pub(crate) fn concentrations(species: &Concentrations) -> Result<(), PourError> {
+    for &c in species {
+        error::non_negative("species", c)?;
+    }
+    Ok(())
 }
 
 /// `value` scaled to unit length; scaling by the largest component first keeps tiny and huge

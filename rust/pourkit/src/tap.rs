@@ -4,6 +4,7 @@ use glam::Vec3;
 
 use crate::error::PourError;
 use crate::handles::SegmentId;
+use crate::mix::Composition;
 use crate::params::{self, TapParams};
 
 /// Below this exit speed the outlet's stream radius (from continuity) is taken at this speed,
@@ -19,6 +20,8 @@ pub(crate) struct OutletState {
     pub segment: Option<SegmentId>,
     /// Dense model: volume that has left but is less than one particle, m³.
     pub pending: f64,
+    /// Dense model: what that pending volume is.
+    pub pending_composition: Composition,
     /// Where and how liquid last left it: (position m, velocity m/s, stream radius m). The
     /// envelope of the segment it feeds hangs from here.
     pub mouth: Option<(Vec3, Vec3, f32)>,

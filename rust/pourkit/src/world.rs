@@ -11,8 +11,10 @@ use crate::dense::{DenseCloud, Mouth};
 use crate::error::{self, PourError};
 use crate::handles::{ContainerId, SegmentId, TapId};
 use crate::ledger::{self, Ledger, Total};
+use crate::mix::{Composition, Concentrations};
 use crate::params::{FallingModel, TapParams, WorldParams};
 use crate::pose::Pose;
+use crate::species::{Account, Registry};
 use crate::spread::{self, WorldRng};
 use crate::stream::{Emission, KeyParticle, Segment, Streams};
 use crate::tap::{OutletState, Tap, stream_radius};
@@ -72,6 +74,7 @@ pub struct World {
     initial: Total,
     emitted: Total,
     spilled: Total,
+    species: Registry,
 }
 
 /// Equal when every part of the state is equal: what the determinism tests compare.
@@ -89,6 +92,7 @@ impl PartialEq for World {
             && self.initial == other.initial
             && self.emitted == other.emitted
             && self.spilled == other.spilled
+            && self.species == other.species
     }
 }
 
@@ -111,6 +115,7 @@ impl World {
             initial: Total::default(),
             emitted: Total::default(),
             spilled: Total::default(),
+            species: Registry::default(),
             params,
         })
     }
@@ -130,8 +135,10 @@ impl World {
     /// Adds a tap.
     ///
     /// # Errors
-    /// Whatever [`TapParams::validate`] refuses.
+    /// Whatever [`TapParams::validate`] refuses; `UnknownSpecies` for a concentration of a
+    /// species not registered.
     pub fn add_tap(&mut self, params: TapParams) -> Result<TapId, PourError> {
+        self.species.check(&params.species)?;
         let tap = Tap::new(params)?;
         Ok(self.taps.insert(tap))
     }
@@ -148,7 +155,7 @@ impl World {
                 position: tap.params().position,
                 velocity: tap.exit_velocity(),
                 volume: tap.outlet.pending,
-                color: tap.params().color,
+                composition: tap.outlet.pending_composition,
                 source: None,
             };
             let (g, h) = (self.params.gravity, self.last_step);
@@ -196,11 +203,14 @@ impl World {
     /// Adds a container.
     ///
     /// # Errors
-    /// A bad pose, colour or track parameter; a volume that is negative or more than the
-    /// cavity holds.
+    /// A bad pose, colour, concentration or track parameter; a volume that is negative or more
+    /// than the cavity holds; `UnknownSpecies`.
     pub fn add_container(&mut self, params: ContainerParams) -> Result<ContainerId, PourError> {
+        self.species.check(&params.species)?;
         let container = Container::new(params)?;
         self.initial.add(container.volume());
+        let held = (container.volume(), *container.composition());
+        self.species.book(Account::Initial, held.0, &held.1);
         Ok(self.containers.insert(container))
     }
 
@@ -215,6 +225,11 @@ impl World {
             .remove(id)
             .ok_or(PourError::UnknownContainer(id))?;
         self.spilled.add(c.volume());
+        let held = c.species_amounts();
+        let n = self.species.names().len();
+        for (total, amount) in self.species.spilled[..n].iter_mut().zip(held) {
+            total.add(amount);
+        }
         for p in self.streams.particles_mut() {
             p.at.forget(id);
         }
@@ -223,6 +238,8 @@ impl World {
         }
         if c.outlet.pending > 0.0 {
             self.spilled.add(c.outlet.pending);
+            let pending = (c.outlet.pending, c.outlet.pending_composition);
+            self.species.book(Account::Spilled, pending.0, &pending.1);
         }
         Ok(())
     }
@@ -400,6 +417,7 @@ impl World {
         let obstacles = Obstacles::new(&self.containers, &self.ground, self.params.gravity, h);
         let mut arrivals = Arrivals::default();
         let mut spilled = Total::default();
+        let species = &mut self.species;
         if !fresh {
             for p in self.streams.particles_mut() {
                 p.fate = obstacles.resolve(&mut p.motion, &mut p.at, false);
@@ -408,8 +426,13 @@ impl World {
             self.streams.remove_landed(&mut landed);
             for p in &landed {
                 match p.fate {
-                    Fate::Joins(c) => arrivals.push(c, p.volume(), p.color()),
-                    Fate::Spilled => spilled.add(p.volume()),
+                    Fate::Joins(c) => {
+                        arrivals.push((c, p.volume(), *p.composition(), p.position()));
+                    }
+                    Fate::Spilled => {
+                        spilled.add(p.volume());
+                        species.book(Account::Spilled, p.volume(), p.composition());
+                    }
                     Fate::Falling => {}
                 }
             }
@@ -423,19 +446,21 @@ impl World {
             match obstacles.resolve(&mut p.motion, &mut p.at, fresh) {
                 Fate::Falling => true,
                 Fate::Joins(c) => {
-                    arrivals.push(c, p.volume, p.color);
+                    arrivals.push((c, p.volume, p.composition, p.motion.position));
                     false
                 }
                 Fate::Spilled => {
                     spilled.add(p.volume);
+                    species.book(Account::Spilled, p.volume, &p.composition);
                     false
                 }
             }
         });
         let mut caught = Total::default();
-        for (id, volume, color) in arrivals.drain() {
+        let spread = self.params.liquid.color_spread;
+        for (id, volume, liquid, at) in arrivals.drain() {
             if let Some(c) = self.containers.get_mut(id) {
-                c.absorb(volume, color);
+                c.absorb(volume, &liquid, at, spread);
                 caught.add(volume);
             }
         }
@@ -460,7 +485,7 @@ impl World {
                 position: out.position,
                 velocity: out.velocity,
                 volume: out.volume,
-                color: out.color,
+                composition: out.composition,
                 source: Some(id),
             };
             let mouth = Mouth {
@@ -496,9 +521,14 @@ impl World {
                 position: p.position,
                 velocity: tap.exit_velocity(),
                 volume: p.flow_rate * dt,
-                color: p.color,
+                composition: Composition {
+                    color: p.color,
+                    species: p.species,
+                },
                 source: None,
             };
+            self.species
+                .book(Account::Emitted, emission.volume, &emission.composition);
             let mouth = Mouth {
                 axis: p.direction,
                 radius: tap.mouth_radius(),
@@ -576,7 +606,141 @@ impl World {
 
     /// Colours of the dense particles, linear RGBA.
     pub fn dense_particle_colors(&self) -> impl ExactSizeIterator<Item = Vec4> + '_ {
-        self.dense.particles.iter().map(|p| p.color)
+        self.dense.particles.iter().map(|p| p.composition.color)
+    }
+
+    /// Registers a species that liquids can carry (e.g. "acid"); returns its index into every
+    /// [`Concentrations`] array (taps', containers', particles'). Indices run 0, 1, ... in the
+    /// order of registration.
+    ///
+    /// ```
+    /// use pourkit::{TapParams, World, WorldParams};
+    /// let mut world = World::new(WorldParams::default())?;
+    /// let acid = world.add_species("acid")?;
+    /// let mut tap = TapParams::default();
+    /// tap.species[acid] = 100.0;                       // mol/m³, i.e. 0.1 mol/L
+    /// world.add_tap(tap)?;
+    /// world.step(1.0)?;
+    /// let acid = world.species_ledger(acid)?;
+    /// assert!((acid.emitted - 100.0 * 30e-6).abs() < 1e-15 && acid.relative_imbalance() < 1e-12);
+    /// # Ok::<(), pourkit::PourError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// `BadSpecies`: an empty or taken name, or [`MAX_SPECIES`](crate::MAX_SPECIES) already.
+    pub fn add_species(&mut self, name: &str) -> Result<usize, PourError> {
+        self.species.add(name)
+    }
+
+    /// The registered species' names, by index.
+    #[must_use]
+    pub fn species_names(&self) -> &[String] {
+        self.species.names()
+    }
+
+    /// The index of species `name`.
+    ///
+    /// # Errors
+    /// `UnknownSpecies`.
+    pub fn species_index(&self, name: &str) -> Result<usize, PourError> {
+        self.species.index(name)
+    }
+
+    /// Where the world's amount of species `index` is, in the species' amount unit: the
+    /// [`Ledger`] of `concentration × volume` (initial: put in containers at set-up or by
+    /// [`add_liquid`](Self::add_liquid)). It balances to rounding at every step.
+    ///
+    /// # Errors
+    /// `UnknownSpecies` for an index not registered.
+    pub fn species_ledger(&self, index: usize) -> Result<Ledger, PourError> {
+        if index >= self.species.names().len() {
+            return Err(PourError::UnknownSpecies(format!("#{index}")));
+        }
+        let amount = |volume: f64, liquid: &Composition| liquid.species[index] * volume;
+        let outlets = self.taps.values().map(|t| &t.outlet);
+        let lips = self.containers.values().map(|c| &c.outlet);
+        let pending = outlets
+            .chain(lips)
+            .map(|o| amount(o.pending, &o.pending_composition));
+        let keys = self
+            .streams
+            .particles()
+            .map(|p| amount(p.volume(), p.composition()));
+        let dense = self
+            .dense
+            .particles
+            .iter()
+            .map(|p| amount(p.volume, &p.composition));
+        let held = self.containers.values().map(|c| c.species_amounts()[index]);
+        Ok(Ledger {
+            initial: self.species.initial[index].value(),
+            emitted: self.species.emitted[index].value(),
+            held: ledger::sum(held),
+            falling: ledger::sum(keys.chain(dense).chain(pending)),
+            spilled: self.species.spilled[index].value(),
+        })
+    }
+
+    /// Puts `volume` m³ of `liquid` straight into container `id` (a dose from a pipette or a
+    /// bottle), at the middle of its surface; counted as the ledgers' `initial`. With colour
+    /// spread on it shows there first, then mixes in.
+    ///
+    /// # Errors
+    /// `UnknownContainer`; a negative or non-finite volume, or one that would fill the
+    /// container past its cavity; a colour outside `[0, 1]`, a bad concentration,
+    /// `UnknownSpecies`.
+    pub fn add_liquid(
+        &mut self,
+        id: ContainerId,
+        volume: f64,
+        liquid: &Composition,
+    ) -> Result<(), PourError> {
+        error::non_negative("volume", volume)?;
+        error::unit_interval("color", &liquid.color.to_array())?;
+        crate::params::concentrations(&liquid.species)?;
+        self.species.check(&liquid.species)?;
+        let c = self.container(id)?;
+        let room = c.cavity().volume() - c.volume();
+        if volume > room {
+            return Err(PourError::OutOfRange {
+                argument: "volume",
+                value: volume,
+                min: 0.0,
+                max: room.max(0.0),
+            });
+        }
+        let at = c.surface_centre_in_world();
+        let spread = self.params.liquid.color_spread;
+        self.container_mut(id)?.absorb(volume, liquid, at, spread);
+        self.initial.add(volume);
+        self.species.book(Account::Initial, volume, liquid);
+        Ok(())
+    }
+
+    /// Sets the colour container `id` shows for its mixed liquid instead of its RGB mix (e.g.
+    /// an indicator's colour computed from its species), or `None` to show the mix again.
+    /// Display only: what the container holds and pours keeps its RGB mix.
+    ///
+    /// # Errors
+    /// `UnknownContainer`; a colour outside `[0, 1]`.
+    pub fn set_shown_color(
+        &mut self,
+        id: ContainerId,
+        color: Option<Vec4>,
+    ) -> Result<(), PourError> {
+        if let Some(color) = color {
+            error::unit_interval("color", &color.to_array())?;
+        }
+        self.container_mut(id)?.set_shown_color(color);
+        Ok(())
+    }
+
+    /// Concentrations of the species held by container `id`, amount per m³ by index.
+    ///
+    /// # Errors
+    /// `UnknownContainer`.
+    pub fn species_concentrations(&self, id: ContainerId) -> Result<Concentrations, PourError> {
+        Ok(self.container(id)?.composition().species)
     }
 
     /// Where the world's liquid is now.

@@ -9,12 +9,14 @@ use glam::{Vec3, Vec4};
 use super::cavity::{Cavity, Widen};
 use super::level::Level;
 use super::outflow::{self, Weir};
+use super::plume::Plume;
 use super::section::Section;
 use super::slosh::{self, Slosh};
 use super::surface::{self, Paraboloid, Surface};
 use crate::collide::CavityCollider;
 use crate::error::{self, PourError};
 use crate::ledger::Total;
+use crate::mix::{Composition, Concentrations, MAX_SPECIES};
 use crate::params::LiquidParams;
 use crate::pose::{Pose, PoseTrack, TrackParams};
 use crate::tap::OutletState;
@@ -41,6 +43,9 @@ pub struct ContainerParams {
     pub volume: f64,
     /// Colour of that liquid, linear RGBA in `[0, 1]`.
     pub color: Vec4,
+    /// Concentration of each species in that liquid, amount per m³, by species index (see
+    /// [`World::add_species`](crate::World::add_species)). Default none.
+    pub species: Concentrations,
     /// How fed poses become poses at step times (filtering, extrapolation).
     pub track: TrackParams,
 }
@@ -55,6 +60,7 @@ impl ContainerParams {
             pose: Pose::IDENTITY,
             volume: 0.0,
             color: Vec4::new(0.55, 0.75, 0.95, 0.5),
+            species: [0.0; MAX_SPECIES],
             track: TrackParams::default(),
         }
     }
@@ -81,7 +87,15 @@ pub struct Container {
     centroid: Vec3,
     /// Held volume, m³: a compensated sum, since thousands of small arrivals add to it.
     volume: Total,
-    color: Vec4,
+    /// The exact volume-weighted mix of everything that came in: what it pours.
+    composition: Composition,
+    /// Amount of each species held: compensated sums, so thousands of arrivals and an hour of
+    /// pouring book no drift (`composition.species` is these over the volume).
+    amounts: [Total; MAX_SPECIES],
+    /// The part of it that arrived recently and is not yet mixed in (display only).
+    plume: Plume,
+    /// A colour shown instead of the mix's (set from the species, e.g. by an indicator).
+    shown: Option<Vec4>,
     /// The plane `normal · x = offset` under which the held volume lies, and its area.
     level: Level,
     slosh: Slosh,
@@ -104,7 +118,10 @@ impl PartialEq for Container {
             && self.pose == other.pose
             && self.previous_pose == other.previous_pose
             && self.volume == other.volume
-            && self.color == other.color
+            && self.composition == other.composition
+            && self.amounts == other.amounts
+            && self.plume == other.plume
+            && self.shown == other.shown
             && self.level == other.level
             && self.normal == other.normal
             && self.slosh == other.slosh
@@ -126,6 +143,7 @@ impl Container {
             });
         }
         error::unit_interval("color", &params.color.to_array())?;
+        crate::params::concentrations(&params.species)?;
         let pose = Pose::try_new(params.pose.position, params.pose.rotation)?;
         let track = PoseTrack::new(pose, params.track)?;
         let collider = Arc::new(CavityCollider::new(&params.cavity)?);
@@ -148,7 +166,13 @@ impl Container {
                 .unwrap_or(Vec3::ZERO),
             cavity: params.cavity,
             volume: Total::from(params.volume),
-            color: params.color,
+            composition: Composition {
+                color: params.color,
+                species: params.species,
+            },
+            amounts: params.species.map(|c| Total::from(c * params.volume)),
+            plume: Plume::default(),
+            shown: None,
             level,
             slosh: Slosh::default(),
             spin: 0.0,
@@ -220,7 +244,70 @@ impl Container {
     /// Colour of the held liquid: the volume-weighted mix of what came in, linear RGBA.
     #[must_use]
     pub fn color(&self) -> Vec4 {
-        self.color
+        self.composition.color
+    }
+
+    /// Colour and species concentrations of the held liquid: the exact volume-weighted mix of
+    /// what came in, which is also what it pours.
+    #[must_use]
+    pub fn composition(&self) -> &Composition {
+        &self.composition
+    }
+
+    /// Amount of each species held, by species index (concentration × volume).
+    #[must_use]
+    pub fn species_amounts(&self) -> Concentrations {
+        self.amounts.map(|a| a.value())
+    }
+
+    /// The recently arrived liquid not yet mixed in (display only; see
+    /// [`plume`](super::plume)).
+    #[must_use]
+    pub fn plume(&self) -> &Plume {
+        &self.plume
+    }
+
+    /// The colour set to be shown instead of the mix's, if any.
+    #[must_use]
+    pub fn shown_color(&self) -> Option<Vec4> {
+        self.shown
+    }
+
+    pub(crate) fn set_shown_color(&mut self, color: Option<Vec4>) {
+        self.shown = color;
+    }
+
+    /// The colour the mixed body of the held liquid shows: the shown colour if set, else the
+    /// exact mix less the fresh part.
+    #[must_use]
+    pub fn body_color(&self) -> Vec4 {
+        self.shown
+            .unwrap_or_else(|| self.plume.body_color(self.volume(), self.composition.color))
+    }
+
+    /// The middle of the free surface in the world, m: the cavity's centroid carried along the
+    /// surface's normal onto its plane.
+    #[must_use]
+    pub fn surface_centre_in_world(&self) -> Vec3 {
+        let n = self.normal;
+        let lift = self.level.offset - f64::from(n.dot(self.centroid));
+        let local = if lift.is_finite() {
+            self.centroid + n * lift as f32
+        } else {
+            self.centroid
+        };
+        self.pose.point_in_world(local)
+    }
+
+    /// Mean depth of the held liquid, m: its volume over its surface's area (0 when empty).
+    #[must_use]
+    pub fn mean_depth(&self) -> f64 {
+        let area = self.level.area;
+        if area > 0.0 {
+            self.volume() / area
+        } else {
+            0.0
+        }
     }
 
     /// The free surface's plane in the container's frame: `surface_normal() · x = offset`,
@@ -394,16 +481,43 @@ impl Container {
         } else {
             0.0
         };
+        if liquid.color_spread {
+            let depth = self.mean_depth();
+            self.plume
+                .mix(dt, liquid.mixing_speed, depth, self.volume());
+        } else {
+            self.plume = Plume::default();
+        }
         self.track.forget_before(time);
     }
 
-    /// Takes in `volume` of liquid of `color`. It brings no spin: the liquid's angular
-    /// momentum is shared with it.
-    pub(crate) fn absorb(&mut self, volume: f64, color: Vec4) {
+    /// Takes in `volume` of `liquid` arriving at `at` (world, m); with `spread`, it is fresh
+    /// there until it mixes in. It brings no spin: the liquid's angular momentum is shared
+    /// with it.
+    pub(crate) fn absorb(&mut self, volume: f64, liquid: &Composition, at: Vec3, spread: bool) {
         let before = self.volume.value();
-        self.color = crate::mix::mix(before, self.color, volume, color).1;
         self.volume.add(volume);
         let after = self.volume.value();
+        self.composition = crate::mix::mix(before, &self.composition, volume, liquid).1;
+        for ((amount, c), &added) in self
+            .amounts
+            .iter_mut()
+            .zip(&mut self.composition.species)
+            .zip(&liquid.species)
+        {
+            if added != 0.0 {
+                amount.add(added * volume);
+                *c = if after > 0.0 {
+                    amount.value() / after
+                } else {
+                    0.0
+                };
+            }
+        }
+        if spread {
+            let entry = self.pose.point_in_local(at);
+            self.plume.arrive(before, volume, liquid.color, entry);
+        }
         self.spin = if after > 0.0 {
             self.spin * (before / after)
         } else {
@@ -488,13 +602,19 @@ impl Container {
         let rim: Vec<Vec3> = self.rim_in_world().collect();
         let weir = outflow::weir(&rim, &heads, gravity)?;
         let volume = (weir.rate * dt).min(excess);
-        if volume >= self.volume() {
+        let before = self.volume();
+        if volume >= before {
             // All of it: exactly none is left (a compensated sum less its own value can leave
             // a residue of either sign).
             self.volume = Total::default();
+            self.amounts = [Total::default(); MAX_SPECIES];
         } else {
             self.volume.add(-volume);
+            for (amount, c) in self.amounts.iter_mut().zip(self.composition.species) {
+                amount.add(-c * volume);
+            }
         }
+        self.plume.drain(before, self.volume());
         Some(self.leaving(&weir, volume))
     }
 
@@ -525,7 +645,7 @@ impl Container {
             volume,
             rate: weir.rate,
             speed: weir.speed as f32,
-            color: self.color,
+            composition: self.composition,
         }
     }
 }
@@ -539,5 +659,5 @@ pub(crate) struct Poured {
     pub volume: f64,
     pub rate: f64,
     pub speed: f32,
-    pub color: Vec4,
+    pub composition: Composition,
 }

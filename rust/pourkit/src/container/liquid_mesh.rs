@@ -173,7 +173,9 @@ pub fn liquid_under(
 }
 
 /// The same for a Container, in world coordinates: [`liquid_under`] its
-/// [`surface`](Container::surface) (sloshing and swirling), in its colour, moved by its pose.
+/// [`surface`](Container::surface) (sloshing and swirling), moved by its pose, in its
+/// [body colour](Container::body_color) with the liquid that arrived recently blended in about
+/// where it came in (see [`plume`](super::plume)).
 ///
 /// An empty container gives an empty mesh; one filled past its cavity (the heap that a weir
 /// is draining) gives the whole cavity.
@@ -196,13 +198,15 @@ pub fn liquid_under(
 /// ```
 #[must_use]
 pub fn container_liquid(container: &Container, surface_spacing: f32) -> MeshBuffers {
-    liquid_under(
-        container.cavity().solid(),
-        &container.surface(),
-        container.color(),
-        surface_spacing,
-    )
-    .transformed(&container.pose())
+    let body = container.body_color();
+    let surface = container.surface();
+    let mut mesh = liquid_under(container.cavity().solid(), &surface, body, surface_spacing);
+    // Colour spread: the fresh liquid shows about where it came in.
+    let plane = (surface.normal, surface.offset);
+    container
+        .plume()
+        .paint(&mut mesh, body, container.volume(), plane);
+    mesh.transformed(&container.pose())
 }
 
 /// A liquid body, and where its free surface lies in the buffers (which the tests read).

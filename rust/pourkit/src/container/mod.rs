@@ -17,6 +17,7 @@
 //! - `centroid`: the centre of mass of the liquid under a plane
 //!   ([`Solid::centroid_below`]); `section`: a plane's cross-section, its centroid and mean
 //!   square radius ([`Solid::section`]).
+//! - [`plume`]: colour spread, the fresh part of the held liquid that has not mixed in yet.
 //! - `body`: [`Container`], a cavity on a pose track holding a volume; `outflow`: the weir.
 
 mod body;
@@ -26,6 +27,7 @@ pub mod glass_mesh;
 pub mod level;
 pub mod liquid_mesh;
 mod outflow;
+pub mod plume;
 pub mod primitives;
 mod section;
 pub mod slosh;
@@ -37,5 +39,6 @@ pub use glass_mesh::glass;
 pub use level::Level;
 pub use liquid_mesh::{container_liquid, liquid_body, liquid_under};
 pub use outflow::WEIR_COEFFICIENT;
+pub use plume::Plume;
 pub use section::Section;
 pub use surface::{Paraboloid, Surface};

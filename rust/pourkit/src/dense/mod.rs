@@ -5,10 +5,11 @@
 //! particles of one frame are spread over the frame's emission times along their parabola and
 //! over the mouth of the outlet, so the cloud looks the same at any frame rate.
 
-use glam::{Vec3, Vec4};
+use glam::Vec3;
 
 use crate::catch::Whereabouts;
 use crate::integrate::Motion;
+use crate::mix::Composition;
 use crate::spread::{self, WorldRng};
 use crate::stream::Emission;
 use crate::tap::OutletState;
@@ -18,7 +19,7 @@ use crate::tap::OutletState;
 pub(crate) struct DenseParticle {
     pub motion: Motion,
     pub volume: f64,
-    pub color: Vec4,
+    pub composition: Composition,
     pub at: Whereabouts,
 }
 
@@ -58,7 +59,13 @@ impl DenseCloud {
         step: f32,
         rng: &mut WorldRng,
     ) {
-        outlet.pending += emission.volume;
+        // What waits in the outlet mixes with what joins it: species stay accounted.
+        (outlet.pending, outlet.pending_composition) = crate::mix::mix(
+            outlet.pending,
+            &outlet.pending_composition,
+            emission.volume,
+            &emission.composition,
+        );
         outlet.flowed_last_step = true;
         let count = (outlet.pending / particle_volume).floor();
         if count < 1.0 {
@@ -80,7 +87,7 @@ impl DenseCloud {
             self.particles.push(DenseParticle {
                 motion,
                 volume: particle_volume,
-                color: emission.color,
+                composition: outlet.pending_composition,
                 at: Whereabouts {
                     inside: None,
                     source: emission.source,
@@ -94,7 +101,7 @@ impl DenseCloud {
         self.particles.push(DenseParticle {
             motion: Motion::launch(emission.position, emission.velocity, gravity, step),
             volume,
-            color: emission.color,
+            composition: emission.composition,
             at: Whereabouts {
                 inside: None,
                 source: emission.source,

@@ -5,12 +5,13 @@
 //! particle of volume `f` is made at the outlet, appended to the segment. An outlet that did
 //! not flow during the previous frame starts a new segment: a broken stream is two pieces.
 
-use glam::{Vec3, Vec4};
+use glam::Vec3;
 
 use super::{KeyParticle, Segment, Streams};
 use crate::catch::{Fate, Whereabouts};
 use crate::handles::ContainerId;
 use crate::integrate::Motion;
+use crate::mix::Composition;
 use crate::tap::OutletState;
 
 /// Liquid that left an outlet during one frame.
@@ -22,8 +23,8 @@ pub(crate) struct Emission {
     pub velocity: Vec3,
     /// Volume that left during the frame, m³ (`f`).
     pub volume: f64,
-    /// Its colour.
-    pub color: Vec4,
+    /// Its colour and species.
+    pub composition: Composition,
     /// The container whose lip it leaves (None for a tap).
     pub source: Option<ContainerId>,
 }
@@ -46,7 +47,7 @@ impl Streams {
         let new_particle = || KeyParticle {
             motion: Motion::launch(emission.position, emission.velocity, gravity, step),
             volume: emission.volume,
-            color: emission.color,
+            composition: emission.composition,
             at: Whereabouts {
                 inside: None,
                 source: emission.source,
@@ -58,7 +59,7 @@ impl Streams {
                 let newest = segment.particles.last_mut();
                 match newest {
                     Some(p) if p.position().distance(emission.position) <= join_distance => {
-                        p.absorb(emission.volume, emission.color);
+                        p.absorb(emission.volume, &emission.composition);
                     }
                     _ => segment.particles.push(new_particle()),
                 }

@@ -10,6 +10,8 @@ pub(crate) use generate::Emission;
 
 use glam::{Vec3, Vec4};
 
+use crate::mix::Composition;
+
 use crate::catch::{Fate, Whereabouts};
 use crate::handles::{ContainerId, SegmentId};
 use crate::integrate::Motion;
@@ -19,7 +21,7 @@ use crate::integrate::Motion;
 pub struct KeyParticle {
     pub(crate) motion: Motion,
     volume: f64,
-    color: Vec4,
+    composition: Composition,
     pub(crate) at: Whereabouts,
     pub(crate) fate: Fate,
 }
@@ -46,7 +48,13 @@ impl KeyParticle {
     /// Colour, linear RGBA: the volume-weighted mix of what joined it.
     #[must_use]
     pub fn color(&self) -> Vec4 {
-        self.color
+        self.composition.color
+    }
+
+    /// Colour and species concentrations: the volume-weighted mix of what joined it.
+    #[must_use]
+    pub fn composition(&self) -> &Composition {
+        &self.composition
     }
 
     /// The container it has fallen into (through the opening) and not yet joined.
@@ -55,9 +63,10 @@ impl KeyParticle {
         self.at.inside
     }
 
-    /// Adds `volume` of liquid of `color`, mixing colours by volume.
-    fn absorb(&mut self, volume: f64, color: Vec4) {
-        (self.volume, self.color) = crate::mix::mix(self.volume, self.color, volume, color);
+    /// Adds `volume` of liquid of `liquid`, mixing by volume.
+    fn absorb(&mut self, volume: f64, liquid: &Composition) {
+        (self.volume, self.composition) =
+            crate::mix::mix(self.volume, &self.composition, volume, liquid);
     }
 }
 

@@ -1,6 +1,7 @@
 //! Integration tests of the core, as one binary. References come from outside the code under
 //! test: closed-form ballistics, the generation rule worked out by hand, conservation.
 
+mod color;
 mod containers;
 mod determinism;
 mod generation;

@@ -1,0 +1,116 @@
+//! Named species (e.g. "acid", "indicator") that liquids carry as concentrations, and the
+//! running totals of their amounts that make a ledger per species.
+//!
+//! A world registers up to [`MAX_SPECIES`] names; each gets the next index into every
+//! [`Concentrations`] array. The amount of a species in the world, `Σ concentration × volume`
+//! over held, falling and spilled liquid, equals what was put in at set-up plus what taps
+//! emitted, to rounding: [`mix`](crate::mix) conserves it at every join.
+
+use crate::error::PourError;
+use crate::ledger::Total;
+use crate::mix::{Composition, Concentrations, MAX_SPECIES};
+
+/// The species of a world and where their amounts came from or went.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct Registry {
+    names: Vec<String>,
+    /// Put in containers at set-up or by `World::add_liquid`, per species.
+    pub initial: [Total; MAX_SPECIES],
+    /// Emitted by taps, per species.
+    pub emitted: [Total; MAX_SPECIES],
+    /// Reached the ground or left the scene, per species.
+    pub spilled: [Total; MAX_SPECIES],
+}
+
+/// Which running total an amount goes to.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Account {
+    Initial,
+    Emitted,
+    Spilled,
+}
+
+impl Registry {
+    /// Registers `name`; returns its index.
+    pub fn add(&mut self, name: &str) -> Result<usize, PourError> {
+        let refuse = |reason| PourError::BadSpecies {
+            name: name.to_owned(),
+            reason,
+        };
+        if name.is_empty() {
+            return Err(refuse("a species needs a name"));
+        }
+        if self.names.iter().any(|n| n == name) {
+            return Err(refuse("already registered"));
+        }
+        if self.names.len() >= MAX_SPECIES {
+            return Err(refuse("a world holds at most 8 species"));
+        }
+        self.names.push(name.to_owned());
+        Ok(self.names.len() - 1)
+    }
+
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    pub fn index(&self, name: &str) -> Result<usize, PourError> {
+        self.names
+            .iter()
+            .position(|n| n == name)
+            .ok_or_else(|| PourError::UnknownSpecies(name.to_owned()))
+    }
+
+    /// Refuses a non-zero concentration of a species that is not registered.
+    pub fn check(&self, species: &Concentrations) -> Result<(), PourError> {
+        match species[self.names.len()..].iter().position(|&c| c != 0.0) {
+            Some(i) => Err(PourError::UnknownSpecies(format!(
+                "#{}",
+                i + self.names.len()
+            ))),
+            None => Ok(()),
+        }
+    }
+
+    /// Books the species in `volume` of `liquid` to `account`.
+    pub fn book(&mut self, account: Account, volume: f64, liquid: &Composition) {
+        let totals = match account {
+            Account::Initial => &mut self.initial,
+            Account::Emitted => &mut self.emitted,
+            Account::Spilled => &mut self.spilled,
+        };
+        let n = self.names.len();
+        for (total, c) in totals[..n].iter_mut().zip(liquid.species) {
+            total.add(c * volume);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_unique_non_empty_and_few() {
+        let mut r = Registry::default();
+        assert_eq!(r.add("acid"), Ok(0));
+        assert!(r.add("acid").is_err() && r.add("").is_err());
+        for i in 1..MAX_SPECIES {
+            assert_eq!(r.add(&format!("s{i}")), Ok(i));
+        }
+        assert!(r.add("one too many").is_err());
+        assert_eq!(r.index("s3"), Ok(3));
+        assert!(matches!(r.index("base"), Err(PourError::UnknownSpecies(_))));
+    }
+
+    #[test]
+    fn unregistered_concentrations_are_refused() {
+        let mut r = Registry::default();
+        r.add("acid").expect("name");
+        let mut c = [0.0; MAX_SPECIES];
+        c[0] = 1.0;
+        assert!(r.check(&c).is_ok());
+        c[1] = 1.0;
+        assert_eq!(r.check(&c), Err(PourError::UnknownSpecies("#1".into())));
+    }
+}
