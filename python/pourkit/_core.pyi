@@ -1,5 +1,6 @@
 """Type stub of the compiled core (checked against the module by mypy's stubtest)."""
 
+from collections.abc import Callable
 from typing import Literal, final
 
 import numpy as np
@@ -160,13 +161,18 @@ class World:
         swirl: bool = True,
         spin_up_time: float = 10.0,
         density: float = 1000.0,
+        color_spread: bool = True,
+        mixing_speed: float = 0.02,
     ) -> World:
         """``gravity`` defaults to (0, -9.81, 0) m/s²; ``join_distance`` is D, m;
         ``spread`` is the random spread, m/s per √s (0: off); ``seed`` seeds it.
 
         Held liquid sloshes (``slosh``: its first mode, damping ratio ``slosh_damping`` in
         [0, 10]) and swirls when spun (``swirl``: its spin follows the container's with time
-        constant ``spin_up_time``, s); ``density`` (kg/m³) weighs it for the haptic read-outs."""
+        constant ``spin_up_time``, s); ``density`` (kg/m³) weighs it for the haptic read-outs.
+
+        With ``color_spread``, liquid that arrives shows where it came in and mixes into the
+        held body with time constant depth / ``mixing_speed`` (m/s); off, the mix shows at once."""
     @property
     def model(self) -> Literal["key_particles", "dense_particles"]: ...
     @property
@@ -181,6 +187,44 @@ class World:
     @property
     def density(self) -> float:
         """Density of held liquid, kg/m³."""
+    @property
+    def color_spread(self) -> bool: ...
+    @property
+    def mixing_speed(self) -> float:
+        """Speed of the mixing, m/s: the time constant is the mean depth over it."""
+    def add_species(self, name: str) -> int:
+        """Registers a species (at most 8, names unique); returns its index."""
+    @property
+    def species(self) -> list[str]:
+        """The registered species, in index order."""
+    def species_concentrations(self, container: ContainerId) -> dict[str, float]:
+        """Concentration of each species held, amount per m³."""
+    def species_amounts(self, container: ContainerId) -> dict[str, float]:
+        """Amount of each species held (concentration × volume)."""
+    def species_ledger(self, name: str) -> Ledger:
+        """Where the world's amount of species ``name`` is (a Ledger of amounts)."""
+    def add_liquid(
+        self,
+        container: ContainerId,
+        volume: float,
+        color: _Rgba = ...,
+        species: dict[str, float] | None = None,
+    ) -> None:
+        """Puts ``volume`` m³ of liquid straight into ``container`` at its surface's middle
+        (counted as the ledgers' ``initial``)."""
+    def fresh_volume(self, container: ContainerId) -> float:
+        """Volume of recently arrived liquid not yet mixed in, m³ (display only)."""
+    def shown_color(self, container: ContainerId) -> NDArray[np.float32]:
+        """(4,) the colour the mixed body shows: the colour function's, else the mix less the
+        fresh part."""
+    def set_color_function(
+        self, function: Callable[[dict[str, float]], tuple[float, float, float, float]] | None
+    ) -> None:
+        """Shows each container's liquid in ``function(concentrations)`` (r, g, b, a in [0, 1])
+        instead of its RGB mix; called now and after each step for each container holding
+        liquid whose concentrations changed. Display only. If it raises (or returns a bad
+        colour), ``step`` raises that after the physics step completed, with no shown colour
+        changed; the next step asks again. ``None`` shows the RGB mix again."""
     @property
     def time(self) -> float:
         """Simulated time, s."""
@@ -198,11 +242,13 @@ class World:
         flow_rate: float = 30e-6,
         color: _Rgba = ...,
         open: bool = True,
+        species: dict[str, float] | None = None,
     ) -> TapId:
         """Adds a tap at ``position`` (m) emitting ``flow_rate`` (m³/s) at ``speed`` (m/s).
 
         ``direction`` (default straight down) is normalised; ``color`` is linear RGBA in
-        [0, 1] (default pale blue, alpha 0.5)."""
+        [0, 1] (default pale blue, alpha 0.5); ``species`` maps registered species to their
+        concentration, amount per m³."""
     def remove_tap(self, tap: TapId) -> None: ...
     def taps(self) -> list[TapId]: ...
     def open(self, tap: TapId) -> None: ...
@@ -244,6 +290,7 @@ class World:
         rotation: _Quat = ...,
         volume: float = 0.0,
         color: _Rgba = ...,
+        species: dict[str, float] | None = None,
         name: str | None = None,
         filter: OneEuroFilter | None = None,
         max_extrapolation: float | None = None,

@@ -5,10 +5,13 @@ use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pourkit::container::ContainerParams;
 use pourkit::glam::{Quat, Vec3, Vec4};
 use pourkit::{
-    ContainerId, FallingModel, LiquidParams, TapId, TapParams, TrackParams, World, WorldParams,
+    Composition, Concentrations, ContainerId, FallingModel, LiquidParams, MAX_SPECIES, TapId,
+    TapParams, TrackParams, World, WorldParams,
 };
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::collections::HashMap;
 
 use crate::container::{PyContainer, PyOneEuro};
 use crate::convert;
@@ -77,9 +80,34 @@ fn model_name(model: FallingModel) -> &'static str {
     }
 }
 
+/// A user function from species concentrations to a shown colour, and the concentrations it
+/// was last called with for each container (so it is called again only when they change).
+#[derive(Default)]
+pub(crate) struct ColorFunction {
+    function: Option<Py<PyAny>>,
+    called_with: HashMap<ContainerId, Concentrations>,
+}
+
 /// A scene of liquid: taps, falling liquid and the ground. See the package docs.
 #[pyclass(name = "World", module = "pourkit._core")]
-pub(crate) struct PyWorld(pub(crate) World);
+pub(crate) struct PyWorld(pub(crate) World, ColorFunction);
+
+/// `{name: concentration}` as the core's array, by the world's species indices.
+fn concentrations(
+    world: &World,
+    species: Option<HashMap<String, f64>>,
+) -> PyResult<Concentrations> {
+    let mut out = [0.0; MAX_SPECIES];
+    for (name, value) in species.into_iter().flatten() {
+        out[world.species_index(&name).map_err(to_py)?] = value;
+    }
+    Ok(out)
+}
+
+/// The core's array as `{name: value}` over the registered species.
+fn by_name(world: &World, values: Concentrations) -> HashMap<String, f64> {
+    world.species_names().iter().cloned().zip(values).collect()
+}
 
 #[pymethods]
 impl PyWorld {
@@ -98,6 +126,8 @@ impl PyWorld {
         swirl = true,
         spin_up_time = 10.0,
         density = 1000.0,
+        color_spread = true,
+        mixing_speed = 0.02,
     ))]
     #[allow(clippy::too_many_arguments)]
     fn new(
@@ -113,6 +143,8 @@ impl PyWorld {
         swirl: bool,
         spin_up_time: f64,
         density: f64,
+        color_spread: bool,
+        mixing_speed: f64,
     ) -> PyResult<Self> {
         let params = WorldParams {
             gravity: Vec3::from_array(gravity),
@@ -128,9 +160,103 @@ impl PyWorld {
                 swirl,
                 spin_up_time,
                 density,
+                color_spread,
+                mixing_speed,
             },
         };
-        World::new(params).map(Self).map_err(to_py)
+        let world = World::new(params).map_err(to_py)?;
+        Ok(Self(world, ColorFunction::default()))
+    }
+
+    /// Whether arriving liquid shows where it came in before it mixes.
+    #[getter]
+    fn color_spread(&self) -> bool {
+        self.0.params().liquid.color_spread
+    }
+
+    /// Speed of the mixing, m/s.
+    #[getter]
+    fn mixing_speed(&self) -> f64 {
+        self.0.params().liquid.mixing_speed
+    }
+
+    /// Registers a species; returns its index.
+    fn add_species(&mut self, name: &str) -> PyResult<usize> {
+        self.0.add_species(name).map_err(to_py)
+    }
+
+    /// The registered species, in index order.
+    #[getter]
+    fn species(&self) -> Vec<String> {
+        self.0.species_names().to_vec()
+    }
+
+    fn species_concentrations(&self, container: PyContainerId) -> PyResult<HashMap<String, f64>> {
+        let c = self.0.container(container.0).map_err(to_py)?;
+        Ok(by_name(&self.0, c.composition().species))
+    }
+
+    fn species_amounts(&self, container: PyContainerId) -> PyResult<HashMap<String, f64>> {
+        let c = self.0.container(container.0).map_err(to_py)?;
+        Ok(by_name(&self.0, c.species_amounts()))
+    }
+
+    fn species_ledger(&self, name: &str) -> PyResult<PyLedger> {
+        let index = self.0.species_index(name).map_err(to_py)?;
+        let totals = self.0.species_ledger(index).map_err(to_py)?;
+        let held_by = self
+            .0
+            .containers()
+            .map(|(id, c)| (PyContainerId(id), c.species_amounts()[index]))
+            .collect();
+        Ok(PyLedger { totals, held_by })
+    }
+
+    #[pyo3(signature = (container, volume, color = [0.55, 0.75, 0.95, 0.5], species = None))]
+    fn add_liquid(
+        &mut self,
+        container: PyContainerId,
+        volume: f64,
+        color: [f32; 4],
+        species: Option<HashMap<String, f64>>,
+    ) -> PyResult<()> {
+        let liquid = Composition {
+            color: Vec4::from_array(color),
+            species: concentrations(&self.0, species)?,
+        };
+        self.0
+            .add_liquid(container.0, volume, &liquid)
+            .map_err(to_py)
+    }
+
+    fn fresh_volume(&self, container: PyContainerId) -> PyResult<f64> {
+        let c = self.0.container(container.0).map_err(to_py)?;
+        Ok(c.plume().volume)
+    }
+
+    fn shown_color<'py>(
+        &self,
+        py: Python<'py>,
+        container: PyContainerId,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        let c = self.0.container(container.0).map_err(to_py)?;
+        Ok(convert::vector(py, c.body_color().to_array().to_vec()))
+    }
+
+    #[pyo3(signature = (function))]
+    fn set_color_function(&mut self, py: Python<'_>, function: Option<Py<PyAny>>) -> PyResult<()> {
+        self.1 = ColorFunction {
+            function,
+            called_with: HashMap::new(),
+        };
+        if self.1.function.is_none() {
+            let ids: Vec<ContainerId> = self.0.containers().map(|(id, _)| id).collect();
+            for id in ids {
+                self.0.set_shown_color(id, None).map_err(to_py)?;
+            }
+            return Ok(());
+        }
+        self.apply_color_function(py)
     }
 
     /// Whether held liquid sloshes.
@@ -194,7 +320,9 @@ impl PyWorld {
         flow_rate = 30e-6,
         color = [0.55, 0.75, 0.95, 0.5],
         open = true,
+        species = None,
     ))]
+    #[allow(clippy::too_many_arguments)]
     fn add_tap(
         &mut self,
         position: [f32; 3],
@@ -203,6 +331,7 @@ impl PyWorld {
         flow_rate: f64,
         color: [f32; 4],
         open: bool,
+        species: Option<HashMap<String, f64>>,
     ) -> PyResult<PyTapId> {
         let params = TapParams {
             position: Vec3::from_array(position),
@@ -210,6 +339,7 @@ impl PyWorld {
             speed,
             flow_rate,
             color: Vec4::from_array(color),
+            species: concentrations(&self.0, species)?,
             open,
         };
         self.0.add_tap(params).map(PyTapId).map_err(to_py)
@@ -239,8 +369,9 @@ impl PyWorld {
         self.0.set_tap_flow_rate(tap.0, flow_rate).map_err(to_py)
     }
 
-    fn step(&mut self, dt: f64) -> PyResult<()> {
-        self.0.step(dt).map(drop).map_err(to_py)
+    fn step(&mut self, py: Python<'_>, dt: f64) -> PyResult<()> {
+        self.0.step(dt).map_err(to_py)?;
+        self.apply_color_function(py)
     }
 
     #[getter]
@@ -400,6 +531,7 @@ impl PyWorld {
         rotation = [0.0, 0.0, 0.0, 1.0],
         volume = 0.0,
         color = [0.55, 0.75, 0.95, 0.5],
+        species = None,
         name = None,
         filter = None,
         max_extrapolation = None,
@@ -412,6 +544,7 @@ impl PyWorld {
         rotation: [f32; 4],
         volume: f64,
         color: [f32; 4],
+        species: Option<HashMap<String, f64>>,
         name: Option<String>,
         filter: Option<PyOneEuro>,
         max_extrapolation: Option<f64>,
@@ -425,6 +558,7 @@ impl PyWorld {
                 .map_err(to_py)?,
             volume,
             color: Vec4::from_array(color),
+            species: concentrations(&self.0, species)?,
             track: TrackParams {
                 filter: filter.map(|f| f.0),
                 max_extrapolation: max_extrapolation.unwrap_or(defaults.max_extrapolation),
@@ -607,6 +741,39 @@ impl PyWorld {
 }
 
 impl PyWorld {
+    /// Calls the colour function for each container holding liquid whose concentrations have
+    /// changed since it was last called for it, then sets every colour it returned. A raised
+    /// exception or a bad colour propagates before any colour is set, and those containers are
+    /// asked again next time.
+    fn apply_color_function(&mut self, py: Python<'_>) -> PyResult<()> {
+        let Some(function) = &self.1.function else {
+            return Ok(());
+        };
+        let mut shown = Vec::new();
+        for (id, c) in self.0.containers() {
+            let species = c.composition().species;
+            if c.volume() <= 0.0 || self.1.called_with.get(&id) == Some(&species) {
+                continue;
+            }
+            let argument = PyDict::new(py);
+            for (name, value) in self.0.species_names().iter().zip(species) {
+                argument.set_item(name, value)?;
+            }
+            let rgba: [f32; 4] = function.call1(py, (argument,))?.extract(py)?;
+            if !rgba.iter().all(|x| (0.0..=1.0).contains(x)) {
+                return Err(PyValueError::new_err(format!(
+                    "the colour function must return (r, g, b, a) in [0, 1], got {rgba:?}"
+                )));
+            }
+            shown.push((id, species, Vec4::from_array(rgba)));
+        }
+        for (id, species, rgba) in shown {
+            self.0.set_shown_color(id, Some(rgba)).map_err(to_py)?;
+            self.1.called_with.insert(id, species);
+        }
+        Ok(())
+    }
+
     fn key_particles(&self) -> impl ExactSizeIterator<Item = &pourkit::KeyParticle> {
         let n = self.0.key_particle_count();
         ExactLen(self.0.segments().iter().flat_map(|s| s.particles()), n)
