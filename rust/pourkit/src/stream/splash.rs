@@ -29,13 +29,14 @@
 //! `u_s` is, with probability `f`, thrown back up whole as one droplet instead of joining, so the
 //! splashed fraction of the volume is the same as with key particles.
 
-use glam::{Vec3, Vec4};
+use glam::Vec3;
 use rand::Rng;
 
 use super::{KeyParticle, Streams};
 use crate::catch::{Fate, Obstacles, Whereabouts};
 use crate::handles::ContainerId;
 use crate::integrate::Motion;
+use crate::mix::Composition;
 use crate::params::SplashParams;
 use crate::spread::{self, WorldRng};
 
@@ -92,7 +93,7 @@ pub(crate) struct Splasher<'a> {
 }
 
 impl Splasher<'_> {
-    /// Throws droplets into `streams` from a key particle of `volume` m³ and `color` that landed
+    /// Throws droplets into `streams` from a key particle of `volume` m³ of `composition` that landed
     /// at `landing`, if it was fast enough; returns the volume they took (0 when it did not
     /// splash).
     pub fn splash(
@@ -100,7 +101,7 @@ impl Splasher<'_> {
         streams: &mut Streams,
         landing: &Landing,
         volume: f64,
-        color: Vec4,
+        composition: &Composition,
     ) -> f64 {
         if !self.splashes(landing) {
             return 0.0;
@@ -116,7 +117,7 @@ impl Splasher<'_> {
         }
         let each = splashed / count;
         for _ in 0..count as u32 {
-            self.throw(streams, landing, each, color);
+            self.throw(streams, landing, each, composition);
         }
         each * count
     }
@@ -128,12 +129,12 @@ impl Splasher<'_> {
         streams: &mut Streams,
         landing: &Landing,
         volume: f64,
-        color: Vec4,
+        composition: &Composition,
     ) -> bool {
         let thrown = self.splashes(landing)
             && f64::from(self.rng.random::<f32>()) < self.params.volume_fraction;
         if thrown {
-            self.throw(streams, landing, volume, color);
+            self.throw(streams, landing, volume, composition);
         }
         thrown
     }
@@ -145,7 +146,13 @@ impl Splasher<'_> {
 
     /// One droplet of `volume` from `landing`, in a seeded direction of the cone at a seeded
     /// speed.
-    fn throw(&mut self, streams: &mut Streams, landing: &Landing, volume: f64, color: Vec4) {
+    fn throw(
+        &mut self,
+        streams: &mut Streams,
+        landing: &Landing,
+        volume: f64,
+        composition: &Composition,
+    ) {
         let (a, b) = spread::in_unit_disc(self.rng);
         let slope = self.params.cone_slope;
         let direction = Vec3::new(a * slope, 1.0, b * slope).normalize();
@@ -155,7 +162,7 @@ impl Splasher<'_> {
         streams.droplets.push(KeyParticle {
             motion: Motion::launch(start, velocity, self.gravity, self.step),
             volume,
-            color,
+            composition: *composition,
             at: Whereabouts {
                 inside: landing.container,
                 source: None,

@@ -395,6 +395,7 @@ fn tap_params() -> impl Strategy<Value = TapParams> {
                 flow_rate,
                 color,
                 open,
+                ..TapParams::default()
             },
         )
 }
