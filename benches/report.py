@@ -16,7 +16,8 @@ plots into a folder (default ``benches/report/``). Every error is against a clos
 - frame rates: the lab scene at 30, 60, 90, 144 Hz and random frame times against 1000 Hz.
 
 The sweep's scenes run with splashes and break-up off (the closed forms know neither); the lab
-scene runs with them on, as a world is made, and their cost is shown on against off.
+scene runs with every feature of living liquid on, as a world is made, and what each costs is
+shown against all off.
 
 Times are wall times of the Python calls (``World.step``, ``World.stream_meshes``, …) on this
 machine: medians over the measured frames.
@@ -521,25 +522,35 @@ def table1(sweep: Sweep) -> list[dict[str, Any]]:
     return out
 
 
-# --- splashes and break-up ----------------------------------------------------------------------
+# --- living liquid: slosh, swirl, colour spread, splashes, break-up ------------------------------
 
-#: (name, splash, break_up) of the settings compared.
-SPLASH_SETTINGS = (("both off", False, False), ("splash", True, False), ("break-up", False, True), ("both on", True, True))
+#: Every feature of living liquid, off: the baseline of the feature costs.
+ALL_OFF = {"slosh": False, "swirl": False, "color_spread": False, "splash": False, "break_up": False}
+#: (name, the World keywords turned on) of the settings compared against all off.
+FEATURES: tuple[tuple[str, tuple[str, ...]], ...] = (
+    ("all off", ()),
+    ("slosh + swirl", ("slosh", "swirl")),
+    ("colour spread", ("color_spread",)),
+    ("splash", ("splash",)),
+    ("break-up", ("break_up",)),
+    ("all on (the defaults)", tuple(ALL_OFF)),
+)
 
 
-def splash_costs(sweep: Sweep, repeats: int = 3) -> list[dict[str, Any]]:
-    """The lab scene's pour (the Table 1 window) with splashes and break-up on and off: the
-    median step time (the least of ``repeats`` runs, against the shared machine's noise), the
-    droplets in flight and the segments."""
+def feature_costs(sweep: Sweep, repeats: int = 3) -> list[dict[str, Any]]:
+    """The lab scene's pour (the Table 1 window) with each feature of living liquid alone and
+    all together, against all off: the median step time (the least of ``repeats`` runs, against
+    the shared machine's noise), the droplets in flight and the segments."""
     out = []
     start, end = sweep.table1_window
     dt = 1.0 / 60
     for model in ("key_particles", "dense_particles"):
-        for name, splash, break_up in SPLASH_SETTINGS:
+        for name, on in FEATURES:
+            flags = {**ALL_OFF, **dict.fromkeys(on, True)}
             medians, droplets, segments = [], [], []
             for _ in range(repeats):
                 ppm = sweep.table1_particles_per_ml
-                world = lab_scene(model, join_distance=0.02, particles_per_ml=ppm, splash=splash, break_up=break_up).world
+                world = lab_scene(model, join_distance=0.02, particles_per_ml=ppm, **flags).world
                 while world.time < start - 1e-9:
                     world.step(dt)
                 steps = []
@@ -695,16 +706,16 @@ def plot_arrival(path: Path) -> None:
     plt.close(fig)
 
 
-def splash_table(splashes: list[dict[str, Any]]) -> list[str]:
-    """Rows of the splash section, each with its extra cost against both off."""
-    off = {r["model"]: r["step_us"] for r in splashes if r["setting"] == "both off"}
+def feature_table(features: list[dict[str, Any]]) -> list[str]:
+    """Rows of the feature section, each with its extra cost against all off."""
+    off = {r["model"]: r["step_us"] for r in features if r["setting"] == "all off"}
     return [
-        "| model | splash, break-up | step µs | extra µs | droplets in flight | segments |",
+        "| model | on | step µs | extra µs | droplets in flight | segments |",
         "|---|---|---|---|---|---|",
         *[
             f"| {r['model']} | {r['setting']} | {r['step_us']:.2f} | {r['step_us'] - off[r['model']]:+.2f} "
             f"| {r['droplets']:.1f} | {r['segments']:.1f} |"
-            for r in splashes
+            for r in features
         ],
     ]
 
@@ -715,7 +726,7 @@ def markdown(
     rates: list[dict[str, Any]],
     t1: list[dict[str, Any]],
     sweep: Sweep,
-    splashes: list[dict[str, Any]] | None = None,
+    features: list[dict[str, Any]] | None = None,
 ) -> str:
     dense, key = (next(r for r in t1 if r["model"] == m) for m in ("dense_particles", "key_particles"))
     parts = [
@@ -795,15 +806,16 @@ def markdown(
         "the seed measured 65 → 110 fps (1.69×) on its GPU.",
         "",
     ]
-    if splashes:
+    if features:
         parts += [
-            "## Splashes and break-up: what they cost",
+            "## Living liquid: what each feature costs",
             "",
             f"The lab scene's pour ({sweep.table1_window[0]:g}–{sweep.table1_window[1]:g} s at 60 Hz; dense at "
-            f"{sweep.table1_particles_per_ml:g} per mL), `World.step` from Python: the least of three medians. "
-            "The same scene from Rust without Python's overhead: `cargo bench -p pourkit --bench lab`.",
+            f"{sweep.table1_particles_per_ml:g} per mL), `World.step` from Python: the least of three medians, "
+            "each feature alone and all together against all off (slosh and swirl, colour spread, splashes, "
+            "break-up). The same scene from Rust without Python's overhead: `cargo bench -p pourkit --bench lab`.",
             "",
-            *splash_table(splashes),
+            *feature_table(features),
             "",
         ]
     return "\n".join(parts)
@@ -819,21 +831,21 @@ def run(out: Path, sweep: Sweep) -> str:
     ]
     jobs += [(lambda n=n: measure_dense(n, sweep)) for n in sweep.particles_per_ml]  # type: ignore[misc]
     rows = [job() for job in tqdm(jobs, desc="sweep", unit="setting")]
-    with tqdm(total=4, desc="levels, frame rates, table 1, splashes") as bar:
+    with tqdm(total=4, desc="levels, frame rates, table 1, features") as bar:
         levels = level_errors()
         bar.update()
         rates = frame_rate_table(sweep)
         bar.update()
         t1 = table1(sweep)
         bar.update()
-        splashes = splash_costs(sweep)
+        features = feature_costs(sweep)
         bar.update()
     plot_pareto(rows, out / "pareto.png")
     plot_envelope(rows, out / "envelope.png")
     plot_arrival(out / "arrival.png")
-    text = markdown(rows, levels, rates, t1, sweep, splashes)
+    text = markdown(rows, levels, rates, t1, sweep, features)
     (out / "report.md").write_text(text)
-    figures = {"sweep": [asdict(r) for r in rows], "levels": levels, "frame_rates": rates, "table1": t1, "splashes": splashes}
+    figures = {"sweep": [asdict(r) for r in rows], "levels": levels, "frame_rates": rates, "table1": t1, "features": features}
     (out / "report.json").write_text(json.dumps(figures, indent=2) + "\n")
     return text
 

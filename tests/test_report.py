@@ -68,7 +68,8 @@ def test_the_quick_report_writes_its_table_and_plots(tmp_path: Path) -> None:
     for name in ("report.md", "report.json", "pareto.png", "envelope.png", "arrival.png"):
         assert (tmp_path / name).stat().st_size > 0
     assert "## The seed's Table 1, remade" in text
-    assert "## Splashes and break-up: what they cost" in text
-    assert "| key_particles | both on |" in text
+    assert "## Living liquid: what each feature costs" in text
+    for setting in ("all off", "slosh + swirl", "colour spread", "splash", "break-up", "all on (the defaults)"):
+        assert f"| key_particles | {setting} |" in text
     assert "| key_particles | D=1 cm, S=8 |" in text
     assert pourkit.__version__ in text

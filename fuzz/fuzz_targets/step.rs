@@ -267,6 +267,7 @@ fn call(world: &mut World, ids: &mut Ids, call: &Call) -> Option<Result<(), Pour
                 flow_rate: rate.get(1e-4),
                 color: vec4(color, 1.0),
                 open,
+                ..TapParams::default()
             })
             .map(|id| ids.taps.push(id)),
         Call::RemoveTap(i) => world.remove_tap(pick(&ids.taps, i)?).map(drop),
