@@ -76,7 +76,8 @@ class Sweep:
     reference_hz: float = 1000.0
     lab_seconds: float = 10.0
     table1_window: tuple[float, float] = (6.5, 7.5)
-    table1_particles_per_ml: float = 390.0
+    #: About the seed's 3170 dense particles in flight during the pour (6.5–7.5 s).
+    table1_particles_per_ml: float = 118.0
 
     @classmethod
     def quick(cls) -> Sweep:
