@@ -38,17 +38,6 @@ fn track(keys: &[(f64, Vec3, f32)]) -> Vec<[f64; 8]> {
     rows
 }
 
-/// Held liquid that neither sloshes nor swirls.
-const STILL: LiquidParams = LiquidParams {
-    slosh: false,
-    slosh_damping: 0.02,
-    swirl: false,
-    spin_up_time: 10.0,
-    density: 1000.0,
-    color_spread: true,
-    mixing_speed: 0.02,
-};
-
 /// The lab scene run to 7 s: the cup is tipped and pouring into the beaker.
 fn pouring_lab(model: FallingModel, liquid: LiquidParams) -> World {
     lab_with(WorldParams {
@@ -186,12 +175,12 @@ fn liquid_motion(c: &mut Criterion) {
     let slosh = LiquidParams { swirl: false, ..on };
     let swirl = LiquidParams { slosh: false, ..on };
     let mut scenes = Vec::new();
-    for (name, liquid) in [("off", STILL), ("on", on)] {
+    for (name, liquid) in [("off", LiquidParams::still()), ("on", on)] {
         let world = pouring_lab(FallingModel::KeyParticles, liquid);
         scenes.push((format!("lab_key_particles/{name}"), world));
     }
     for (name, liquid) in [
-        ("off", STILL),
+        ("off", LiquidParams::still()),
         ("on", on),
         ("slosh", slosh),
         ("swirl", swirl),

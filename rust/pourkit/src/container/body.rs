@@ -603,15 +603,12 @@ impl Container {
         if excess.is_nan() || excess <= 0.0 {
             return None;
         }
-        // Heads, m, measured along world up.
-        let heads: Vec<f64> = self
-            .cavity
-            .rim()
-            .iter()
-            .map(|&p| (surface.offset + surface.rise_at(p) - n.dot(p.widen())) / vertical)
-            .collect();
-        let rim: Vec<Vec3> = self.rim_in_world().collect();
-        let weir = outflow::weir(&rim, &heads, gravity)?;
+        // Each rim point in the world with its head, m, measured along world up.
+        let rim = self.cavity.rim().iter().map(|&p| {
+            let head = (surface.offset + surface.rise_at(p) - n.dot(p.widen())) / vertical;
+            (self.pose.point_in_world(p), head)
+        });
+        let weir = outflow::weir(rim, gravity)?;
         let before = self.volume();
         // All of it leaves exactly none behind (`Total::take`), and none of its species.
         let volume = self.volume.take((weir.rate * dt).min(excess));

@@ -25,18 +25,17 @@ pub(crate) struct Weir {
     pub crest_length: f64,
 }
 
-/// The weir flow over the closed `rim` (world positions, in order) under a free surface that
-/// stands `heads[i]` m above rim point `i` (negative below it; the head varies linearly along
-/// each edge), with gravity `g` (m/s², positive). A level surface at world height `L` has
-/// heads `L − y`; a sloshing or swirling one has its own. `None` when no rim point is under the
-/// surface.
-pub(crate) fn weir(rim: &[Vec3], heads: &[f64], g: f64) -> Option<Weir> {
+/// The weir flow over the closed `rim`: each rim point (world position, in order) with the head
+/// of the free surface above it, m (negative below it; the head varies linearly along each
+/// edge), with gravity `g` (m/s², positive). A level surface at world height `L` has heads
+/// `L − y`; a sloshing or swirling one has its own. `None` when no rim point is under the
+/// surface. The rim is an iterator (walked twice), so a pouring container need not collect
+/// its rim into new buffers every step.
+pub(crate) fn weir(rim: impl Iterator<Item = (Vec3, f64)> + Clone, g: f64) -> Option<Weir> {
     let (mut flux, mut depth, mut length) = (0.0_f64, 0.0_f64, 0.0_f64);
     let mut lip: Option<(f64, Vec3)> = None;
-    for (i, &a) in rim.iter().enumerate() {
-        let j = (i + 1) % rim.len();
-        let b = rim[j];
-        let (ha, hb) = (heads[i], heads[j]);
+    let next = rim.clone().cycle().skip(1);
+    for ((a, ha), (b, hb)) in rim.zip(next) {
         if ha > lip.map_or(0.0, |(h, _)| h) {
             lip = Some((ha, a));
         }
@@ -87,9 +86,9 @@ fn edge_integrals(ha: f64, hb: f64, edge: f64) -> (f64, f64, f64) {
 mod tests {
     use super::*;
 
-    /// Heads under a level surface at world height `level`.
-    fn heads(rim: &[Vec3], level: f64) -> Vec<f64> {
-        rim.iter().map(|p| level - f64::from(p.y)).collect()
+    /// The rim under a level surface at world height `level`: each point with its head.
+    fn under(rim: &[Vec3], level: f64) -> impl Iterator<Item = (Vec3, f64)> + Clone + '_ {
+        rim.iter().map(move |&p| (p, level - f64::from(p.y)))
     }
 
     #[test]
@@ -103,7 +102,7 @@ mod tests {
             Vec3::new(0.1, 1.0, 0.0),
             Vec3::new(0.0, 1.0, 0.0),
         ];
-        let w = weir(&rim, &heads(&rim, h), 9.81).expect("submerged");
+        let w = weir(under(&rim, h), 9.81).expect("submerged");
         let sides = 2.0 * 0.4 * h;
         let want = 0.62 * (2.0 / 3.0) * (2.0 * 9.81_f64).sqrt() * (b + sides) * h.powf(1.5);
         assert!((w.rate / want - 1.0).abs() < 1e-6, "{} vs {want}", w.rate);
@@ -134,6 +133,6 @@ mod tests {
             Vec3::new(0.1, 0.1, 0.0),
             Vec3::new(0.0, 0.1, 0.1),
         ];
-        assert!(weir(&rim, &heads(&rim, 0.05), 9.81).is_none());
+        assert!(weir(under(&rim, 0.05), 9.81).is_none());
     }
 }
