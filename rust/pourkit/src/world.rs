@@ -186,6 +186,8 @@ impl World {
                 volume: tap.outlet.pending,
                 composition: tap.outlet.pending_composition,
                 source: None,
+                age: 0.0,
+                span: self.last_step,
             };
             let (g, h) = (self.params.gravity, self.last_step);
             self.dense.release(tap.outlet.pending, &emission, g, h);
@@ -550,39 +552,45 @@ impl World {
         }
     }
 
-    /// Lets every container pour over its lip for a frame of `dt`; returns the volume poured.
+    /// Lets every container pour for a frame of `dt`; returns the volume poured. Each piece
+    /// of a step's outflow leaves where the lip was at its time within the step.
     fn pour(&mut self, dt: f64, h: f32) -> f64 {
         let gravity = f64::from(self.params.gravity.length());
         let mut poured = Total::default();
         for (id, c) in &mut self.containers {
-            let Some(out) = c.pour(dt, gravity) else {
+            let pieces = c.pour(dt, gravity);
+            if pieces.as_slice().is_empty() {
                 c.outlet.flowed_last_step = false;
                 c.outlet.segment = None;
                 c.outlet.mouth = None;
                 continue;
-            };
-            poured.add(out.volume);
-            let emission = Emission {
-                position: out.position,
-                velocity: out.velocity,
-                volume: out.volume,
-                composition: out.composition,
-                source: Some(id),
-            };
-            let mouth = Mouth {
-                axis: out.direction,
-                radius: stream_radius(out.rate, out.speed),
-            };
-            let falling = (&mut self.streams, &mut self.dense);
-            emit_into(
-                &self.params,
-                falling,
-                &mut c.outlet,
-                &emission,
-                &mouth,
-                h,
-                &mut self.rng,
-            );
+            }
+            for out in pieces.as_slice() {
+                poured.add(out.volume);
+                let emission = Emission {
+                    position: out.position,
+                    velocity: out.velocity,
+                    volume: out.volume,
+                    composition: out.composition,
+                    source: Some(id),
+                    age: out.age,
+                    span: out.span,
+                };
+                let mouth = Mouth {
+                    axis: out.direction,
+                    radius: stream_radius(out.rate, out.speed),
+                };
+                let falling = (&mut self.streams, &mut self.dense);
+                emit_into(
+                    &self.params,
+                    falling,
+                    &mut c.outlet,
+                    &emission,
+                    &mouth,
+                    h,
+                    &mut self.rng,
+                );
+            }
         }
         poured.value()
     }
@@ -607,6 +615,8 @@ impl World {
                     species: p.species,
                 },
                 source: None,
+                age: 0.0,
+                span: h,
             };
             self.species
                 .book(Account::Emitted, emission.volume, &emission.composition);

@@ -8,8 +8,8 @@ use glam::{Vec3, Vec4};
 
 use super::cavity::{Cavity, Widen};
 use super::level::Level;
-use super::outflow::{self, Weir};
 use super::plume::Plume;
+use super::pour_step::{self, End, Piece, Pieces, Rim, Step};
 use super::section::Section;
 use super::slosh::{self, Slosh};
 use super::surface::{self, Paraboloid, Surface};
@@ -111,6 +111,10 @@ pub struct Container {
     /// solve is a pass or more over the cavity's triangles).
     level_at: ([u32; 3], u64),
     pub(crate) outlet: OutletState,
+    /// The rim and opening as the outflow measures them (from the cavity: not compared).
+    rim: Rim,
+    /// Each rim point's head at the start and the end of the step being poured (scratch).
+    heads: [Vec<f64>; 2],
 }
 
 impl PartialEq for Container {
@@ -151,6 +155,7 @@ impl Container {
         let track = PoseTrack::new(pose, params.track)?;
         let up = pose.vector_in_local(Vec3::Y);
         let level = params.cavity.solid().level_for_volume(up, params.volume);
+        let rim = Rim::new(&params.cavity);
         let container = Self {
             name: params.name,
             track,
@@ -181,6 +186,8 @@ impl Container {
             section_at: None,
             level_at: level_key(up, params.volume),
             outlet: OutletState::default(),
+            rim,
+            heads: [Vec::new(), Vec::new()],
         };
         Ok(container)
     }
@@ -460,6 +467,7 @@ impl Container {
         self.previous_pose = self.pose;
         self.pose = self.track.pose_at(time);
         let (linear, angular) = self.previous_pose.velocity_to(&self.pose, dt);
+        let turned = angular - self.angular_velocity;
         self.linear_velocity = linear;
         self.angular_velocity = angular;
         self.up = self.pose.vector_in_local(Vec3::Y);
@@ -472,8 +480,13 @@ impl Container {
             (to.z - from.z) / dt,
         ];
         let omega = self.slosh_frequency(gravity);
+        // The surface turns with its walls only while the opening faces up and holds the liquid
+        // in; a container turned past that pours its liquid out instead.
+        let holding = self.rim.normal().dot(self.up).clamp(0.0, 1.0);
+        let turned = turned * holding;
         self.slosh.advance(
             velocity,
+            [f64::from(turned.x), f64::from(turned.z)],
             dt,
             omega,
             liquid.slosh_damping,
@@ -535,19 +548,138 @@ impl Container {
         }
     }
 
-    /// Pours for a step of `dt`: where the free surface stands above the rim, the weir rate
-    /// over the submerged rim for `dt`, never more than the excess (the volume above the plane
-    /// at which the surface would just reach the rim). Returns the liquid that left (world
-    /// frame), and re-levels the surface.
-    pub(crate) fn pour(&mut self, dt: f64, gravity: f64) -> Option<Poured> {
-        self.relevel(gravity);
-        let poured = self.overflow(dt, gravity);
-        if poured.is_some() {
+    /// Pours for a step of `dt` (see [`pour_step`](super::pour_step)): the held volume is
+    /// integrated over the step as the container moves from its previous pose to its pose now,
+    /// the weir over the rim where the opening faces up, the orifice law through the opening's
+    /// submerged part where it faces sideways or down. Returns the liquid that left, one piece
+    /// per sub-step (world frame), and re-levels the surface.
+    pub(crate) fn pour(&mut self, dt: f64, gravity: f64) -> PouredPieces {
+        let volume = self.volume();
+        let mut out = PouredPieces::default();
+        if volume.is_nan() || volume <= 0.0 {
             self.relevel(gravity);
+            return out;
         }
-        poured
+        let start = self.start_of_step();
+        self.relevel(gravity);
+        let end = self.end_of_step();
+        let [h0, h1] = &self.heads;
+        let step = Step {
+            ends: [start, end],
+            heads: [h0, h1],
+            rim: &self.rim,
+            points: self.cavity.rim(),
+            volume,
+            gravity,
+        };
+        let centre = pour_step::rim_centre(&self.rim);
+        let max_piece = pour_step::max_piece(&self.previous_pose, &self.pose, centre);
+        let tolerance = pour_step::tolerance(self.cavity.volume());
+        let mut pieces = Pieces::default();
+        let mut left = step.integrate(dt, tolerance, max_piece, &mut pieces);
+        if left < volume {
+            left = left.max(self.floor_after(volume, left));
+        }
+        let poured = volume - left;
+        if poured.is_nan() || poured <= 0.0 {
+            return out;
+        }
+        // All of it leaves exactly none behind (`Total::take`), and none of its species.
+        let taken = self.volume.take(poured);
+        if self.volume() == 0.0 {
+            self.amounts = [Total::default(); MAX_SPECIES];
+        } else {
+            for (amount, c) in self.amounts.iter_mut().zip(self.composition.species) {
+                amount.add(-c * taken);
+            }
+        }
+        self.plume.drain(volume, self.volume());
+        // The pieces' volumes, scaled to what was taken (to rounding, the same).
+        let scale = if pieces.volume() > 0.0 {
+            taken / pieces.volume()
+        } else {
+            0.0
+        };
+        for piece in pieces.as_slice() {
+            out.push(self.leaving(piece, piece.volume * scale, dt));
+        }
+        self.relevel(gravity);
+        out
     }
 
+    /// The least volume a step that started with `volume` may leave when it would leave
+    /// `left`: the integration lifts every head linearly with the volume, which a cavity whose
+    /// section changes fast can carry past the rim. Where the surface holding `left` is under
+    /// no rim point now, the step has drained to a rim; it may not go below the capacity at
+    /// either end of the step (the pose moves between them along one path).
+    fn floor_after(&self, volume: f64, left: f64) -> f64 {
+        let surface = Surface {
+            swirl: self.bend,
+            ..Surface::flat(self.normal, self.surface_for(left).offset, 0.0)
+        };
+        let n = surface.normal.widen();
+        let dry = self
+            .cavity
+            .rim()
+            .iter()
+            .all(|&p| surface.offset + surface.rise_at(p) - n.dot(p.widen()) <= 0.0);
+        if !dry {
+            return 0.0;
+        }
+        let before = self
+            .cavity
+            .capacity(self.previous_pose.vector_in_local(Vec3::Y))
+            .0;
+        let now = self.cavity.capacity(self.up).0;
+        volume.min(before).min(now)
+    }
+
+    /// The surface at the start of the step, holding today's volume: the level last solved
+    /// (for its normal and volume) carried to the volume held now, seen from the previous
+    /// pose. Fills `heads[0]`.
+    fn start_of_step(&mut self) -> End {
+        let (bits, volume_bits) = self.level_at;
+        let normal = Vec3::from_array(bits.map(f32::from_bits));
+        let solved = f64::from_bits(volume_bits);
+        let up = self.previous_pose.vector_in_local(Vec3::Y);
+        let mut level = self.level;
+        if level.area > 0.0 {
+            level.offset += (self.volume() - solved) / level.area;
+        }
+        let surface = Surface {
+            swirl: self.bend,
+            ..Surface::flat(normal, level.offset, level.area)
+        };
+        self.end(0, &surface, up, self.previous_pose)
+    }
+
+    /// The surface at the end of the step (just re-levelled). Fills `heads[1]`.
+    fn end_of_step(&mut self) -> End {
+        let surface = self.surface();
+        self.end(1, &surface, self.up, self.pose)
+    }
+
+    /// One end of the step: each rim point's head under `surface` into `heads[index]`, world
+    /// up `up` in the container's frame.
+    fn end(&mut self, index: usize, surface: &Surface, up: Vec3, pose: Pose) -> End {
+        let n = surface.normal.widen();
+        let vertical = n.dot(up.widen()).max(1e-3);
+        let head = |p: Vec3| (surface.offset + surface.rise_at(p) - n.dot(p.widen())) / vertical;
+        let heads = &mut self.heads[index];
+        heads.clear();
+        heads.extend(self.cavity.rim().iter().map(|&p| head(p)));
+        // A plane at a cavity's extreme (full, or through a flat face) has a section of area 0
+        // or of the face beside it: the liquid's area is never taken below a tenth of the
+        // opening's, so the lift stays finite.
+        let area = surface.area.max(0.1 * self.rim.area());
+        End {
+            centre_head: head(pour_step::rim_centre(&self.rim)),
+            lift: 1.0 / (area * vertical),
+            area,
+            facing: f64::from(self.rim.normal().dot(up)),
+            pose,
+        }
+    }
     /// Places the surface over the held volume, and bends it by the swirl.
     fn relevel(&mut self, gravity: f64) {
         let volume = self.volume();
@@ -585,72 +717,59 @@ impl Container {
         self.bend = flat.bend(self.spin, gravity, Vec3::Y, &section);
     }
 
-    /// The liquid leaving over the rim this step, taken from the held volume.
-    fn overflow(&mut self, dt: f64, gravity: f64) -> Option<Poured> {
-        let surface = self.surface();
-        let n = surface.normal.widen();
-        let vertical = n.dot(self.up.widen());
-        // The plane offset at which the surface just reaches the rim: its lowest rim point
-        // counted from the surface.
-        let mut touching = f64::INFINITY;
-        for &p in self.cavity.rim() {
-            touching = touching.min(n.dot(p.widen()) - surface.rise_at(p));
-        }
-        if surface.offset.is_nan() || surface.offset <= touching {
-            return None;
-        }
-        let excess = self.volume() - self.cavity.solid().volume_below(self.normal, touching);
-        if excess.is_nan() || excess <= 0.0 {
-            return None;
-        }
-        // Each rim point in the world with its head, m, measured along world up.
-        let rim = self.cavity.rim().iter().map(|&p| {
-            let head = (surface.offset + surface.rise_at(p) - n.dot(p.widen())) / vertical;
-            (self.pose.point_in_world(p), head)
-        });
-        let weir = outflow::weir(rim, gravity)?;
-        let before = self.volume();
-        // All of it leaves exactly none behind (`Total::take`), and none of its species.
-        let volume = self.volume.take((weir.rate * dt).min(excess));
-        if self.volume() == 0.0 {
-            self.amounts = [Total::default(); MAX_SPECIES];
-        } else {
-            for (amount, c) in self.amounts.iter_mut().zip(self.composition.species) {
-                amount.add(-c * volume);
-            }
-        }
-        self.plume.drain(before, self.volume());
-        Some(self.leaving(&weir, volume))
-    }
-
     /// The free surface holding `volume`. Past a full cavity the surface stands above the
-    /// opening as if its walls went on straight up (the heap that a weir then drains).
+    /// opening as if its walls went on straight up (the heap that a weir then drains): over the
+    /// opening's area seen along the surface's normal. That area is never taken below a tenth
+    /// of the opening's, so a heap over an opening seen edge-on stands finitely high instead of
+    /// without bound (a cavity filled to its top point has a section of area 0 there, which
+    /// once put the heap 500 km high and threw its liquid out at 2 km/s).
     fn surface_for(&self, volume: f64) -> Level {
         let solid = self.cavity.solid();
         let mut level = solid.level_for_volume(self.normal, volume);
         let over = volume - solid.volume();
-        if over > 0.0 && level.area > 0.0 {
+        if over > 0.0 {
+            let seen = f64::from(self.rim.normal().dot(self.normal)).abs().max(0.1);
+            level.area = self.rim.area() * seen;
             level.offset += over / level.area;
         }
         level
     }
 
-    /// The liquid of volume `volume` leaving over the lip of `weir`: horizontally away from
-    /// the body of the container (its centroid), which stays right past 90° of tilt, where the
-    /// direction from the rim's centre to the lip turns back toward the cup.
-    fn leaving(&self, weir: &Weir, volume: f64) -> Poured {
-        let centre = self.pose.point_in_world(self.centroid);
-        let outward = (weir.lip - centre) * Vec3::new(1.0, 0.0, 1.0);
-        let outward = outward.try_normalize().unwrap_or(Vec3::NEG_Y);
-        let position = weir.lip + outward * LIP_MARGIN;
+    /// The liquid of volume `volume` that left in `piece` of a step of `dt`: over the lip
+    /// horizontally away from the body of the container (its centroid; right past 90° of tilt
+    /// too, where the direction from the rim's centre to the lip turns back toward the cup) at
+    /// the weir's speed, and out along the opening's normal at the jet's speed, each in
+    /// proportion to its part of the flow, plus the container's own velocity there.
+    fn leaving(&self, piece: &Piece, volume: f64, dt: f64) -> Poured {
+        let (pose, flow) = (piece.pose, piece.flow);
+        let (weir, jet) = (flow.weir, flow.orifice);
+        let rate = weir.0 + jet.0;
+        let lip = pose.point_in_world(self.cavity.rim()[flow.lip]);
+        let centre = pose.point_in_world(self.centroid);
+        let over = ((lip - centre) * Vec3::new(1.0, 0.0, 1.0))
+            .try_normalize()
+            .unwrap_or(Vec3::NEG_Y);
+        let out = pose.vector_in_world(self.rim.normal());
+        let window = pose.point_in_world(flow.window);
+        let (w, o) = if rate > 0.0 {
+            ((weir.0 / rate) as f32, (jet.0 / rate) as f32)
+        } else {
+            (1.0, 0.0)
+        };
+        let point = lip * w + window * o;
+        let direction = (over * w + out * o).try_normalize().unwrap_or(over);
+        let own = over * (weir.1 as f32 * w) + out * (jet.1 as f32 * o);
+        let position = point + direction * LIP_MARGIN;
         Poured {
             position,
-            velocity: outward * weir.speed as f32 + self.velocity_at(weir.lip),
-            direction: outward,
+            velocity: own + self.velocity_at(point),
+            direction,
             volume,
-            rate: weir.rate,
-            speed: weir.speed as f32,
+            rate,
+            speed: own.length(),
             composition: self.composition,
+            age: ((1.0 - piece.to) * dt) as f32,
+            span: ((piece.to - piece.from) * dt) as f32,
         }
     }
 }
@@ -660,8 +779,8 @@ fn level_key(normal: Vec3, volume: f64) -> ([u32; 3], u64) {
     (normal.to_array().map(f32::to_bits), volume.to_bits())
 }
 
-/// Liquid that left a container over its lip during one step.
-#[derive(Debug, Clone, Copy)]
+/// Liquid that left a container during one sub-step of a step.
+#[derive(Debug, Clone, Copy, Default)]
 pub(crate) struct Poured {
     pub position: Vec3,
     pub velocity: Vec3,
@@ -670,4 +789,29 @@ pub(crate) struct Poured {
     pub rate: f64,
     pub speed: f32,
     pub composition: Composition,
+    /// Time from the end of its sub-step to the end of the step, s.
+    pub age: f32,
+    /// Length of its sub-step, s.
+    pub span: f32,
+}
+
+/// The liquid that left a container during one step, in time order, without allocating.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct PouredPieces {
+    items: [Poured; pour_step::MAX_PIECES],
+    len: usize,
+}
+
+impl PouredPieces {
+    fn push(&mut self, poured: Poured) {
+        if self.len < self.items.len() && poured.volume > 0.0 {
+            self.items[self.len] = poured;
+            self.len += 1;
+        }
+    }
+
+    /// The pieces, in time order.
+    pub(crate) fn as_slice(&self) -> &[Poured] {
+        &self.items[..self.len]
+    }
 }

@@ -28,6 +28,7 @@ pub mod level;
 pub mod liquid_mesh;
 mod outflow;
 pub mod plume;
+mod pour_step;
 pub mod primitives;
 mod section;
 pub mod slosh;

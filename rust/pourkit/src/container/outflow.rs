@@ -1,61 +1,97 @@
-//! Outflow over the lip: a sharp-crested weir over the submerged part of the rim.
+//! Outflow laws: a sharp-crested weir over the rim, and the orifice law through the part of an
+//! opening that lies below the free surface.
 //!
-//! For a sharp-crested (Poleni) weir the discharge per unit crest length under a head `H` is
-//! `q = C_d · (2/3) · √(2g) · H^{3/2}`; over a rim whose head varies along it,
+//! **Weir.** For a sharp-crested (Poleni) weir the discharge per unit crest length under a head
+//! `H` is `q = C_d · (2/3) · √(2g) · H^{3/2}`; over a rim whose head varies along it,
 //! `Q = C_d · (2/3) · √(2g) · ∫ H(s)^{3/2} ds` over the submerged part. `C_d = 0.62` is the
 //! textbook coefficient of a sharp-crested weir (Rehbock's 0.611 + 0.08 H/P for a deep
 //! approach, rounded; Henderson, *Open Channel Flow*, 1966, §6.6). The water leaves at about
 //! critical depth `2H/3`, so its mean speed is `Q / ∫ (2/3) H ds`.
-
-use glam::Vec3;
+//!
+//! **Orifice.** Where an opening faces sideways or down and part of it lies below the free
+//! surface, liquid leaves through that part by Torricelli's law with the approach velocity:
+//! `Q = C_c A √(2 g h) / √(1 − (C_c A/A_s)²)`, `A` the submerged area, `h` its mean head, `A_s`
+//! the free surface's area. The contraction coefficient of a sharp-edged opening is Weisbach's
+//! `C_c = 0.63 + 0.37 (A/A_s)³` (Weisbach, *Lehrbuch der Ingenieur- und Maschinen-Mechanik*,
+//! 1855; as tabulated in Idelchik, *Handbook of Hydraulic Resistance*, 1966, §3): 0.63 for a
+//! small hole, 1 for an opening as wide as the liquid above it. Nothing drains faster than the
+//! column above the opening falls, `Q ≤ A_s √(2 g h)`: a full cup turned upside down empties in
+//! the free-fall time of its column, `√(2H/g)`.
+//!
+//! **Air.** Where the whole opening is under the liquid, air must come in through the same
+//! opening as the liquid leaves (a bottle glugs). The counter-current flooding limit of Wallis
+//! (*One-dimensional Two-phase Flow*, 1969, §11) bounds the liquid's superficial speed:
+//! `√j_l* (1 + (ρ_g/ρ_l)^{1/4}) = C`, `j_l* = j_l / √(g D)`, with `C = 0.725` for sharp-edged
+//! openings and `D` the opening's equivalent diameter; so `Q ≤ 0.374 A √(g D)`. An opening as
+//! wide as the container lets the air past the falling column instead: the bound is divided by
+//! `1 − A/A_s`, and goes away for an open cup turned over.
 
 /// Discharge coefficient of a sharp-crested weir.
 pub const WEIR_COEFFICIENT: f64 = 0.62;
 
-/// The flow over a rim at one instant.
+/// Contraction coefficient of a small sharp-edged opening (Weisbach's `C_c` at `A/A_s → 0`).
+pub const ORIFICE_CONTRACTION: f64 = 0.63;
+
+/// Wallis's flooding constant for sharp-edged openings.
+pub const FLOODING_CONSTANT: f64 = 0.725;
+
+/// `(ρ_air/ρ_water)^{1/4}` at 20 °C (1.2 and 998 kg/m³).
+const DENSITY_RATIO_QUARTER: f64 = 0.186;
+
+/// The flow through the submerged part of an opening at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Weir {
+pub(crate) struct Orifice {
     /// Discharge, m³/s.
     pub rate: f64,
-    /// Mean speed of the sheet leaving the lip, m/s.
+    /// Speed of the jet at its narrowest (the vena contracta), m/s.
     pub speed: f64,
-    /// Where it leaves: the rim point under the deepest head, world frame, m.
-    pub lip: Vec3,
-    /// Length of rim under the surface, m.
-    pub crest_length: f64,
 }
 
-/// The weir flow over the closed `rim`: each rim point (world position, in order) with the head
-/// of the free surface above it, m (negative below it; the head varies linearly along each
-/// edge), with gravity `g` (m/s², positive). A level surface at world height `L` has heads
-/// `L − y`; a sloshing or swirling one has its own. `None` when no rim point is under the
-/// surface. The rim is an iterator (walked twice), so a pouring container need not collect
-/// its rim into new buffers every step.
-pub(crate) fn weir(rim: impl Iterator<Item = (Vec3, f64)> + Clone, g: f64) -> Option<Weir> {
-    let (mut flux, mut depth, mut length) = (0.0_f64, 0.0_f64, 0.0_f64);
-    let mut lip: Option<(f64, Vec3)> = None;
-    let next = rim.clone().cycle().skip(1);
-    for ((a, ha), (b, hb)) in rim.zip(next) {
-        if ha > lip.map_or(0.0, |(h, _)| h) {
-            lip = Some((ha, a));
-        }
-        let edge = f64::from(a.distance(b));
-        let (f, d, l) = edge_integrals(ha, hb, edge);
-        flux += f;
-        depth += d;
-        length += l;
-    }
-    let (_, lip) = lip?;
-    if flux <= 0.0 || depth <= 0.0 {
+/// The orifice law (see the module's docs) for `area` m² of an opening under a mean head `head`
+/// (m) of liquid whose free surface has area `surface` m², under gravity `g` (m/s²). With
+/// `flooded` the whole opening (of total area `opening` m²) is under the liquid and the air
+/// must come in through it too. `None` when nothing is submerged.
+pub(crate) fn orifice(
+    area: f64,
+    head: f64,
+    surface: f64,
+    opening: f64,
+    flooded: bool,
+    g: f64,
+) -> Option<Orifice> {
+    if !(area > 0.0 && head > 0.0 && surface > 0.0 && g > 0.0) {
         return None;
     }
-    let rate = WEIR_COEFFICIENT * (2.0 / 3.0) * (2.0 * g).sqrt() * flux;
-    Some(Weir {
+    let m = (area / surface).min(1.0);
+    let contraction = ORIFICE_CONTRACTION + (1.0 - ORIFICE_CONTRACTION) * m * m * m;
+    let torricelli = (2.0 * g * head).sqrt();
+    let approach = 1.0 - (contraction * m) * (contraction * m);
+    let free_fall = surface * torricelli;
+    let mut rate = if approach > 0.0 {
+        (contraction * area * torricelli / approach.sqrt()).min(free_fall)
+    } else {
+        free_fall
+    };
+    let whole = (opening / surface).min(1.0);
+    if flooded && whole < 1.0 {
+        let diameter = (4.0 * opening / std::f64::consts::PI).sqrt();
+        let star = (FLOODING_CONSTANT / (1.0 + DENSITY_RATIO_QUARTER)).powi(2);
+        let flooding = star * opening * (g * diameter).sqrt() / (1.0 - whole);
+        rate = rate.min(flooding);
+    }
+    Some(Orifice {
         rate,
-        speed: rate / ((2.0 / 3.0) * depth),
-        lip,
-        crest_length: length,
+        speed: rate / (contraction * area),
     })
+}
+
+/// `(∫ H^{3/2} ds, ∫ H ds)` along one straight rim edge of length `edge` m whose head varies
+/// linearly from `ha` to `hb` (m), over the part where the head is positive: the weir's
+/// discharge is `C_d (2/3) √(2g)` times the first summed over the rim, its mean speed that over
+/// `(2/3)` times the second summed.
+pub(crate) fn edge_flux(ha: f64, hb: f64, edge: f64) -> (f64, f64) {
+    let (flux, depth, _) = edge_integrals(ha, hb, edge);
+    (flux, depth)
 }
 
 /// `(∫ H^{3/2} ds, ∫ H ds, submerged length)` along one straight rim edge of length `edge`
@@ -85,6 +121,53 @@ fn edge_integrals(ha: f64, hb: f64, edge: f64) -> (f64, f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec3;
+
+    /// The flow over a rim at one instant.
+    #[derive(Debug, Clone, Copy, PartialEq)]
+    struct Weir {
+        /// Discharge, m³/s.
+        rate: f64,
+        /// Mean speed of the sheet leaving the lip, m/s.
+        speed: f64,
+        /// Where it leaves: the rim point under the deepest head, world frame, m.
+        lip: Vec3,
+        /// Length of rim under the surface, m.
+        crest_length: f64,
+    }
+
+    /// The weir flow over the closed `rim`: each rim point (world position, in order) with the head
+    /// of the free surface above it, m (negative below it; the head varies linearly along each
+    /// edge), with gravity `g` (m/s², positive). A level surface at world height `L` has heads
+    /// `L − y`; a sloshing or swirling one has its own. `None` when no rim point is under the
+    /// surface. The rim is an iterator (walked twice), so a pouring container need not collect
+    /// its rim into new buffers every step.
+    fn weir(rim: impl Iterator<Item = (Vec3, f64)> + Clone, g: f64) -> Option<Weir> {
+        let (mut flux, mut depth, mut length) = (0.0_f64, 0.0_f64, 0.0_f64);
+        let mut lip: Option<(f64, Vec3)> = None;
+        let next = rim.clone().cycle().skip(1);
+        for ((a, ha), (b, hb)) in rim.zip(next) {
+            if ha > lip.map_or(0.0, |(h, _)| h) {
+                lip = Some((ha, a));
+            }
+            let edge = f64::from(a.distance(b));
+            let (f, d, l) = edge_integrals(ha, hb, edge);
+            flux += f;
+            depth += d;
+            length += l;
+        }
+        let (_, lip) = lip?;
+        if flux <= 0.0 || depth <= 0.0 {
+            return None;
+        }
+        let rate = WEIR_COEFFICIENT * (2.0 / 3.0) * (2.0 * g).sqrt() * flux;
+        Some(Weir {
+            rate,
+            speed: rate / ((2.0 / 3.0) * depth),
+            lip,
+            crest_length: length,
+        })
+    }
 
     /// The rim under a level surface at world height `level`: each point with its head.
     fn under(rim: &[Vec3], level: f64) -> impl Iterator<Item = (Vec3, f64)> + Clone + '_ {
@@ -124,6 +207,56 @@ mod tests {
         // Half submerged: the dry half adds nothing.
         let (f2, _, l2) = edge_integrals(-0.01, 0.01, 0.4);
         assert!((f2 - f).abs() < 1e-15 && (l2 - 0.2).abs() < 1e-15);
+    }
+
+    #[test]
+    fn the_measured_rim_gives_what_the_weir_gives() {
+        let rim = [
+            Vec3::new(0.0, 0.0, 0.0),
+            Vec3::new(0.1, 0.002, 0.0),
+            Vec3::new(0.1, 1.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+        ];
+        let w = weir(under(&rim, 0.005), 9.81).expect("submerged");
+        let heads: Vec<f64> = rim.iter().map(|p| 0.005 - f64::from(p.y)).collect();
+        let edges: Vec<f64> = (0..4)
+            .map(|i| f64::from(rim[i].distance(rim[(i + 1) % 4])))
+            .collect();
+        let (flux, depth) = (0..4)
+            .map(|i| edge_flux(heads[i], heads[(i + 1) % 4], edges[i]))
+            .fold((0.0, 0.0), |(f, d), (a, b)| (f + a, d + b));
+        let rate = WEIR_COEFFICIENT * (2.0 / 3.0) * (2.0 * 9.81_f64).sqrt() * flux;
+        assert!((rate / w.rate - 1.0).abs() < 1e-12);
+        assert!((rate / ((2.0 / 3.0) * depth) / w.speed - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_small_hole_drains_by_torricelli_and_a_wide_one_as_the_column_falls() {
+        let g = 9.81;
+        // A 1 mm² hole under 10 cm of a wide body: C_c √(2gh), the approach negligible.
+        let small = orifice(1e-6, 0.1, 1e-2, 1e-6, false, g).expect("submerged");
+        let want = 0.63 * 1e-6 * (2.0 * g * 0.1_f64).sqrt();
+        assert!((small.rate / want - 1.0).abs() < 1e-6, "{small:?}");
+        // An opening as wide as the body: the column falls, Q = A √(2gh), never faster.
+        let wide = orifice(1e-2, 0.1, 1e-2, 1e-2, true, g).expect("submerged");
+        assert!((wide.rate / (1e-2 * (2.0 * g * 0.1_f64).sqrt()) - 1.0).abs() < 1e-12);
+        assert!(orifice(0.0, 0.1, 1e-2, 1e-2, true, g).is_none());
+        assert!(orifice(1e-4, -0.1, 1e-2, 1e-2, true, g).is_none());
+    }
+
+    #[test]
+    fn a_flooded_neck_glugs_at_the_flooding_limit() {
+        // A 2 cm neck under a bottle of 8 cm: Wallis's 0.374 A √(g D) / (1 − A/A_s).
+        let g = 9.81;
+        let (d, body) = (0.02_f64, 0.08_f64);
+        let a = std::f64::consts::PI * d * d / 4.0;
+        let s = std::f64::consts::PI * body * body / 4.0;
+        let flooded = orifice(a, 0.2, s, a, true, g).expect("submerged");
+        let star = (0.725_f64 / 1.186).powi(2);
+        let want = star * a * (g * d).sqrt() / (1.0 - a / s);
+        assert!((flooded.rate / want - 1.0).abs() < 1e-9, "{flooded:?}");
+        let open = orifice(a, 0.2, s, a, false, g).expect("submerged");
+        assert!(open.rate > 2.0 * flooded.rate);
     }
 
     #[test]

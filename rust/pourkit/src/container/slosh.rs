@@ -74,6 +74,11 @@ pub fn natural_frequency(area: f64, depth: f64, g: f64) -> f64 {
     (g * k * (k * depth).tanh()).sqrt()
 }
 
+/// How much of a change in its container's rate of turn about a horizontal axis the surface
+/// takes at once: 1, the liquid at the surface has no time to flow, so the surface first turns
+/// with its walls and then swings back to level at the slosh's frequency.
+pub const TURN_COUPLING: f64 = 1.0;
+
 /// The state of a container's slosh.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub(crate) struct Slosh {
@@ -91,12 +96,15 @@ pub(crate) struct Slosh {
 
 impl Slosh {
     /// Advances by a step of `dt` over which the container's centre moved at `velocity` (m/s,
-    /// world), with natural frequency `omega` (0: no liquid, the surface rests), damping ratio
-    /// `zeta` and gravity `g`. With `driven` false the surface is not moved (slosh off), but
-    /// the centre's acceleration is still measured.
+    /// world) and its angular velocity about world x and z changed by `turned` (rad/s), with
+    /// natural frequency `omega` (0: no liquid, the surface rests), damping ratio `zeta` and
+    /// gravity `g`. With `driven` false the surface is not moved (slosh off), but the centre's
+    /// acceleration is still measured.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn advance(
         &mut self,
         velocity: [f64; 3],
+        turned: [f64; 2],
         dt: f64,
         omega: f64,
         zeta: f64,
@@ -113,12 +121,15 @@ impl Slosh {
             return;
         }
         let before = self.rate;
+        // A turn about world z tips the normal toward −x, one about x toward +z: the surface's
+        // slope first turns with the walls.
+        let turn = [-TURN_COUPLING * turned[1], TURN_COUPLING * turned[0]];
         let propagator = Propagator::new(omega, zeta, dt);
         match propagator.impulse_gain(dt) {
             Some(gain) => {
                 let kick = gain * omega * omega / g;
                 for (axis, component) in [(0, 0), (1, 2)] {
-                    let rate = self.rate[axis] + kick * change[component];
+                    let rate = self.rate[axis] + kick * change[component] + gain * turn[axis];
                     (self.slope[axis], self.rate[axis]) = propagator.apply(self.slope[axis], rate);
                 }
             }
@@ -126,7 +137,8 @@ impl Slosh {
                 // The mean acceleration held over the step: the surface swings about a/g.
                 for (axis, component) in [(0, 0), (1, 2)] {
                     let rest = change[component] / (dt * g);
-                    let (s, r) = propagator.apply(self.slope[axis] - rest, self.rate[axis]);
+                    let rate = self.rate[axis] + turn[axis];
+                    let (s, r) = propagator.apply(self.slope[axis] - rest, rate);
                     (self.slope[axis], self.rate[axis]) = (s + rest, r);
                 }
             }
@@ -278,7 +290,7 @@ mod tests {
                 let mut slosh = released();
                 let steps = (3.0_f64 / dt).round().max(1.0) as usize;
                 for _ in 0..steps {
-                    slosh.advance([0.0; 3], dt, omega, zeta, G, true);
+                    slosh.advance([0.0; 3], [0.0; 2], dt, omega, zeta, G, true);
                 }
                 let t = steps as f64 * dt;
                 let want = free(0.1, omega, zeta, t);
@@ -315,7 +327,7 @@ mod tests {
             let mut v = 0.0;
             for _ in 0..(100.0 / dt) as usize {
                 v += a * dt;
-                slosh.advance([v, 0.0, 0.0], dt, omega, 0.3, G, true);
+                slosh.advance([v, 0.0, 0.0], [0.0; 2], dt, omega, 0.3, G, true);
             }
             assert!(
                 (slosh.slope[0] - a / G).abs() < 1e-9,
@@ -331,11 +343,11 @@ mod tests {
     #[test]
     fn a_glitch_rings_at_most_at_the_largest_slope() {
         let mut slosh = Slosh::default();
-        slosh.advance([600.0, 0.0, 0.0], 1.0 / 60.0, 20.0, 0.02, G, true);
-        slosh.advance([0.0, 0.0, 0.0], 1.0 / 60.0, 20.0, 0.02, G, true);
+        slosh.advance([600.0, 0.0, 0.0], [0.0; 2], 1.0 / 60.0, 20.0, 0.02, G, true);
+        slosh.advance([0.0, 0.0, 0.0], [0.0; 2], 1.0 / 60.0, 20.0, 0.02, G, true);
         let mut most: f64 = 0.0;
         for _ in 0..600 {
-            slosh.advance([0.0; 3], 1.0 / 60.0, 20.0, 0.02, G, true);
+            slosh.advance([0.0; 3], [0.0; 2], 1.0 / 60.0, 20.0, 0.02, G, true);
             most = most.max(slosh.slope[0].abs());
         }
         assert!(

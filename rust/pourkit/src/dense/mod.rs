@@ -75,8 +75,8 @@ impl DenseCloud {
         let count = count as usize;
         let (u, w) = mouth.axis.any_orthonormal_pair();
         for i in 0..count {
-            // Particle i left the outlet (i + ½)/count of the way through the frame.
-            let age = step * (1.0 - (i as f32 + 0.5) / count as f32);
+            // Particle i left the outlet (i + ½)/count of the way through its part of the frame.
+            let age = emission.age + emission.span * (1.0 - (i as f32 + 0.5) / count as f32);
             let (a, b) = spread::in_unit_disc(rng);
             let start = emission.position + (u * a + w * b) * mouth.radius;
             let position = start + emission.velocity * age + 0.5 * gravity * age * age;
@@ -99,7 +99,7 @@ impl DenseCloud {
     /// A last particle carrying the `volume` still waiting in an outlet that goes away.
     pub fn release(&mut self, volume: f64, emission: &Emission, gravity: Vec3, step: f32) {
         self.particles.push(DenseParticle {
-            motion: Motion::launch(emission.position, emission.velocity, gravity, step),
+            motion: emission.launch(gravity, step),
             volume,
             composition: emission.composition,
             at: Whereabouts {

@@ -27,6 +27,26 @@ pub(crate) struct Emission {
     pub composition: Composition,
     /// The container whose lip it leaves (None for a tap).
     pub source: Option<ContainerId>,
+    /// Time from the end of the part of the frame it left in to the end of the frame, s (0
+    /// for a tap, which flows for the whole frame).
+    pub age: f32,
+    /// Length of the part of the frame it left in, s (the whole frame for a tap).
+    pub span: f32,
+}
+
+impl Emission {
+    /// A particle of it launched at the middle of its part of the frame, carried to the end of
+    /// a frame of `step` along its parabola, its path from the outlet tested this step.
+    pub fn launch(&self, gravity: Vec3, step: f32) -> Motion {
+        if self.age == 0.0 {
+            return Motion::launch(self.position, self.velocity, gravity, step);
+        }
+        let age = self.age + 0.5 * self.span;
+        let position = self.position + self.velocity * age + 0.5 * gravity * age * age;
+        let mut motion = Motion::launch(position, self.velocity + gravity * age, gravity, step);
+        motion.previous = self.position;
+        motion
+    }
 }
 
 impl Streams {
@@ -45,7 +65,7 @@ impl Streams {
             None
         };
         let new_particle = || KeyParticle {
-            motion: Motion::launch(emission.position, emission.velocity, gravity, step),
+            motion: emission.launch(gravity, step),
             volume: emission.volume,
             composition: emission.composition,
             at: Whereabouts {

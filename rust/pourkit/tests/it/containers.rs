@@ -234,9 +234,17 @@ fn pouring_from_one_cup_into_another_moves_the_volume() {
 
 #[test]
 fn a_moving_cup_throws_its_stream() {
-    // Swinging a pouring cup adds its velocity at the lip to the stream.
+    // Swinging a pouring cup adds its velocity at the lip to the stream. Slosh is off: the
+    // swing's start sets the surface ringing, which changes the crest's own speed.
     let run = |swing: f32| {
-        let mut world = world_with(FallingModel::KeyParticles);
+        let mut world = World::new(WorldParams {
+            liquid: pourkit::LiquidParams {
+                slosh: false,
+                ..pourkit::LiquidParams::default()
+            },
+            ..WorldParams::default()
+        })
+        .expect("world");
         let from = Vec3::new(0.0, 0.5, 0.0);
         let id = add(&mut world, cup(), from, 300e-6);
         world

@@ -617,14 +617,18 @@ fn meshes_are_sound(world: &World) {
 /// What a step is checked against.
 struct Before {
     ledger: pourkit::Ledger,
-    held: Vec<(ContainerId, f64)>,
+    /// Each container's volume and its capacity at its pose before the step.
+    held: Vec<(ContainerId, f64, f64)>,
 }
 
 impl Before {
     fn of(world: &World) -> Self {
         Self {
             ledger: world.ledger(),
-            held: world.containers().map(|(id, c)| (id, c.volume())).collect(),
+            held: world
+                .containers()
+                .map(|(id, c)| (id, c.volume(), c.capacity()))
+                .collect(),
         }
     }
 }
@@ -649,16 +653,17 @@ fn step_is_accounted(before: &Before, world: &World, stats: &StepStats) {
     assert_eq!(stats.key_particles, world.key_particle_count());
     assert_eq!(stats.segments, world.segments().len());
     assert_eq!(stats.dense_particles, world.dense_particle_count());
-    for &(id, was) in &before.held {
+    for &(id, was, could) in &before.held {
         let c = world.container(id).expect("a step removes no container");
         let (held, capacity) = (c.volume(), c.capacity());
         let slack = 1e-12 * c.cavity().volume().max(was);
-        // A level surface never pours below the capacity; a sloshing or swirling one rises
-        // over the lip on one side and spills sooner (by design), so only the bound above holds.
+        // A level surface never pours below the capacity at either end of the step (the pose
+        // moves from one to the other during it); a sloshing or swirling one rises over the lip
+        // on one side and spills sooner (by design), so only the bound above holds.
         let liquid = &world.params().liquid;
         let level = !(liquid.slosh || liquid.swirl);
         assert!(
-            !level || held >= was.min(capacity) - slack,
+            !level || held >= was.min(capacity).min(could) - slack,
             "t = {}: poured below capacity: {was:e} -> {held:e}, capacity {capacity:e}",
             world.time()
         );

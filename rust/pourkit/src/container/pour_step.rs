@@ -1,0 +1,436 @@
+//! The exact outflow step: the held volume over a step as the ODE `dV/dt = −Q(V, pose(t))`.
+//!
+//! One explicit step `V −= Q(V, pose_end) · dt` pours more the longer the frame (the rate falls
+//! as the surface drops), and all of it from where the lip is at the frame's end. Instead the
+//! step is integrated in time:
+//!
+//! - **The surface along the step.** At both ends of the step the free surface holding the
+//!   volume `V₀` is known exactly (the level solved at the previous step's end, carried to `V₀`,
+//!   and the level solved at this step's pose), so each rim point's head is known at both
+//!   ends. Between them the heads move linearly in time (the pose is interpolated between the
+//!   two), and a change of volume `ΔV` lifts every head by `ΔV / (A · n̂·up)`, `A` the
+//!   surface's area: the level's own derivative.
+//! - **The rate** at a time and volume is the weir over the rim where the opening faces up, and
+//!   the orifice law through the submerged part of the opening where it faces sideways or down
+//!   (blended over ±6° about a vertical opening); see [`outflow`](super::outflow).
+//! - **The integration** is Bogacki–Shampine's embedded 3(2) pair (*Appl. Math. Lett.* 2(4),
+//!   1989) with error control on the volume, so the volume poured between two times is the
+//!   same at any frame size to the tolerance; a fixed pose gives the exact drain of the model
+//!   (e.g. Torricelli's `√h` falling linearly in time).
+//! - **Where it leaves.** Each accepted sub-step is one emission, at the lip's place at the
+//!   middle of that sub-step, with the flow's speed then; while the container turns or moves,
+//!   sub-steps are at most 1/8 of a step of 3° or 5 mm, so a frame-long pour is spread along
+//!   the lip's path as it is in time.
+
+use glam::Vec3;
+
+use super::cavity::{Cavity, Vec64, Widen};
+use super::outflow::{self, Orifice};
+use crate::pose::Pose;
+
+/// The most sub-steps (and so emissions) of one step.
+pub(crate) const MAX_PIECES: usize = 8;
+/// Facing `a · up` (the opening's outward normal against world up) over which the weir gives
+/// way to the orifice law: ±0.1, about ±6° from a vertical opening.
+const FACING_BLEND: f64 = 0.1;
+/// The integration's tolerance on the volume of one sub-step, as a fraction of the cavity's
+/// volume.
+const TOLERANCE: f64 = 1e-8;
+/// Sub-steps at most this many radians of turn ...
+const TURN_PER_PIECE: f32 = 0.052;
+/// ... and this many metres of travel of the opening's centre.
+const TRAVEL_PER_PIECE: f32 = 0.005;
+/// The integration gives up refining after this many tries and finishes the step in
+/// volume-limited pieces.
+const MAX_TRIES: usize = 48;
+
+/// The rim and the opening as the outflow measures them, in the cavity's frame: fixed for a
+/// cavity, so measured once per container.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Rim {
+    /// Length of the rim edge from point `i` to point `i + 1`, m.
+    edges: Vec<f64>,
+    /// Mean of the rim points: the apex of the opening's fan.
+    centre: Vec3,
+    /// Area of each fan triangle `(centre, p_i, p_{i+1})`, m².
+    fan: Vec<f64>,
+    /// Unit outward normal of the opening (its area vector's direction).
+    normal: Vec3,
+    /// Area of the opening, m².
+    area: f64,
+}
+
+impl Rim {
+    pub(crate) fn new(cavity: &Cavity) -> Self {
+        let rim = cavity.rim();
+        let n = rim.len();
+        let centre = rim.iter().copied().sum::<Vec3>() / n.max(1) as f32;
+        let c = centre.widen();
+        let mut vector = Vec64::ZERO;
+        let mut fan = Vec::with_capacity(n);
+        let mut edges = Vec::with_capacity(n);
+        for i in 0..n {
+            let (a, b) = (rim[i].widen(), rim[(i + 1) % n].widen());
+            let cross = (a - c).cross(b - c);
+            vector = vector + cross * 0.5;
+            fan.push(0.5 * cross.length());
+            edges.push((b - a).length());
+        }
+        let area = vector.length();
+        let normal = if area > 0.0 {
+            let u = vector / area;
+            Vec3::new(u.x as f32, u.y as f32, u.z as f32)
+        } else {
+            Vec3::Y
+        };
+        Self {
+            edges,
+            centre,
+            fan,
+            normal,
+            area,
+        }
+    }
+
+    /// Unit outward normal of the opening, cavity frame.
+    pub(crate) fn normal(&self) -> Vec3 {
+        self.normal
+    }
+
+    /// Area of the opening, m².
+    pub(crate) fn area(&self) -> f64 {
+        self.area
+    }
+}
+
+/// One end of a step: the free surface that holds the step's starting volume, seen from the
+/// rim.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct End {
+    /// Head of the fan's apex (the rim's centre), m, world vertical.
+    pub centre_head: f64,
+    /// Rise of every head per m³ more liquid, m/m³: `1 / (A · n̂·up)`.
+    pub lift: f64,
+    /// The surface's area, m².
+    pub area: f64,
+    /// The opening's outward normal against world up.
+    pub facing: f64,
+    /// The container's pose.
+    pub pose: Pose,
+}
+
+/// What flows out at one time and volume.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Flow {
+    /// Total discharge, m³/s.
+    pub rate: f64,
+    /// The weir's part, m³/s, and its mean speed, m/s.
+    pub weir: (f64, f64),
+    /// The orifice's part, m³/s, and its jet speed, m/s.
+    pub orifice: (f64, f64),
+    /// The rim point under the deepest head.
+    pub lip: usize,
+    /// The middle of the submerged part of the opening, cavity frame, m.
+    pub window: Vec3,
+}
+
+/// One sub-step's outflow: the fractions of the step it spans, the volume that left, and the
+/// flow at its middle.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Piece {
+    pub from: f64,
+    pub to: f64,
+    pub volume: f64,
+    pub flow: Flow,
+    /// The pose at its middle.
+    pub pose: Pose,
+}
+
+/// The step being integrated: both ends, each rim point's head at both ends (for the volume
+/// `volume`), the rim, gravity.
+pub(crate) struct Step<'a> {
+    pub ends: [End; 2],
+    pub heads: [&'a [f64]; 2],
+    pub rim: &'a Rim,
+    pub points: &'a [Vec3],
+    pub volume: f64,
+    pub gravity: f64,
+}
+
+impl Step<'_> {
+    /// The flow at fraction `s` of the step with `volume` held.
+    pub(crate) fn flow(&self, s: f64, volume: f64) -> Flow {
+        if volume.is_nan() || volume <= 0.0 {
+            return Flow::default();
+        }
+        let [a, b] = &self.ends;
+        let lerp = |x: f64, y: f64| x + (y - x) * s;
+        let lift = (volume - self.volume) * lerp(a.lift, b.lift);
+        let facing = lerp(a.facing, b.facing);
+        let weight = orifice_weight(facing);
+        let [h0, h1] = self.heads;
+        let head = |i: usize| h0[i] + (h1[i] - h0[i]) * s + lift;
+        let n = h0.len();
+        let centre_head = lerp(a.centre_head, b.centre_head) + lift;
+        let (mut flux, mut depth) = (0.0_f64, 0.0_f64);
+        let (mut deepest, mut lip) = (0.0_f64, 0);
+        let (mut wet, mut moment, mut flooded) = (0.0_f64, 0.0_f64, true);
+        let (mut window, mut weights) = (Vec3::ZERO, 0.0_f64);
+        let mut head_a = head(0);
+        for i in 0..n {
+            let j = if i + 1 == n { 0 } else { i + 1 };
+            let head_b = head(j);
+            if head_a > deepest {
+                (deepest, lip) = (head_a, i);
+            }
+            flooded &= head_a > 0.0;
+            if weight < 1.0 && (head_a > 0.0 || head_b > 0.0) {
+                let (f, d) = outflow::edge_flux(head_a, head_b, self.rim.edges[i]);
+                flux += f;
+                depth += d;
+            }
+            if weight > 0.0 {
+                let (part, mean) = submerged([centre_head, head_a, head_b]);
+                if part > 0.0 {
+                    let area = self.rim.fan[i] * part;
+                    wet += area;
+                    moment += area * mean;
+                    let middle = (self.rim.centre + self.points[i] + self.points[j]) / 3.0;
+                    let weight = area * mean.sqrt();
+                    window += middle * weight as f32;
+                    weights += weight;
+                }
+            }
+            head_a = head_b;
+        }
+        let g = self.gravity;
+        let weir_rate = outflow::WEIR_COEFFICIENT * (2.0 / 3.0) * (2.0 * g).sqrt() * flux;
+        let weir = if weir_rate > 0.0 && depth > 0.0 {
+            (
+                weir_rate * (1.0 - weight),
+                weir_rate / ((2.0 / 3.0) * depth),
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let surface = lerp(a.area, b.area);
+        let mean = if wet > 0.0 { moment / wet } else { 0.0 };
+        let jet = outflow::orifice(wet, mean, surface, self.rim.area, flooded, g);
+        let orifice = jet.map_or((0.0, 0.0), |Orifice { rate, speed }| (rate * weight, speed));
+        let window = if weights > 0.0 {
+            window / weights as f32
+        } else {
+            self.rim.centre
+        };
+        Flow {
+            rate: weir.0 + orifice.0,
+            weir,
+            orifice,
+            lip,
+            window,
+        }
+    }
+
+    /// Integrates the held volume over the step of `dt` seconds; returns the volume left and
+    /// the pieces poured (at most [`MAX_PIECES`], consecutive ones merged past that).
+    pub(crate) fn integrate(
+        &self,
+        dt: f64,
+        tolerance: f64,
+        max_piece: f64,
+        pieces: &mut Pieces,
+    ) -> f64 {
+        let rate = |s: f64, v: f64| -dt * self.flow(s, v).rate;
+        let mut s = 0.0_f64;
+        let mut v = self.volume;
+        let mut k1 = rate(0.0, v);
+        let mut ds = max_piece;
+        let mut tries = 0;
+        while s < 1.0 && v > 0.0 {
+            if k1 == 0.0 && self.still_dry(s, v) {
+                // Below the rim from here to the step's end, at both ends: nothing leaves.
+                break;
+            }
+            ds = ds.min(1.0 - s).min(max_piece);
+            let mid = self.flow(s + 0.5 * ds, (v + 0.5 * ds * k1).max(0.0));
+            let k2 = -dt * mid.rate;
+            let k3 = rate(s + 0.75 * ds, (v + 0.75 * ds * k2).max(0.0));
+            let next = (v + ds * (2.0 * k1 + 3.0 * k2 + 4.0 * k3) / 9.0).max(0.0);
+            let k4 = rate(s + ds, next);
+            let error = (ds * (-5.0 * k1 / 72.0 + k2 / 12.0 + k3 / 9.0 - k4 / 8.0)).abs();
+            tries += 1;
+            let give_up = tries >= MAX_TRIES;
+            if error <= tolerance || give_up || ds <= 1e-9 {
+                let next = if give_up {
+                    // Out of tries: the rest of the step at the mean rate, never below empty.
+                    let rest = 1.0 - s;
+                    ds = rest;
+                    (v + rest * k2).max(0.0)
+                } else {
+                    next
+                };
+                let pose = self.ends[0]
+                    .pose
+                    .interpolate(&self.ends[1].pose, (s + 0.5 * ds) as f32);
+                pieces.push(Piece {
+                    from: s,
+                    to: s + ds,
+                    volume: v - next,
+                    flow: mid,
+                    pose,
+                });
+                s += ds;
+                v = next;
+                k1 = k4;
+            }
+            let grow = if error > 0.0 {
+                (0.9 * (tolerance / error).cbrt()).clamp(0.2, 5.0)
+            } else {
+                5.0
+            };
+            ds *= grow;
+        }
+        v
+    }
+
+    /// Whether no rim point is under the surface at fraction `s`, nor at the step's end, with
+    /// `volume` held (heads move linearly, so then none is between).
+    fn still_dry(&self, s: f64, volume: f64) -> bool {
+        let [a, b] = &self.ends;
+        let lift_at = |t: f64| (volume - self.volume) * (a.lift + (b.lift - a.lift) * t);
+        let [h0, h1] = self.heads;
+        let dry = |t: f64| {
+            let lift = lift_at(t);
+            h0.iter()
+                .zip(h1)
+                .all(|(x, y)| x + (y - x) * t + lift <= 0.0)
+        };
+        dry(s) && dry(1.0)
+    }
+}
+
+/// The pieces of one step's outflow, without allocating.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Pieces {
+    items: [Piece; MAX_PIECES],
+    len: usize,
+}
+
+impl Pieces {
+    fn push(&mut self, piece: Piece) {
+        if piece.volume <= 0.0 {
+            return;
+        }
+        if self.len == MAX_PIECES {
+            let last = &mut self.items[MAX_PIECES - 1];
+            last.to = piece.to;
+            last.volume += piece.volume;
+            return;
+        }
+        self.items[self.len] = piece;
+        self.len += 1;
+    }
+
+    /// The pieces, in time order.
+    pub(crate) fn as_slice(&self) -> &[Piece] {
+        &self.items[..self.len]
+    }
+
+    /// Total volume poured, m³.
+    pub(crate) fn volume(&self) -> f64 {
+        crate::ledger::sum(self.as_slice().iter().map(|p| p.volume))
+    }
+}
+
+/// How far to split a step that moves the container from `from` to `to`: the largest piece, as
+/// a fraction of the step.
+pub(crate) fn max_piece(from: &Pose, to: &Pose, centre: Vec3) -> f64 {
+    let (_, angular) = from.velocity_to(to, 1.0);
+    let turn = angular.length();
+    let travel = from
+        .point_in_world(centre)
+        .distance(to.point_in_world(centre));
+    let pieces = (turn / TURN_PER_PIECE)
+        .max(travel / TRAVEL_PER_PIECE)
+        .ceil();
+    1.0 / f64::from(pieces.clamp(1.0, MAX_PIECES as f32))
+}
+
+/// The tolerance of one sub-step for a cavity of `volume` m³.
+pub(crate) fn tolerance(volume: f64) -> f64 {
+    TOLERANCE * volume
+}
+
+/// The rim's centre, cavity frame.
+pub(crate) fn rim_centre(rim: &Rim) -> Vec3 {
+    rim.centre
+}
+
+/// How much of the flow the orifice law gives at `facing` (the opening's normal against up):
+/// none facing up, all facing sideways or down, smoothly between.
+fn orifice_weight(facing: f64) -> f64 {
+    let t = ((FACING_BLEND - facing) / (2.0 * FACING_BLEND)).clamp(0.0, 1.0);
+    t * t * (3.0 - 2.0 * t)
+}
+
+/// For a flat triangle whose head varies linearly between its corners' `heads`: the fraction of
+/// its area under the surface (head > 0) and the mean head there.
+fn submerged(heads: [f64; 3]) -> (f64, f64) {
+    let [a, b, c] = heads;
+    let wet = [a > 0.0, b > 0.0, c > 0.0];
+    match wet.iter().filter(|&&w| w).count() {
+        0 => (0.0, 0.0),
+        3 => (1.0, (a + b + c) / 3.0),
+        1 => {
+            // One corner under: the triangle cut off at it, heads from h to 0.
+            let (h, x, y) = if wet[0] {
+                (a, b, c)
+            } else if wet[1] {
+                (b, c, a)
+            } else {
+                (c, a, b)
+            };
+            (h * h / ((h - x) * (h - y)), h / 3.0)
+        }
+        _ => {
+            // One corner dry: the whole less the dry triangle cut off at it.
+            let (d, x, y) = if !wet[0] {
+                (a, b, c)
+            } else if !wet[1] {
+                (b, c, a)
+            } else {
+                (c, a, b)
+            };
+            let dry = d * d / ((d - x) * (d - y));
+            let part = 1.0 - dry;
+            let integral = (a + b + c) / 3.0 - dry * d / 3.0;
+            (part, integral / part)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn submerged_parts_of_a_triangle() {
+        assert_eq!(submerged([1.0, 1.0, 1.0]), (1.0, 1.0));
+        assert_eq!(submerged([-1.0, -2.0, -1.0]), (0.0, 0.0));
+        // One corner 1 under, two 1 above: a quarter of the area, heads from 1 to 0.
+        let (part, mean) = submerged([1.0, -1.0, -1.0]);
+        assert!((part - 0.25).abs() < 1e-15 && (mean - 1.0 / 3.0).abs() < 1e-15);
+        // The complement: three quarters, and the mean head makes the integral of h⁺.
+        let (part, mean) = submerged([-1.0, 1.0, 1.0]);
+        assert!((part - 0.75).abs() < 1e-15);
+        let integral = (1.0 / 3.0) + 0.25 * (1.0 / 3.0);
+        assert!((part * mean - integral).abs() < 1e-15, "{mean}");
+    }
+
+    #[test]
+    fn the_orifice_takes_over_as_the_opening_turns_past_vertical() {
+        assert_eq!(orifice_weight(1.0), 0.0);
+        assert_eq!(orifice_weight(-1.0), 1.0);
+        assert!((orifice_weight(0.0) - 0.5).abs() < 1e-15);
+    }
+}
