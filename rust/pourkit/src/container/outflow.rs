@@ -43,7 +43,7 @@ const DENSITY_RATIO_QUARTER: f64 = 0.186;
 pub(crate) struct Orifice {
     /// Discharge, m³/s.
     pub rate: f64,
-    /// Speed of the jet at its narrowest (the vena contracta), m/s.
+    /// Speed of the jet at its narrowest (the vena contracta), m/s: at most `√(2 g h)`.
     pub speed: f64,
 }
 
@@ -79,9 +79,11 @@ pub(crate) fn orifice(
         let flooding = star * opening * (g * diameter).sqrt() / (1.0 - whole);
         rate = rate.min(flooding);
     }
+    // The jet is never faster than a fall from the surface (the approach term raises the rate
+    // of a wide opening, not the speed of what leaves it).
     Some(Orifice {
         rate,
-        speed: rate / (contraction * area),
+        speed: (rate / (contraction * area)).min(torricelli),
     })
 }
 

@@ -33,8 +33,9 @@ fn cup() -> Arc<Cavity> {
 }
 
 /// The invariants of every step: the ledger balances, nothing is NaN or infinite, no volume is
-/// negative.
+/// negative, no liquid is faster or further than it could be ([`plausible`]).
 pub fn sane(world: &World) {
+    plausible::check(world);
     let l = world.ledger();
     assert!(
         l.relative_imbalance() < 1e-12,

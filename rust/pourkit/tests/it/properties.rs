@@ -692,11 +692,13 @@ fn run_checked(run: &Run) {
     meshes_are_sound(&world);
 }
 
-/// Runs the first `n` calls of `run` unchecked.
+/// Runs the first `n` calls of `run`, checking only plausibility (which needs to have seen
+/// every step's sources).
 fn run_prefix(run: &Run, n: usize) -> (World, Ids) {
     let (mut world, mut ids) = run.scene.build();
     for op in run.ops.iter().take(n) {
         apply(&mut world, &mut ids, op).expect("a valid call");
+        super::plausible::check(&world);
     }
     (world, ids)
 }

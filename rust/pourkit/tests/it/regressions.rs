@@ -41,6 +41,7 @@ fn an_emptied_container_held_a_negative_volume() {
                     .expect("pose");
                 for _ in 0..partial {
                     world.step(1.0 / 60.0).expect("step");
+                    sane(&world);
                 }
                 world
                     .set_container_pose(id, at, Quat::from_rotation_x(PI))
