@@ -11,18 +11,66 @@ from numpy.typing import NDArray
 import pourkit
 
 
+def _bytes(x: object) -> object:
+    """numpy arrays as bytes (so == compares them whole), tuples and None as they are."""
+    if isinstance(x, np.ndarray):
+        return (x.dtype.str, x.shape, x.tobytes())
+    if isinstance(x, tuple):
+        return tuple(_bytes(item) for item in x)
+    return x
+
+
+def _container(world: pourkit.World, c: pourkit.ContainerId) -> tuple[object, ...]:
+    """Every read-out of one container."""
+    values = (
+        world.container_name(c),
+        world.volume(c),
+        world.level(c),
+        world.capacity(c),
+        world.mass(c),
+        world.center_of_mass(c),
+        world.liquid_force(c),
+        world.surface_normal(c),
+        world.slosh_frequency(c),
+        world.swirl_rate(c),
+        world.color(c),
+        world.shown_color(c),
+        world.fresh_volume(c),
+        world.species_amounts(c),
+        world.species_concentrations(c),
+        world.pose(c),
+        world.velocity(c),
+    )
+    return (c, *(_bytes(v) for v in values))
+
+
 def snapshot(world: pourkit.World) -> tuple[object, ...]:
-    """Everything a user can read of a world, as comparable values."""
+    """Every read-out of a world, as comparable values: its ledgers, taps, containers (poses
+    and velocities included), key particles, droplets and dense particles. Meshes are left
+    out: they are drawn from these."""
+    arrays = (
+        world.key_particle_positions(),
+        world.key_particle_velocities(),
+        world.key_particle_volumes(),
+        world.key_particle_colors(),
+        world.key_particle_segments(),
+        world.segment_ids(),
+        world.droplet_positions(),
+        world.droplet_velocities(),
+        world.droplet_volumes(),
+        world.droplet_colors(),
+        world.dense_particle_positions(),
+        world.dense_particle_volumes(),
+        world.dense_particle_colors(),
+    )
     return (
         world.time,
         world.ledger(),
-        world.key_particle_positions().tobytes(),
-        world.key_particle_volumes().tobytes(),
-        world.key_particle_colors().tobytes(),
-        world.key_particle_segments().tobytes(),
-        world.dense_particle_positions().tobytes(),
-        world.dense_particle_volumes().tobytes(),
+        world.ledger().held_by,
+        tuple(world.species_ledger(name) for name in world.species),
         tuple((t, world.is_open(t)) for t in world.taps()),
+        tuple(_container(world, c) for c in world.containers()),
+        *(_bytes(a) for a in arrays),
     )
 
 

@@ -3,29 +3,12 @@
 use glam::Vec3;
 
 use crate::error::PourError;
-use crate::handles::SegmentId;
-use crate::mix::Composition;
 use crate::params::{self, TapParams};
+use crate::stream::OutletState;
 
 /// Below this exit speed the outlet's stream radius (from continuity) is taken at this speed,
 /// m/s, so a dripping tap still has a finite mouth.
 const MIN_SPEED_FOR_RADIUS: f32 = 0.1;
-
-/// What an outlet remembers between frames for the generation rule.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(crate) struct OutletState {
-    /// Whether liquid left the outlet during the previous frame.
-    pub flowed_last_step: bool,
-    /// The segment the outlet is feeding, while it flows.
-    pub segment: Option<SegmentId>,
-    /// Dense model: volume that has left but is less than one particle, m³.
-    pub pending: f64,
-    /// Dense model: what that pending volume is.
-    pub pending_composition: Composition,
-    /// Where and how liquid last left it: (position m, velocity m/s, stream radius m). The
-    /// envelope of the segment it feeds hangs from here.
-    pub mouth: Option<(Vec3, Vec3, f32)>,
-}
 
 /// A tap as the world keeps it.
 #[derive(Debug, Clone, PartialEq)]

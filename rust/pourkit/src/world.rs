@@ -16,8 +16,8 @@ use crate::params::{FallingModel, TapParams, WorldParams};
 use crate::pose::Pose;
 use crate::species::{Account, Registry};
 use crate::spread::{self, WorldRng};
-use crate::stream::{Emission, KeyParticle, Landing, Segment, Splasher, Streams};
-use crate::tap::{OutletState, Tap, stream_radius};
+use crate::stream::{Emission, KeyParticle, Landing, OutletState, Segment, Splasher, Streams};
+use crate::tap::{Tap, stream_radius};
 
 /// The step length assumed before the first step, s. Any positive value gives the same
 /// trajectories (particles are launched consistently with it); 1/60 s is the usual frame.
@@ -105,22 +105,40 @@ pub struct World {
     species: Registry,
 }
 
-/// Equal when every part of the state is equal: what the determinism tests compare.
+/// Equal when every part of the state is equal: what the determinism tests compare. Every
+/// field is named, so a new one cannot be left out unseen.
 impl PartialEq for World {
     fn eq(&self, other: &Self) -> bool {
-        self.params == other.params
-            && self.time == other.time
-            && self.last_step == other.last_step
-            && self.taps.iter().eq(other.taps.iter())
-            && self.containers.iter().eq(other.containers.iter())
-            && self.streams == other.streams
-            && self.dense == other.dense
-            && self.ground == other.ground
-            && self.rng == other.rng
-            && self.initial == other.initial
-            && self.emitted == other.emitted
-            && self.spilled == other.spilled
-            && self.species == other.species
+        let Self {
+            params,
+            time,
+            last_step,
+            taps,
+            containers,
+            // A cache: which containers each path may meet, rebuilt from the poses.
+            broadphase: _,
+            streams,
+            dense,
+            ground,
+            rng,
+            initial,
+            emitted,
+            spilled,
+            species,
+        } = self;
+        *params == other.params
+            && *time == other.time
+            && *last_step == other.last_step
+            && taps.iter().eq(other.taps.iter())
+            && containers.iter().eq(other.containers.iter())
+            && *streams == other.streams
+            && *dense == other.dense
+            && *ground == other.ground
+            && *rng == other.rng
+            && *initial == other.initial
+            && *emitted == other.emitted
+            && *spilled == other.spilled
+            && *species == other.species
     }
 }
 
@@ -556,9 +574,7 @@ impl World {
         let mut poured = Total::default();
         for (id, c) in &mut self.containers {
             let Some(out) = c.pour(dt, gravity) else {
-                c.outlet.flowed_last_step = false;
-                c.outlet.segment = None;
-                c.outlet.mouth = None;
+                c.outlet.stop();
                 continue;
             };
             poured.add(out.volume);
@@ -593,9 +609,7 @@ impl World {
         for tap in self.taps.values_mut() {
             let p = tap.params();
             if !p.open || p.flow_rate == 0.0 {
-                tap.outlet.flowed_last_step = false;
-                tap.outlet.segment = None;
-                tap.outlet.mouth = None;
+                tap.outlet.stop();
                 continue;
             }
             let emission = Emission {

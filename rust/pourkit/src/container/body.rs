@@ -19,7 +19,7 @@ use crate::ledger::Total;
 use crate::mix::{Composition, Concentrations, MAX_SPECIES};
 use crate::params::LiquidParams;
 use crate::pose::{Pose, PoseTrack, TrackParams};
-use crate::tap::OutletState;
+use crate::stream::OutletState;
 
 /// Liquid leaving a lip starts this far outside the rim, m, so its first path does not start on
 /// the container's own surface.
@@ -113,24 +113,56 @@ pub struct Container {
     pub(crate) outlet: OutletState,
 }
 
+/// Equal when every part of the state is equal. Every field is named, so a new one cannot be
+/// left out unseen.
 impl PartialEq for Container {
     fn eq(&self, other: &Self) -> bool {
-        self.name == other.name
-            && self.cavity == other.cavity
-            && self.track == other.track
-            && self.pose == other.pose
-            && self.previous_pose == other.previous_pose
-            && self.volume == other.volume
-            && self.composition == other.composition
-            && self.amounts == other.amounts
-            && self.plume == other.plume
-            && self.shown == other.shown
-            && self.level == other.level
-            && self.normal == other.normal
-            && self.slosh == other.slosh
-            && self.spin == other.spin
-            && self.bend == other.bend
-            && self.outlet == other.outlet
+        let Self {
+            name,
+            cavity,
+            track,
+            pose,
+            previous_pose,
+            linear_velocity,
+            angular_velocity,
+            up,
+            normal,
+            // A cache: the cavity's centroid, a function of `cavity` (compared).
+            centroid: _,
+            volume,
+            composition,
+            amounts,
+            plume,
+            shown,
+            level,
+            slosh,
+            spin,
+            bend,
+            // A cache: the cross-section last measured for the swirl, and where.
+            section_at: _,
+            // A cache: the normal and volume `level` was solved for.
+            level_at: _,
+            outlet,
+        } = self;
+        *name == other.name
+            && *cavity == other.cavity
+            && *track == other.track
+            && *pose == other.pose
+            && *previous_pose == other.previous_pose
+            && *linear_velocity == other.linear_velocity
+            && *angular_velocity == other.angular_velocity
+            && *up == other.up
+            && *normal == other.normal
+            && *volume == other.volume
+            && *composition == other.composition
+            && *amounts == other.amounts
+            && *plume == other.plume
+            && *shown == other.shown
+            && *level == other.level
+            && *slosh == other.slosh
+            && *spin == other.spin
+            && *bend == other.bend
+            && *outlet == other.outlet
     }
 }
 

@@ -11,8 +11,7 @@ use crate::catch::Whereabouts;
 use crate::integrate::Motion;
 use crate::mix::Composition;
 use crate::spread::{self, WorldRng};
-use crate::stream::Emission;
-use crate::tap::OutletState;
+use crate::stream::{Emission, OutletState};
 
 /// One dense particle.
 #[derive(Debug, Clone, Copy, PartialEq)]

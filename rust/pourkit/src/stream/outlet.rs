@@ -1,0 +1,34 @@
+//! What an outlet (a tap's mouth, a container's lip) remembers between frames, and the
+//! generation rule's reset: an outlet that did not flow last frame starts a new segment
+//! (design of the seed paper, "generation rule").
+
+use glam::Vec3;
+
+use crate::handles::SegmentId;
+use crate::mix::Composition;
+
+/// What an outlet remembers between frames for the generation rule.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub(crate) struct OutletState {
+    /// Whether liquid left the outlet during the previous frame.
+    pub flowed_last_step: bool,
+    /// The segment the outlet is feeding, while it flows.
+    pub segment: Option<SegmentId>,
+    /// Dense model: volume that has left but is less than one particle, m³.
+    pub pending: f64,
+    /// Dense model: what that pending volume is.
+    pub pending_composition: Composition,
+    /// Where and how liquid last left it: (position m, velocity m/s, stream radius m). The
+    /// envelope of the segment it feeds hangs from here.
+    pub mouth: Option<(Vec3, Vec3, f32)>,
+}
+
+impl OutletState {
+    /// Nothing left the outlet this frame: the segment it fed is no longer fed, and liquid
+    /// that leaves it later starts a new segment. Dense volume still pending stays.
+    pub(crate) fn stop(&mut self) {
+        self.flowed_last_step = false;
+        self.segment = None;
+        self.mouth = None;
+    }
+}
