@@ -150,7 +150,7 @@ class World:
         cls,
         *,
         model: Literal["key_particles", "dense_particles"] = "key_particles",
-        gravity: _Vec3 = ...,
+        gravity: _Vec3 = (0.0, -9.81, 0.0),
         ground_height: float = 0.0,
         join_distance: float = 0.02,
         particles_per_ml: float = 250.0,
@@ -173,7 +173,7 @@ class World:
         break_up: bool = True,
         break_up_length: float = 9.02,
     ) -> World:
-        """``gravity`` defaults to (0, -9.81, 0) m/s²; ``join_distance`` is D, m;
+        """``gravity`` is m/s²; ``join_distance`` is D, m;
         ``spread`` is the random spread, m/s per √s (0: off); ``seed`` seeds it and the splashes.
 
         Held liquid sloshes (``slosh``: its first mode, damping ratio ``slosh_damping`` in
@@ -188,7 +188,12 @@ class World:
         ``splash_volume_fraction`` of it, each ``splash_droplet_volume`` m³ at the threshold
         speed (smaller as the impact is faster), at ``splash_speed_fraction`` of the impact speed
         in a cone of slope ``splash_cone_slope`` around up. ``break_up``: a segment no outlet
-        feeds breaks where it is longer than ``break_up_length`` radii of its thread."""
+        feeds breaks where it is longer than ``break_up_length`` radii of its thread. Every
+        default is the core's (``World.defaults()``)."""
+    @staticmethod
+    def defaults() -> dict[str, object]:
+        """The core's default of every ``World()`` keyword (``WorldParams::default()``), by
+        keyword: what a keyword left out takes. Returns a fresh dict."""
     @property
     def model(self) -> Literal["key_particles", "dense_particles"]: ...
     @property
@@ -271,20 +276,29 @@ class World:
         ``direction`` (default straight down) is normalised; ``color`` is linear RGBA in
         [0, 1] (default pale blue, alpha 0.5); ``species`` maps registered species to their
         concentration, amount per m³."""
-    def remove_tap(self, tap: TapId) -> None: ...
-    def taps(self) -> list[TapId]: ...
-    def open(self, tap: TapId) -> None: ...
-    def close(self, tap: TapId) -> None: ...
-    def is_open(self, tap: TapId) -> bool: ...
-    def set_flow_rate(self, tap: TapId, flow_rate: float) -> None: ...
+    def remove_tap(self, tap: TapId) -> None:
+        """Removes a tap; its falling liquid falls on, dense volume still in its outlet is released. An unknown tap raises KeyError."""
+    def taps(self) -> list[TapId]:
+        """The taps of the world, in the order they were added."""
+    def open(self, tap: TapId) -> None:
+        """Opens ``tap``: it emits ``flow_rate`` m³/s from the next step, starting a new segment."""
+    def close(self, tap: TapId) -> None:
+        """Closes ``tap``: it stops emitting; what it emitted falls on. Reopened, it starts a new segment."""
+    def is_open(self, tap: TapId) -> bool:
+        """Whether ``tap`` is open."""
+    def set_flow_rate(self, tap: TapId, flow_rate: float) -> None:
+        """Sets what ``tap`` emits, m³/s (finite, >= 0; 0 emits nothing)."""
     def step(self, dt: float) -> None:
         """Advances by ``dt`` seconds (any positive, finite length)."""
     @property
-    def key_particle_count(self) -> int: ...
+    def key_particle_count(self) -> int:
+        """Key particles in flight in segments (splash droplets not counted)."""
     @property
-    def segment_count(self) -> int: ...
+    def segment_count(self) -> int:
+        """Segments of falling liquid (unbroken pieces of stream)."""
     @property
-    def dense_particle_count(self) -> int: ...
+    def dense_particle_count(self) -> int:
+        """Dense particles in flight (the dense-particle model; 0 in the key-particle one)."""
     @property
     def droplet_count(self) -> int:
         """Splash droplets in flight (not counted in ``key_particle_count``)."""
@@ -314,7 +328,8 @@ class World:
         """(N,) volumes, m³."""
     def dense_particle_colors(self) -> NDArray[np.float32]:
         """(N, 4) linear RGBA."""
-    def ledger(self) -> Ledger: ...
+    def ledger(self) -> Ledger:
+        """Where the world's liquid is, m³: initial + emitted = held + falling + spilled."""
     def add_container(
         self,
         container: Container,
@@ -333,14 +348,16 @@ class World:
         ``max_extrapolation`` (s, default 0.05) is how long a late track is extrapolated."""
     def remove_container(self, container: ContainerId) -> None:
         """Removes a container; the liquid it held counts as spilled."""
-    def containers(self) -> list[ContainerId]: ...
+    def containers(self) -> list[ContainerId]:
+        """The containers of the world, in the order they were added."""
     def set_pose(self, container: ContainerId, position: _Vec3, rotation: _Quat = ...) -> None:
         """Moves the container there during the next step (fed samples are dropped)."""
     def feed_pose(self, container: ContainerId, time: float, position: _Vec3, rotation: _Quat = ...) -> None:
         """Feeds one timestamped tracker sample; the world interpolates to its step times."""
     def feed_track(self, container: ContainerId, track: NDArray[np.float64]) -> None:
         """Feeds a (T, 8) track: rows t, x, y, z, qx, qy, qz, qw (see pourkit.load_track_csv)."""
-    def container_name(self, container: ContainerId) -> str: ...
+    def container_name(self, container: ContainerId) -> str:
+        """The name ``container`` was given (default ``container N``)."""
     def volume(self, container: ContainerId) -> float:
         """Held volume, m³."""
     def level(self, container: ContainerId) -> float:

@@ -9,7 +9,7 @@ use pourkit::glam::Vec3;
 use pyo3::prelude::*;
 
 use crate::convert;
-use crate::errors::to_py;
+use crate::errors::Result;
 
 /// The shape of a container's cavity: a closed, watertight mesh in the container's frame
 /// (Y up when upright) whose top faces are the opening. Make one with a constructor, then give
@@ -22,8 +22,8 @@ use crate::errors::to_py;
 )]
 pub(crate) struct PyContainer(pub Arc<Cavity>);
 
-fn wrap(cavity: Result<Cavity, pourkit::PourError>) -> PyResult<PyContainer> {
-    cavity.map(|c| PyContainer(Arc::new(c))).map_err(to_py)
+fn wrap(cavity: std::result::Result<Cavity, pourkit::PourError>) -> Result<PyContainer> {
+    Ok(cavity.map(|c| PyContainer(Arc::new(c)))?)
 }
 
 #[pymethods]
@@ -31,28 +31,28 @@ impl PyContainer {
     /// A cylinder cup of `radius` and `height` (m), bottom at y = 0.
     #[staticmethod]
     #[pyo3(signature = (radius, height, segments = 64))]
-    fn cup(radius: f32, height: f32, segments: u32) -> PyResult<Self> {
+    fn cup(radius: f32, height: f32, segments: u32) -> Result<Self> {
         wrap(Cavity::cup(radius, height, segments))
     }
 
     /// A beaker: a cup whose rim dips by `spout_depth` (m) toward +x, where it pours first.
     #[staticmethod]
     #[pyo3(signature = (radius, height, spout_depth = 0.005, segments = 64))]
-    fn beaker(radius: f32, height: f32, spout_depth: f32, segments: u32) -> PyResult<Self> {
+    fn beaker(radius: f32, height: f32, spout_depth: f32, segments: u32) -> Result<Self> {
         wrap(Cavity::beaker(radius, height, spout_depth, segments))
     }
 
     /// A truncated cone (a flask when `top_radius < bottom_radius`).
     #[staticmethod]
     #[pyo3(signature = (bottom_radius, top_radius, height, segments = 64))]
-    fn cone(bottom_radius: f32, top_radius: f32, height: f32, segments: u32) -> PyResult<Self> {
+    fn cone(bottom_radius: f32, top_radius: f32, height: f32, segments: u32) -> Result<Self> {
         wrap(Cavity::cone(bottom_radius, top_radius, height, segments))
     }
 
     /// An open box of `size` (m), x and z centred, y from 0.
     #[staticmethod]
     #[pyo3(name = "box")]
-    fn cuboid(size: [f32; 3]) -> PyResult<Self> {
+    fn cuboid(size: [f32; 3]) -> Result<Self> {
         wrap(Cavity::cuboid(Vec3::from_array(size)))
     }
 
@@ -65,7 +65,7 @@ impl PyContainer {
         vertices: PyArrayLike2<'_, f32, AllowTypeChange>,
         faces: PyArrayLike2<'_, i64, AllowTypeChange>,
         opening: Option<Vec<i64>>,
-    ) -> PyResult<Self> {
+    ) -> Result<Self> {
         let vertices = convert::rows3_f32(&vertices, "vertices")?;
         let faces = convert::rows3_index(&faces, "faces", vertices.len())?;
         let opening = match opening {
@@ -78,7 +78,7 @@ impl PyContainer {
     /// The same from a `trimesh.Trimesh` (its `vertices` and `faces`).
     #[staticmethod]
     #[pyo3(signature = (mesh, opening = None))]
-    fn from_trimesh(mesh: &Bound<'_, PyAny>, opening: Option<Vec<i64>>) -> PyResult<Self> {
+    fn from_trimesh(mesh: &Bound<'_, PyAny>, opening: Option<Vec<i64>>) -> Result<Self> {
         let vertices = mesh.getattr("vertices")?.extract()?;
         let faces = mesh.getattr("faces")?.extract()?;
         Self::from_mesh(vertices, faces, opening)
@@ -141,14 +141,14 @@ impl PyOneEuro {
         min_cutoff: Option<f32>,
         beta: Option<f32>,
         derivative_cutoff: Option<f32>,
-    ) -> PyResult<Self> {
+    ) -> Result<Self> {
         let d = OneEuroParams::default();
         let params = OneEuroParams {
             min_cutoff: min_cutoff.unwrap_or(d.min_cutoff),
             beta: beta.unwrap_or(d.beta),
             derivative_cutoff: derivative_cutoff.unwrap_or(d.derivative_cutoff),
         };
-        params.validate().map_err(to_py)?;
+        params.validate()?;
         Ok(Self(params))
     }
 

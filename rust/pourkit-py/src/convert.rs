@@ -4,8 +4,9 @@
 use numpy::ndarray::{Array1, Array2};
 use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pourkit::glam::{Vec3, Vec4};
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
+
+use crate::errors::{Error, Result};
 
 /// An (N, 3) float32 array of `points`.
 pub(crate) fn vec3_array<'py>(
@@ -49,18 +50,18 @@ pub(crate) fn triangles<'py>(py: Python<'py>, triangles: &[[u32; 3]]) -> Bound<'
         .into_pyarray(py)
 }
 
-fn expect_three_columns(shape: &[usize], argument: &str) -> PyResult<()> {
+fn expect_three_columns(shape: &[usize], argument: &str) -> Result<()> {
     if shape.len() == 2 && shape[1] == 3 {
         Ok(())
     } else {
-        Err(PyValueError::new_err(format!(
+        Err(Error::value(format!(
             "{argument} must have shape (N, 3), got {shape:?}"
         )))
     }
 }
 
 /// Rows of an (N, 3) array as points; any float dtype was converted by numpy on the way in.
-pub(crate) fn rows3_f32(array: &PyReadonlyArray2<'_, f32>, argument: &str) -> PyResult<Vec<Vec3>> {
+pub(crate) fn rows3_f32(array: &PyReadonlyArray2<'_, f32>, argument: &str) -> Result<Vec<Vec3>> {
     expect_three_columns(array.shape(), argument)?;
     Ok(array
         .as_array()
@@ -75,7 +76,7 @@ pub(crate) fn rows3_index(
     array: &PyReadonlyArray2<'_, i64>,
     argument: &str,
     vertices: usize,
-) -> PyResult<Vec<[u32; 3]>> {
+) -> Result<Vec<[u32; 3]>> {
     expect_three_columns(array.shape(), argument)?;
     array
         .as_array()
@@ -89,7 +90,7 @@ pub(crate) fn rows3_index(
                     .ok()
                     .filter(|&i| (i as usize) < vertices)
                     .ok_or_else(|| {
-                        PyValueError::new_err(format!(
+                        Error::value(format!(
                             "{argument}[{row}] names vertex {i}, but there are {vertices} vertices"
                         ))
                     })?;
@@ -100,14 +101,14 @@ pub(crate) fn rows3_index(
 }
 
 /// Face indices, each checked against `count`.
-pub(crate) fn indices(ids: &[i64], argument: &str, count: usize) -> PyResult<Vec<u32>> {
+pub(crate) fn indices(ids: &[i64], argument: &str, count: usize) -> Result<Vec<u32>> {
     ids.iter()
         .map(|&i| {
             u32::try_from(i)
                 .ok()
                 .filter(|&i| (i as usize) < count)
                 .ok_or_else(|| {
-                    PyValueError::new_err(format!(
+                    Error::value(format!(
                         "{argument} names face {i}, but there are {count} faces"
                     ))
                 })
@@ -116,7 +117,7 @@ pub(crate) fn indices(ids: &[i64], argument: &str, count: usize) -> PyResult<Vec
 }
 
 /// Rows of a (T, 8) float64 track, copied out of numpy (the core validates them).
-pub(crate) fn rows8(track: &PyReadonlyArray2<'_, f64>) -> PyResult<Vec<[f64; 8]>> {
+pub(crate) fn rows8(track: &PyReadonlyArray2<'_, f64>) -> Result<Vec<[f64; 8]>> {
     Ok(track
         .as_array()
         .rows()

@@ -1,16 +1,74 @@
-//! The one place where core errors become Python exceptions.
+//! The one place where errors become Python exceptions: every binding returns
+//! [`Result`], and `?` converts the core's, the renderer's and Python's own errors through the
+//! `From` impls here (the pattern of pyca/cryptography's and polars' bindings).
 
 use pourkit::PourError;
+use pourkit_render::RenderError;
 use pyo3::PyErr;
-use pyo3::exceptions::{PyKeyError, PyValueError};
+use pyo3::exceptions::{PyKeyError, PyRuntimeError, PyValueError};
 
-/// `UnknownTap`, `UnknownContainer` and `UnknownSpecies` are a missing key (`KeyError`); every other refusal is a bad value
-/// (`ValueError`). The message is the core's, which already names the argument.
-pub(crate) fn to_py(error: PourError) -> PyErr {
-    match error {
-        PourError::UnknownTap(_)
-        | PourError::UnknownContainer(_)
-        | PourError::UnknownSpecies(_) => PyKeyError::new_err(error.to_string()),
-        _ => PyValueError::new_err(error.to_string()),
+/// What a binding can fail with.
+#[derive(Debug)]
+pub(crate) enum Error {
+    /// The core refused: a missing key (`KeyError`) or a bad value (`ValueError`).
+    Core(PourError),
+    /// The renderer failed (`RuntimeError`).
+    Render(RenderError),
+    /// An argument the binding checks itself before the core sees it (`ValueError`); the
+    /// message names the argument.
+    Value(String),
+    /// The renderer's lock was poisoned by an earlier panic (`RuntimeError`).
+    Poisoned,
+    /// An exception raised in Python (a user's function, a failed extraction): passed on.
+    Python(PyErr),
+}
+
+/// The bindings' result type.
+pub(crate) type Result<T> = std::result::Result<T, Error>;
+
+impl Error {
+    /// A bad argument: `ValueError(message)`.
+    pub(crate) fn value(message: impl Into<String>) -> Self {
+        Self::Value(message.into())
+    }
+}
+
+impl From<PourError> for Error {
+    fn from(error: PourError) -> Self {
+        Self::Core(error)
+    }
+}
+
+impl From<RenderError> for Error {
+    fn from(error: RenderError) -> Self {
+        Self::Render(error)
+    }
+}
+
+impl From<PyErr> for Error {
+    fn from(error: PyErr) -> Self {
+        Self::Python(error)
+    }
+}
+
+/// `UnknownTap`, `UnknownContainer` and `UnknownSpecies` are a missing key (`KeyError`); every
+/// other refusal is a bad value (`ValueError`). The message is the core's, which already names
+/// the argument.
+impl From<Error> for PyErr {
+    fn from(error: Error) -> Self {
+        match error {
+            Error::Core(
+                e @ (PourError::UnknownTap(_)
+                | PourError::UnknownContainer(_)
+                | PourError::UnknownSpecies(_)),
+            ) => PyKeyError::new_err(e.to_string()),
+            Error::Core(e) => PyValueError::new_err(e.to_string()),
+            Error::Value(message) => PyValueError::new_err(message),
+            Error::Render(e) => PyRuntimeError::new_err(e.to_string()),
+            Error::Poisoned => {
+                PyRuntimeError::new_err("an earlier render panicked; restart Python")
+            }
+            Error::Python(e) => e,
+        }
     }
 }

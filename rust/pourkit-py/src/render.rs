@@ -8,32 +8,28 @@ use numpy::{IntoPyArray, PyArray3};
 use pourkit::MeshBuffers;
 use pourkit::glam::Vec3;
 use pourkit_render::{Camera, Material, RenderError, Renderer};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 
+use crate::errors::{Error, Result};
 use crate::world::PyWorld;
 
 /// One renderer per process: making a device costs tens of milliseconds on lavapipe.
 static RENDERER: Mutex<Option<Renderer>> = Mutex::new(None);
 
-fn render_error(error: RenderError) -> PyErr {
-    PyRuntimeError::new_err(error.to_string())
-}
-
-fn with_renderer<T>(f: impl FnOnce(&mut Renderer) -> Result<T, RenderError>) -> PyResult<T> {
-    let mut guard = RENDERER
-        .lock()
-        .map_err(|_| PyRuntimeError::new_err("an earlier render panicked; restart Python"))?;
+fn with_renderer<T>(
+    f: impl FnOnce(&mut Renderer) -> std::result::Result<T, RenderError>,
+) -> Result<T> {
+    let mut guard = RENDERER.lock().map_err(|_| Error::Poisoned)?;
     if guard.is_none() {
-        *guard = Some(Renderer::new().map_err(render_error)?);
+        *guard = Some(Renderer::new()?);
     }
     let renderer = guard.as_mut().expect("the renderer was just made");
-    f(renderer).map_err(render_error)
+    Ok(f(renderer)?)
 }
 
 /// The adapter that draws, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)".
 #[pyfunction]
-pub(crate) fn renderer_adapter(py: Python<'_>) -> PyResult<String> {
+pub(crate) fn renderer_adapter(py: Python<'_>) -> Result<String> {
     py.detach(|| with_renderer(|r| Ok(r.adapter_description())))
 }
 
@@ -52,25 +48,25 @@ pub(crate) fn render_image<'py>(
     height: u32,
     particle_size: f32,
     background: [f32; 4],
-) -> PyResult<Bound<'py, PyArray3<u8>>> {
+) -> Result<Bound<'py, PyArray3<u8>>> {
     if !(1..=8192).contains(&width) || !(1..=8192).contains(&height) {
-        return Err(PyValueError::new_err(format!(
+        return Err(Error::value(format!(
             "size must be between 1 and 8192 pixels each way, got {width}×{height}"
         )));
     }
     if !(fov_y_degrees > 0.0 && fov_y_degrees < 180.0) {
-        return Err(PyValueError::new_err(format!(
+        return Err(Error::value(format!(
             "fov_y_degrees must lie in (0, 180), got {fov_y_degrees}"
         )));
     }
     if !(particle_size > 0.0 && particle_size.is_finite()) {
-        return Err(PyValueError::new_err(format!(
+        return Err(Error::value(format!(
             "particle_size must be finite and greater than 0, got {particle_size}"
         )));
     }
     let (position, target) = (Vec3::from_array(position), Vec3::from_array(target));
     if !position.is_finite() || !target.is_finite() || position == target {
-        return Err(PyValueError::new_err(
+        return Err(Error::value(
             "camera position and target must be finite and different",
         ));
     }

@@ -8,14 +8,13 @@ use pourkit::{
     BreakUpParams, Composition, Concentrations, ContainerId, FallingModel, LiquidParams,
     MAX_SPECIES, SplashParams, TapId, TapParams, TrackParams, World, WorldParams,
 };
-use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::collections::HashMap;
 
 use crate::container::{PyContainer, PyOneEuro};
 use crate::convert;
-use crate::errors::to_py;
+use crate::errors::{Error, Result};
 use crate::ledger::PyLedger;
 use crate::mesh::PyMesh;
 
@@ -52,22 +51,28 @@ py_handle!(
     "A handle to a container of a world; valid until the container is removed."
 );
 
+/// An `f32` as the `f64` of its shortest decimal form (0.02_f32 as 0.02, not 0.0199999995…),
+/// as Python writes the same default.
+fn widen(x: f32) -> f64 {
+    x.to_string().parse().unwrap_or(f64::from(x))
+}
+
 /// A size argument of a mesh read-out: finite and positive.
-fn positive(argument: &str, value: f32) -> PyResult<()> {
+fn positive(argument: &str, value: f32) -> Result<()> {
     if value > 0.0 && value.is_finite() {
         Ok(())
     } else {
-        Err(PyValueError::new_err(format!(
+        Err(Error::value(format!(
             "{argument} must be finite and greater than 0, got {value}"
         )))
     }
 }
 
-fn parse_model(model: &str) -> PyResult<FallingModel> {
+fn parse_model(model: &str) -> Result<FallingModel> {
     match model {
         "key_particles" => Ok(FallingModel::KeyParticles),
         "dense_particles" => Ok(FallingModel::DenseParticles),
-        other => Err(PyValueError::new_err(format!(
+        other => Err(Error::value(format!(
             "model must be 'key_particles' or 'dense_particles', got {other:?}"
         ))),
     }
@@ -93,13 +98,10 @@ pub(crate) struct ColorFunction {
 pub(crate) struct PyWorld(pub(crate) World, ColorFunction);
 
 /// `{name: concentration}` as the core's array, by the world's species indices.
-fn concentrations(
-    world: &World,
-    species: Option<HashMap<String, f64>>,
-) -> PyResult<Concentrations> {
+fn concentrations(world: &World, species: Option<HashMap<String, f64>>) -> Result<Concentrations> {
     let mut out = [0.0; MAX_SPECIES];
     for (name, value) in species.into_iter().flatten() {
-        out[world.species_index(&name).map_err(to_py)?] = value;
+        out[world.species_index(&name)?] = value;
     }
     Ok(out)
 }
@@ -111,92 +113,145 @@ fn by_name(world: &World, values: Concentrations) -> HashMap<String, f64> {
 
 #[pymethods]
 impl PyWorld {
+    /// ``gravity`` is m/s²; ``join_distance`` is D, m; ``spread`` is the random spread, m/s
+    /// per √s (0: off); ``seed`` seeds it and the splashes. Held liquid sloshes (``slosh``:
+    /// its first mode, damping ratio ``slosh_damping`` in [0, 10]) and swirls when spun
+    /// (``swirl``: its spin follows the container's with time constant ``spin_up_time``, s);
+    /// ``density`` (kg/m³) weighs it. With ``color_spread``, arriving liquid shows where it
+    /// came in and mixes in at ``mixing_speed`` (m/s). ``splash_*`` shape the splashes and
+    /// ``break_up_length`` (radii) the break-up of unfed segments. Every default is the core's
+    /// (``World.defaults()``).
     #[new]
-    #[pyo3(signature = (
-        *,
-        model = "key_particles",
-        gravity = [0.0, -9.81, 0.0],
-        ground_height = 0.0,
-        join_distance = 0.02,
-        particles_per_ml = 250.0,
-        spread = 0.0,
-        seed = 0,
-        slosh = true,
-        slosh_damping = 0.02,
-        swirl = true,
-        spin_up_time = 10.0,
-        density = 1000.0,
-        color_spread = true,
-        mixing_speed = 0.02,
-        splash = true,
-        splash_threshold_speed = 1.0,
-        splash_volume_fraction = 0.03,
-        splash_droplet_volume = 5e-8,
-        splash_max_droplets = 4,
-        splash_speed_fraction = 0.3,
-        splash_cone_slope = 0.6,
-        break_up = true,
-        break_up_length = 9.02,
-    ))]
+    #[pyo3(
+        signature = (
+            *,
+            model = None,
+            gravity = None,
+            ground_height = None,
+            join_distance = None,
+            particles_per_ml = None,
+            spread = None,
+            seed = None,
+            slosh = None,
+            slosh_damping = None,
+            swirl = None,
+            spin_up_time = None,
+            density = None,
+            color_spread = None,
+            mixing_speed = None,
+            splash = None,
+            splash_threshold_speed = None,
+            splash_volume_fraction = None,
+            splash_droplet_volume = None,
+            splash_max_droplets = None,
+            splash_speed_fraction = None,
+            splash_cone_slope = None,
+            break_up = None,
+            break_up_length = None,
+        ),
+        text_signature = "(*, model='key_particles', gravity=(0.0, -9.81, 0.0), ground_height=0.0, \
+            join_distance=0.02, particles_per_ml=250.0, spread=0.0, seed=0, slosh=True, \
+            slosh_damping=0.02, swirl=True, spin_up_time=10.0, density=1000.0, \
+            color_spread=True, mixing_speed=0.02, splash=True, splash_threshold_speed=1.0, \
+            splash_volume_fraction=0.03, splash_droplet_volume=5e-08, splash_max_droplets=4, \
+            splash_speed_fraction=0.3, splash_cone_slope=0.6, break_up=True, \
+            break_up_length=9.02)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        model: &str,
-        gravity: [f32; 3],
-        ground_height: f32,
-        join_distance: f32,
-        particles_per_ml: f64,
-        spread: f32,
-        seed: u64,
-        slosh: bool,
-        slosh_damping: f64,
-        swirl: bool,
-        spin_up_time: f64,
-        density: f64,
-        color_spread: bool,
-        mixing_speed: f64,
-        splash: bool,
-        splash_threshold_speed: f32,
-        splash_volume_fraction: f64,
-        splash_droplet_volume: f64,
-        splash_max_droplets: u32,
-        splash_speed_fraction: f32,
-        splash_cone_slope: f32,
-        break_up: bool,
-        break_up_length: f32,
-    ) -> PyResult<Self> {
+        model: Option<&str>,
+        gravity: Option<[f32; 3]>,
+        ground_height: Option<f32>,
+        join_distance: Option<f32>,
+        particles_per_ml: Option<f64>,
+        spread: Option<f32>,
+        seed: Option<u64>,
+        slosh: Option<bool>,
+        slosh_damping: Option<f64>,
+        swirl: Option<bool>,
+        spin_up_time: Option<f64>,
+        density: Option<f64>,
+        color_spread: Option<bool>,
+        mixing_speed: Option<f64>,
+        splash: Option<bool>,
+        splash_threshold_speed: Option<f32>,
+        splash_volume_fraction: Option<f64>,
+        splash_droplet_volume: Option<f64>,
+        splash_max_droplets: Option<u32>,
+        splash_speed_fraction: Option<f32>,
+        splash_cone_slope: Option<f32>,
+        break_up: Option<bool>,
+        break_up_length: Option<f32>,
+    ) -> Result<Self> {
+        // Every keyword left out is the core's default: the defaults are written once, there.
+        let d = WorldParams::default();
+        let (dl, ds, db) = (d.liquid, d.splash, d.break_up);
         let params = WorldParams {
-            gravity: Vec3::from_array(gravity),
-            ground_height,
-            model: parse_model(model)?,
-            join_distance,
-            particles_per_ml,
-            spread,
-            seed,
+            gravity: gravity.map_or(d.gravity, Vec3::from_array),
+            ground_height: ground_height.unwrap_or(d.ground_height),
+            model: model.map_or(Ok(d.model), parse_model)?,
+            join_distance: join_distance.unwrap_or(d.join_distance),
+            particles_per_ml: particles_per_ml.unwrap_or(d.particles_per_ml),
+            spread: spread.unwrap_or(d.spread),
+            seed: seed.unwrap_or(d.seed),
             liquid: LiquidParams {
-                slosh,
-                slosh_damping,
-                swirl,
-                spin_up_time,
-                density,
-                color_spread,
-                mixing_speed,
+                slosh: slosh.unwrap_or(dl.slosh),
+                slosh_damping: slosh_damping.unwrap_or(dl.slosh_damping),
+                swirl: swirl.unwrap_or(dl.swirl),
+                spin_up_time: spin_up_time.unwrap_or(dl.spin_up_time),
+                density: density.unwrap_or(dl.density),
+                color_spread: color_spread.unwrap_or(dl.color_spread),
+                mixing_speed: mixing_speed.unwrap_or(dl.mixing_speed),
             },
             splash: SplashParams {
-                enabled: splash,
-                threshold_speed: splash_threshold_speed,
-                volume_fraction: splash_volume_fraction,
-                droplet_volume: splash_droplet_volume,
-                max_droplets: splash_max_droplets,
-                speed_fraction: splash_speed_fraction,
-                cone_slope: splash_cone_slope,
+                enabled: splash.unwrap_or(ds.enabled),
+                threshold_speed: splash_threshold_speed.unwrap_or(ds.threshold_speed),
+                volume_fraction: splash_volume_fraction.unwrap_or(ds.volume_fraction),
+                droplet_volume: splash_droplet_volume.unwrap_or(ds.droplet_volume),
+                max_droplets: splash_max_droplets.unwrap_or(ds.max_droplets),
+                speed_fraction: splash_speed_fraction.unwrap_or(ds.speed_fraction),
+                cone_slope: splash_cone_slope.unwrap_or(ds.cone_slope),
             },
             break_up: BreakUpParams {
-                enabled: break_up,
-                length: break_up_length,
+                enabled: break_up.unwrap_or(db.enabled),
+                length: break_up_length.unwrap_or(db.length),
             },
         };
-        let world = World::new(params).map_err(to_py)?;
+        let world = World::new(params)?;
         Ok(Self(world, ColorFunction::default()))
+    }
+
+    /// The core's defaults of every ``World()`` keyword (``WorldParams::default()``), by
+    /// keyword: what a keyword left out takes. Returns a fresh dict.
+    #[staticmethod]
+    fn defaults(py: Python<'_>) -> Result<Bound<'_, PyDict>> {
+        let d = WorldParams::default();
+        let (l, s, b) = (d.liquid, d.splash, d.break_up);
+        let out = PyDict::new(py);
+        out.set_item("model", model_name(d.model))?;
+        out.set_item("gravity", d.gravity.to_array().map(widen))?;
+        out.set_item("ground_height", widen(d.ground_height))?;
+        out.set_item("join_distance", widen(d.join_distance))?;
+        out.set_item("particles_per_ml", d.particles_per_ml)?;
+        out.set_item("spread", widen(d.spread))?;
+        out.set_item("seed", d.seed)?;
+        out.set_item("slosh", l.slosh)?;
+        out.set_item("slosh_damping", l.slosh_damping)?;
+        out.set_item("swirl", l.swirl)?;
+        out.set_item("spin_up_time", l.spin_up_time)?;
+        out.set_item("density", l.density)?;
+        out.set_item("color_spread", l.color_spread)?;
+        out.set_item("mixing_speed", l.mixing_speed)?;
+        out.set_item("splash", s.enabled)?;
+        out.set_item("splash_threshold_speed", widen(s.threshold_speed))?;
+        out.set_item("splash_volume_fraction", s.volume_fraction)?;
+        out.set_item("splash_droplet_volume", s.droplet_volume)?;
+        out.set_item("splash_max_droplets", s.max_droplets)?;
+        out.set_item("splash_speed_fraction", widen(s.speed_fraction))?;
+        out.set_item("splash_cone_slope", widen(s.cone_slope))?;
+        out.set_item("break_up", b.enabled)?;
+        out.set_item("break_up_length", widen(b.length))?;
+        Ok(out)
     }
 
     /// Whether arriving liquid shows where it came in before it mixes.
@@ -212,8 +267,8 @@ impl PyWorld {
     }
 
     /// Registers a species; returns its index.
-    fn add_species(&mut self, name: &str) -> PyResult<usize> {
-        self.0.add_species(name).map_err(to_py)
+    fn add_species(&mut self, name: &str) -> Result<usize> {
+        Ok(self.0.add_species(name)?)
     }
 
     /// The registered species, in index order.
@@ -222,19 +277,22 @@ impl PyWorld {
         self.0.species_names().to_vec()
     }
 
-    fn species_concentrations(&self, container: PyContainerId) -> PyResult<HashMap<String, f64>> {
-        let c = self.0.container(container.0).map_err(to_py)?;
+    /// Concentration of each species held, amount per m³.
+    fn species_concentrations(&self, container: PyContainerId) -> Result<HashMap<String, f64>> {
+        let c = self.0.container(container.0)?;
         Ok(by_name(&self.0, c.composition().species))
     }
 
-    fn species_amounts(&self, container: PyContainerId) -> PyResult<HashMap<String, f64>> {
-        let c = self.0.container(container.0).map_err(to_py)?;
+    /// Amount of each species held (concentration × volume).
+    fn species_amounts(&self, container: PyContainerId) -> Result<HashMap<String, f64>> {
+        let c = self.0.container(container.0)?;
         Ok(by_name(&self.0, c.species_amounts()))
     }
 
-    fn species_ledger(&self, name: &str) -> PyResult<PyLedger> {
-        let index = self.0.species_index(name).map_err(to_py)?;
-        let totals = self.0.species_ledger(index).map_err(to_py)?;
+    /// Where the world's amount of species ``name`` is (a Ledger of amounts).
+    fn species_ledger(&self, name: &str) -> Result<PyLedger> {
+        let index = self.0.species_index(name)?;
+        let totals = self.0.species_ledger(index)?;
         let held_by = self
             .0
             .containers()
@@ -243,39 +301,50 @@ impl PyWorld {
         Ok(PyLedger { totals, held_by })
     }
 
-    #[pyo3(signature = (container, volume, color = [0.55, 0.75, 0.95, 0.5], species = None))]
+    /// Puts ``volume`` m³ of liquid straight into ``container`` at its surface's middle (counted as
+    /// the ledgers' ``initial``).
+    #[pyo3(
+        signature = (container, volume, color = [0.55, 0.75, 0.95, 0.5], species = None),
+        text_signature = "($self, container, volume, color=(0.55, 0.75, 0.95, 0.5), species=None)"
+    )]
     fn add_liquid(
         &mut self,
         container: PyContainerId,
         volume: f64,
         color: [f32; 4],
         species: Option<HashMap<String, f64>>,
-    ) -> PyResult<()> {
+    ) -> Result<()> {
         let liquid = Composition {
             color: Vec4::from_array(color),
             species: concentrations(&self.0, species)?,
         };
-        self.0
-            .add_liquid(container.0, volume, &liquid)
-            .map_err(to_py)
+        Ok(self.0.add_liquid(container.0, volume, &liquid)?)
     }
 
-    fn fresh_volume(&self, container: PyContainerId) -> PyResult<f64> {
-        let c = self.0.container(container.0).map_err(to_py)?;
+    /// Volume of recently arrived liquid not yet mixed in, m³ (display only).
+    fn fresh_volume(&self, container: PyContainerId) -> Result<f64> {
+        let c = self.0.container(container.0)?;
         Ok(c.plume().volume)
     }
 
+    /// (4,) the colour the mixed body shows: the colour function's, else the mix less the fresh
+    /// part.
     fn shown_color<'py>(
         &self,
         py: Python<'py>,
         container: PyContainerId,
-    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        let c = self.0.container(container.0).map_err(to_py)?;
+    ) -> Result<Bound<'py, PyArray1<f32>>> {
+        let c = self.0.container(container.0)?;
         Ok(convert::vector(py, c.body_color().to_array().to_vec()))
     }
 
+    /// Shows each container's liquid in ``function(concentrations)`` (r, g, b, a in [0, 1]) instead
+    /// of its RGB mix; called now and after each step for each container holding liquid whose
+    /// concentrations changed. Display only. If it raises (or returns a bad colour), ``step``
+    /// raises that after the physics step completed, with no shown colour changed; the next step
+    /// asks again. ``None`` shows the RGB mix again.
     #[pyo3(signature = (function))]
-    fn set_color_function(&mut self, py: Python<'_>, function: Option<Py<PyAny>>) -> PyResult<()> {
+    fn set_color_function(&mut self, py: Python<'_>, function: Option<Py<PyAny>>) -> Result<()> {
         self.1 = ColorFunction {
             function,
             called_with: HashMap::new(),
@@ -283,7 +352,7 @@ impl PyWorld {
         if self.1.function.is_none() {
             let ids: Vec<ContainerId> = self.0.containers().map(|(id, _)| id).collect();
             for id in ids {
-                self.0.set_shown_color(id, None).map_err(to_py)?;
+                self.0.set_shown_color(id, None)?;
             }
             return Ok(());
         }
@@ -356,15 +425,24 @@ impl PyWorld {
         self.0.params().break_up.enabled
     }
 
-    #[pyo3(signature = (
-        position,
-        direction = [0.0, -1.0, 0.0],
-        speed = 0.5,
-        flow_rate = 30e-6,
-        color = [0.55, 0.75, 0.95, 0.5],
-        open = true,
-        species = None,
-    ))]
+    /// Adds a tap at ``position`` (m) emitting ``flow_rate`` (m³/s) at ``speed`` (m/s).
+    ///
+    /// ``direction`` (default straight down) is normalised; ``color`` is linear RGBA in [0, 1]
+    /// (default pale blue, alpha 0.5); ``species`` maps registered species to their concentration,
+    /// amount per m³.
+    #[pyo3(
+        signature = (
+            position,
+            direction = [0.0, -1.0, 0.0],
+            speed = 0.5,
+            flow_rate = 30e-6,
+            color = [0.55, 0.75, 0.95, 0.5],
+            open = true,
+            species = None,
+        ),
+        text_signature = "($self, position, direction=(0.0, -1.0, 0.0), speed=0.5, flow_rate=3e-05, \
+            color=(0.55, 0.75, 0.95, 0.5), open=True, species=None)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn add_tap(
         &mut self,
@@ -375,7 +453,7 @@ impl PyWorld {
         color: [f32; 4],
         open: bool,
         species: Option<HashMap<String, f64>>,
-    ) -> PyResult<PyTapId> {
+    ) -> Result<PyTapId> {
         let params = TapParams {
             position: Vec3::from_array(position),
             direction: Vec3::from_array(direction),
@@ -385,62 +463,77 @@ impl PyWorld {
             species: concentrations(&self.0, species)?,
             open,
         };
-        self.0.add_tap(params).map(PyTapId).map_err(to_py)
+        Ok(self.0.add_tap(params).map(PyTapId)?)
     }
 
-    fn remove_tap(&mut self, tap: PyTapId) -> PyResult<()> {
-        self.0.remove_tap(tap.0).map(drop).map_err(to_py)
+    /// Removes a tap; its falling liquid falls on, dense volume still in its outlet is released. An
+    /// unknown tap raises KeyError.
+    fn remove_tap(&mut self, tap: PyTapId) -> Result<()> {
+        Ok(self.0.remove_tap(tap.0).map(drop)?)
     }
 
+    /// The taps of the world, in the order they were added.
     fn taps(&self) -> Vec<PyTapId> {
         self.0.taps().map(|(id, _)| PyTapId(id)).collect()
     }
 
-    fn open(&mut self, tap: PyTapId) -> PyResult<()> {
-        self.0.set_tap_open(tap.0, true).map_err(to_py)
+    /// Opens ``tap``: it emits ``flow_rate`` m³/s from the next step, starting a new segment.
+    fn open(&mut self, tap: PyTapId) -> Result<()> {
+        Ok(self.0.set_tap_open(tap.0, true)?)
     }
 
-    fn close(&mut self, tap: PyTapId) -> PyResult<()> {
-        self.0.set_tap_open(tap.0, false).map_err(to_py)
+    /// Closes ``tap``: it stops emitting; what it emitted falls on. Reopened, it starts a new
+    /// segment.
+    fn close(&mut self, tap: PyTapId) -> Result<()> {
+        Ok(self.0.set_tap_open(tap.0, false)?)
     }
 
-    fn is_open(&self, tap: PyTapId) -> PyResult<bool> {
-        self.0.tap(tap.0).map(|t| t.params().open).map_err(to_py)
+    /// Whether ``tap`` is open.
+    fn is_open(&self, tap: PyTapId) -> Result<bool> {
+        Ok(self.0.tap(tap.0).map(|t| t.params().open)?)
     }
 
-    fn set_flow_rate(&mut self, tap: PyTapId, flow_rate: f64) -> PyResult<()> {
-        self.0.set_tap_flow_rate(tap.0, flow_rate).map_err(to_py)
+    /// Sets what ``tap`` emits, m³/s (finite, >= 0; 0 emits nothing).
+    fn set_flow_rate(&mut self, tap: PyTapId, flow_rate: f64) -> Result<()> {
+        Ok(self.0.set_tap_flow_rate(tap.0, flow_rate)?)
     }
 
-    fn step(&mut self, py: Python<'_>, dt: f64) -> PyResult<()> {
-        self.0.step(dt).map_err(to_py)?;
+    /// Advances by ``dt`` seconds (any positive, finite length).
+    fn step(&mut self, py: Python<'_>, dt: f64) -> Result<()> {
+        self.0.step(dt)?;
         self.apply_color_function(py)
     }
 
+    /// Key particles in flight in segments (splash droplets not counted).
     #[getter]
     fn key_particle_count(&self) -> usize {
         self.0.key_particle_count()
     }
 
+    /// Segments of falling liquid (unbroken pieces of stream).
     #[getter]
     fn segment_count(&self) -> usize {
         self.0.segments().len()
     }
 
+    /// Dense particles in flight (the dense-particle model; 0 in the key-particle one).
     #[getter]
     fn dense_particle_count(&self) -> usize {
         self.0.dense_particle_count()
     }
 
+    /// Splash droplets in flight (not counted in ``key_particle_count``).
     #[getter]
     fn droplet_count(&self) -> usize {
         self.0.droplets().len()
     }
 
+    /// (K, 3) positions, m, segment by segment, head first.
     fn key_particle_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec3_array(py, self.key_particles().map(|p| p.position()))
     }
 
+    /// (K, 3) velocities, m/s.
     fn key_particle_velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         let velocities = self
             .key_particles()
@@ -448,14 +541,17 @@ impl PyWorld {
         convert::vec3_array(py, velocities)
     }
 
+    /// (K,) volumes, m³.
     fn key_particle_volumes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         convert::vector(py, self.key_particles().map(|p| p.volume()).collect())
     }
 
+    /// (K, 4) linear RGBA.
     fn key_particle_colors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec4_array(py, self.key_particles().map(|p| p.color()))
     }
 
+    /// (K,) id of the segment of each key particle.
     fn key_particle_segments<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
         let ids = self
             .0
@@ -465,35 +561,43 @@ impl PyWorld {
         convert::vector(py, ids.collect())
     }
 
+    /// (S,) ids of the segments, in the order their key particles are listed.
     fn segment_ids<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
         convert::vector(py, self.0.segments().iter().map(|s| s.id().0).collect())
     }
 
+    /// (M, 3) positions of the splash droplets, m, oldest first.
     fn droplet_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec3_array(py, self.0.droplets().iter().map(|p| p.position()))
     }
 
+    /// (M, 3) velocities, m/s.
     fn droplet_velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         let droplets = self.0.droplets().iter();
         convert::vec3_array(py, droplets.map(|p| self.0.key_particle_velocity(p)))
     }
 
+    /// (M,) volumes, m³ (counted as falling on the ledger).
     fn droplet_volumes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         convert::vector(py, self.0.droplets().iter().map(|p| p.volume()).collect())
     }
 
+    /// (M, 4) linear RGBA.
     fn droplet_colors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec4_array(py, self.0.droplets().iter().map(|p| p.color()))
     }
 
+    /// (N, 3) positions, m.
     fn dense_particle_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec3_array(py, self.0.dense_particle_positions())
     }
 
+    /// (N,) volumes, m³.
     fn dense_particle_volumes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         convert::vector(py, self.0.dense_particle_volumes().collect())
     }
 
+    /// (N, 4) linear RGBA.
     fn dense_particle_colors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec4_array(py, self.0.dense_particle_colors())
     }
@@ -505,13 +609,13 @@ impl PyWorld {
         sides: u32,
         rings_between: u32,
         cap_rings: u32,
-    ) -> PyResult<Vec<(u64, PyMesh)>> {
+    ) -> Result<Vec<(u64, PyMesh)>> {
         let params = pourkit::EnvelopeParams {
             sides,
             rings_between,
             cap_rings,
         };
-        params.validate().map_err(to_py)?;
+        params.validate()?;
         let meshes = pourkit::envelope::world_envelopes(&self.0, &params);
         Ok(meshes
             .into_iter()
@@ -521,22 +625,22 @@ impl PyWorld {
 
     /// Every splash droplet as one mesh: each a closed round drop of its volume.
     #[pyo3(signature = (sides = 12, cap_rings = 3))]
-    fn droplet_mesh(&self, sides: u32, cap_rings: u32) -> PyResult<PyMesh> {
+    fn droplet_mesh(&self, sides: u32, cap_rings: u32) -> Result<PyMesh> {
         let params = pourkit::EnvelopeParams {
             sides,
             cap_rings,
             ..pourkit::EnvelopeParams::default()
         };
-        params.validate().map_err(to_py)?;
+        params.validate()?;
         Ok(PyMesh(pourkit::envelope::world_droplets(&self.0, &params)))
     }
 
     /// The liquid held by `container` as a closed mesh in world coordinates (empty when it is
     /// empty); its free surface is triangulated with edges about `surface_spacing` m.
     #[pyo3(signature = (container, surface_spacing = 0.005))]
-    fn liquid_mesh(&self, container: PyContainerId, surface_spacing: f32) -> PyResult<PyMesh> {
+    fn liquid_mesh(&self, container: PyContainerId, surface_spacing: f32) -> Result<PyMesh> {
         positive("surface_spacing", surface_spacing)?;
-        let c = self.0.container(container.0).map_err(to_py)?;
+        let c = self.0.container(container.0)?;
         Ok(PyMesh(pourkit::container::container_liquid(
             c,
             surface_spacing,
@@ -545,16 +649,19 @@ impl PyWorld {
 
     /// The glass of `container`: a closed wall `thickness` m thick around its cavity, in world
     /// coordinates (or the container's own frame with `local=True`).
-    #[pyo3(signature = (container, thickness = 0.002, color = [0.85, 0.92, 1.0, 0.18], local = false))]
+    #[pyo3(
+        signature = (container, thickness = 0.002, color = [0.85, 0.92, 1.0, 0.18], local = false),
+        text_signature = "($self, container, thickness=0.002, color=(0.85, 0.92, 1.0, 0.18), local=False)"
+    )]
     fn glass_mesh(
         &self,
         container: PyContainerId,
         thickness: f32,
         color: [f32; 4],
         local: bool,
-    ) -> PyResult<PyMesh> {
+    ) -> Result<PyMesh> {
         positive("thickness", thickness)?;
-        let c = self.0.container(container.0).map_err(to_py)?;
+        let c = self.0.container(container.0)?;
         let wall = pourkit::container::glass(c.cavity(), thickness, Vec4::from_array(color));
         Ok(PyMesh(if local {
             wall
@@ -565,7 +672,7 @@ impl PyWorld {
 
     /// Dense particles as small closed spheres of `radius` (m).
     #[pyo3(signature = (radius = 0.00125, subdivisions = 1))]
-    fn dense_particle_spheres(&self, radius: f32, subdivisions: u32) -> PyResult<PyMesh> {
+    fn dense_particle_spheres(&self, radius: f32, subdivisions: u32) -> Result<PyMesh> {
         positive("radius", radius)?;
         let positions: Vec<Vec3> = self.0.dense_particle_positions().collect();
         let colors: Vec<Vec4> = self.0.dense_particle_colors().collect();
@@ -579,7 +686,7 @@ impl PyWorld {
 
     /// Dense particles as the seed's camera-facing squares of side `size` (m).
     #[pyo3(signature = (camera, size = 0.0025))]
-    fn dense_particle_billboards(&self, camera: [f32; 3], size: f32) -> PyResult<PyMesh> {
+    fn dense_particle_billboards(&self, camera: [f32; 3], size: f32) -> Result<PyMesh> {
         positive("size", size)?;
         let camera = Vec3::from_array(camera);
         let positions: Vec<Vec3> = self.0.dense_particle_positions().collect();
@@ -589,6 +696,7 @@ impl PyWorld {
         )))
     }
 
+    /// Where the world's liquid is, m³: initial + emitted = held + falling + spilled.
     fn ledger(&self) -> PyLedger {
         let held_by = self
             .0
@@ -601,18 +709,26 @@ impl PyWorld {
         }
     }
 
-    #[pyo3(signature = (
-        container,
-        *,
-        position = [0.0, 0.0, 0.0],
-        rotation = [0.0, 0.0, 0.0, 1.0],
-        volume = 0.0,
-        color = [0.55, 0.75, 0.95, 0.5],
-        species = None,
-        name = None,
-        filter = None,
-        max_extrapolation = None,
-    ))]
+    /// Adds a container at ``position`` (m) and ``rotation`` (quaternion x, y, z, w; default
+    /// identity) holding ``volume`` m³ of liquid of ``color``. ``filter`` smooths fed poses;
+    /// ``max_extrapolation`` (s, default 0.05) is how long a late track is extrapolated.
+    #[pyo3(
+        signature = (
+            container,
+            *,
+            position = [0.0, 0.0, 0.0],
+            rotation = [0.0, 0.0, 0.0, 1.0],
+            volume = 0.0,
+            color = [0.55, 0.75, 0.95, 0.5],
+            species = None,
+            name = None,
+            filter = None,
+            max_extrapolation = None,
+        ),
+        text_signature = "($self, container, *, position=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0, 1.0), \
+            volume=0.0, color=(0.55, 0.75, 0.95, 0.5), species=None, name=None, filter=None, \
+            max_extrapolation=None)"
+    )]
     #[allow(clippy::too_many_arguments)]
     fn add_container(
         &mut self,
@@ -625,14 +741,13 @@ impl PyWorld {
         name: Option<String>,
         filter: Option<PyOneEuro>,
         max_extrapolation: Option<f64>,
-    ) -> PyResult<PyContainerId> {
+    ) -> Result<PyContainerId> {
         let defaults = TrackParams::default();
         let count = self.0.containers().count();
         let params = ContainerParams {
             name: name.unwrap_or_else(|| format!("container {count}")),
             cavity: container.0.clone(),
-            pose: pourkit::Pose::try_new(Vec3::from_array(position), Quat::from_array(rotation))
-                .map_err(to_py)?,
+            pose: pourkit::Pose::try_new(Vec3::from_array(position), Quat::from_array(rotation))?,
             volume,
             color: Vec4::from_array(color),
             species: concentrations(&self.0, species)?,
@@ -641,16 +756,15 @@ impl PyWorld {
                 max_extrapolation: max_extrapolation.unwrap_or(defaults.max_extrapolation),
             },
         };
-        self.0
-            .add_container(params)
-            .map(PyContainerId)
-            .map_err(to_py)
+        Ok(self.0.add_container(params).map(PyContainerId)?)
     }
 
-    fn remove_container(&mut self, container: PyContainerId) -> PyResult<()> {
-        self.0.remove_container(container.0).map_err(to_py)
+    /// Removes a container; the liquid it held counts as spilled.
+    fn remove_container(&mut self, container: PyContainerId) -> Result<()> {
+        Ok(self.0.remove_container(container.0)?)
     }
 
+    /// The containers of the world, in the order they were added.
     fn containers(&self) -> Vec<PyContainerId> {
         self.0
             .containers()
@@ -658,145 +772,145 @@ impl PyWorld {
             .collect()
     }
 
-    #[pyo3(signature = (container, position, rotation = [0.0, 0.0, 0.0, 1.0]))]
+    /// Moves the container there during the next step (fed samples are dropped).
+    #[pyo3(
+        signature = (container, position, rotation = [0.0, 0.0, 0.0, 1.0]),
+        text_signature = "($self, container, position, rotation=(0.0, 0.0, 0.0, 1.0))"
+    )]
     fn set_pose(
         &mut self,
         container: PyContainerId,
         position: [f32; 3],
         rotation: [f32; 4],
-    ) -> PyResult<()> {
+    ) -> Result<()> {
         let (p, q) = (Vec3::from_array(position), Quat::from_array(rotation));
-        self.0.set_container_pose(container.0, p, q).map_err(to_py)
+        Ok(self.0.set_container_pose(container.0, p, q)?)
     }
 
-    #[pyo3(signature = (container, time, position, rotation = [0.0, 0.0, 0.0, 1.0]))]
+    /// Feeds one timestamped tracker sample; the world interpolates to its step times.
+    #[pyo3(
+        signature = (container, time, position, rotation = [0.0, 0.0, 0.0, 1.0]),
+        text_signature = "($self, container, time, position, rotation=(0.0, 0.0, 0.0, 1.0))"
+    )]
     fn feed_pose(
         &mut self,
         container: PyContainerId,
         time: f64,
         position: [f32; 3],
         rotation: [f32; 4],
-    ) -> PyResult<()> {
+    ) -> Result<()> {
         let (p, q) = (Vec3::from_array(position), Quat::from_array(rotation));
-        self.0
-            .feed_container_pose(container.0, time, p, q)
-            .map_err(to_py)
+        Ok(self.0.feed_container_pose(container.0, time, p, q)?)
     }
 
+    /// Feeds a (T, 8) track: rows t, x, y, z, qx, qy, qz, qw (see pourkit.load_track_csv).
     fn feed_track(
         &mut self,
         container: PyContainerId,
         track: PyReadonlyArray2<'_, f64>,
-    ) -> PyResult<()> {
+    ) -> Result<()> {
         let shape = track.shape();
         if shape.len() != 2 || shape[1] != 8 {
-            return Err(PyValueError::new_err(format!(
+            return Err(Error::value(format!(
                 "track must have shape (T, 8) with columns t, x, y, z, qx, qy, qz, qw; got {shape:?}"
             )));
         }
         let rows = convert::rows8(&track)?;
-        self.0
-            .feed_container_track(container.0, &rows)
-            .map_err(to_py)
+        Ok(self.0.feed_container_track(container.0, &rows)?)
     }
 
-    fn container_name(&self, container: PyContainerId) -> PyResult<String> {
-        self.0
-            .container(container.0)
-            .map(|c| c.name().to_owned())
-            .map_err(to_py)
+    /// The name ``container`` was given (default ``container N``).
+    fn container_name(&self, container: PyContainerId) -> Result<String> {
+        Ok(self.0.container(container.0).map(|c| c.name().to_owned())?)
     }
 
-    fn volume(&self, container: PyContainerId) -> PyResult<f64> {
-        self.0
-            .container(container.0)
-            .map(|c| c.volume())
-            .map_err(to_py)
+    /// Held volume, m³.
+    fn volume(&self, container: PyContainerId) -> Result<f64> {
+        Ok(self.0.container(container.0).map(|c| c.volume())?)
     }
 
-    fn level(&self, container: PyContainerId) -> PyResult<f64> {
-        self.0
-            .container(container.0)
-            .map(|c| c.level_height())
-            .map_err(to_py)
+    /// World height of the free surface, m.
+    fn level(&self, container: PyContainerId) -> Result<f64> {
+        Ok(self.0.container(container.0).map(|c| c.level_height())?)
     }
 
-    fn capacity(&self, container: PyContainerId) -> PyResult<f64> {
-        self.0
-            .container(container.0)
-            .map(|c| c.capacity())
-            .map_err(to_py)
+    /// What it can hold at its current tilt, m³.
+    fn capacity(&self, container: PyContainerId) -> Result<f64> {
+        Ok(self.0.container(container.0).map(|c| c.capacity())?)
     }
 
-    fn mass(&self, container: PyContainerId) -> PyResult<f64> {
-        self.0.liquid_mass(container.0).map_err(to_py)
+    /// Mass of the held liquid, kg.
+    fn mass(&self, container: PyContainerId) -> Result<f64> {
+        Ok(self.0.liquid_mass(container.0)?)
     }
 
+    /// (3,) centre of mass of the held liquid in the world, m (None when empty).
     fn center_of_mass<'py>(
         &self,
         py: Python<'py>,
         container: PyContainerId,
-    ) -> PyResult<Option<Bound<'py, PyArray1<f32>>>> {
-        let c = self.0.container(container.0).map_err(to_py)?;
+    ) -> Result<Option<Bound<'py, PyArray1<f32>>>> {
+        let c = self.0.container(container.0)?;
         Ok(c.centre_of_mass()
             .map(|p| convert::vector(py, p.to_array().to_vec())))
     }
 
+    /// (3,) force the held liquid puts on its container, N, world frame: its weight less its mass
+    /// times its centre of mass's acceleration over the last step (slosh included).
     fn liquid_force<'py>(
         &self,
         py: Python<'py>,
         container: PyContainerId,
-    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        let force = self.0.liquid_force(container.0).map_err(to_py)?;
+    ) -> Result<Bound<'py, PyArray1<f32>>> {
+        let force = self.0.liquid_force(container.0)?;
         Ok(convert::vector(py, force.to_array().to_vec()))
     }
 
+    /// (3,) unit normal of the (sloshing) free surface in the world.
     fn surface_normal<'py>(
         &self,
         py: Python<'py>,
         container: PyContainerId,
-    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        let c = self.0.container(container.0).map_err(to_py)?;
+    ) -> Result<Bound<'py, PyArray1<f32>>> {
+        let c = self.0.container(container.0)?;
         Ok(convert::vector(
             py,
             c.surface_normal_in_world().to_array().to_vec(),
         ))
     }
 
-    fn slosh_frequency(&self, container: PyContainerId) -> PyResult<f64> {
-        self.0.slosh_frequency(container.0).map_err(to_py)
+    /// Natural frequency of the first sloshing mode now, rad/s (0 when empty).
+    fn slosh_frequency(&self, container: PyContainerId) -> Result<f64> {
+        Ok(self.0.slosh_frequency(container.0)?)
     }
 
-    fn swirl_rate(&self, container: PyContainerId) -> PyResult<f64> {
-        self.0
-            .container(container.0)
-            .map(|c| c.swirl_rate())
-            .map_err(to_py)
+    /// The liquid's spin about the container's axis, rad/s.
+    fn swirl_rate(&self, container: PyContainerId) -> Result<f64> {
+        Ok(self.0.container(container.0).map(|c| c.swirl_rate())?)
     }
 
+    /// (4,) linear RGBA of the held liquid.
     fn color<'py>(
         &self,
         py: Python<'py>,
         container: PyContainerId,
-    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        let c = self.0.container(container.0).map_err(to_py)?;
+    ) -> Result<Bound<'py, PyArray1<f32>>> {
+        let c = self.0.container(container.0)?;
         Ok(convert::vector(py, c.color().to_array().to_vec()))
     }
 
-    fn pose<'py>(&self, py: Python<'py>, container: PyContainerId) -> PyResult<VectorPair<'py>> {
-        let pose = self.0.container(container.0).map_err(to_py)?.pose();
+    /// (position (3,), rotation (4,) x, y, z, w).
+    fn pose<'py>(&self, py: Python<'py>, container: PyContainerId) -> Result<VectorPair<'py>> {
+        let pose = self.0.container(container.0)?.pose();
         Ok((
             convert::vector(py, pose.position.to_array().to_vec()),
             convert::vector(py, pose.rotation.to_array().to_vec()),
         ))
     }
 
-    fn velocity<'py>(
-        &self,
-        py: Python<'py>,
-        container: PyContainerId,
-    ) -> PyResult<VectorPair<'py>> {
-        let c = self.0.container(container.0).map_err(to_py)?;
+    /// (linear m/s, angular rad/s) over the last step.
+    fn velocity<'py>(&self, py: Python<'py>, container: PyContainerId) -> Result<VectorPair<'py>> {
+        let c = self.0.container(container.0)?;
         Ok((
             convert::vector(py, c.linear_velocity().to_array().to_vec()),
             convert::vector(py, c.angular_velocity().to_array().to_vec()),
@@ -823,7 +937,7 @@ impl PyWorld {
     /// changed since it was last called for it, then sets every colour it returned. A raised
     /// exception or a bad colour propagates before any colour is set, and those containers are
     /// asked again next time.
-    fn apply_color_function(&mut self, py: Python<'_>) -> PyResult<()> {
+    fn apply_color_function(&mut self, py: Python<'_>) -> Result<()> {
         let Some(function) = &self.1.function else {
             return Ok(());
         };
@@ -839,14 +953,14 @@ impl PyWorld {
             }
             let rgba: [f32; 4] = function.call1(py, (argument,))?.extract(py)?;
             if !rgba.iter().all(|x| (0.0..=1.0).contains(x)) {
-                return Err(PyValueError::new_err(format!(
+                return Err(Error::value(format!(
                     "the colour function must return (r, g, b, a) in [0, 1], got {rgba:?}"
                 )));
             }
             shown.push((id, species, Vec4::from_array(rgba)));
         }
         for (id, species, rgba) in shown {
-            self.0.set_shown_color(id, Some(rgba)).map_err(to_py)?;
+            self.0.set_shown_color(id, Some(rgba))?;
             self.1.called_with.insert(id, species);
         }
         Ok(())
