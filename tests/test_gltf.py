@@ -3,8 +3,6 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
-
 import numpy as np
 import pygltflib
 import pytest
@@ -41,13 +39,21 @@ def test_scene_glb_round_trips_counts_and_names(tmp_path: Path) -> None:
     assert all(p.attributes.COLOR_0 is not None for me in doc.meshes for p in me.primitives)
 
 
-def test_dense_particles_export_as_spheres_or_billboards(tmp_path: Path) -> None:
+def test_dense_particles_export_as_spheres(tmp_path: Path) -> None:
     world = poured_world("dense_particles")
-    styles: tuple[Literal["spheres", "billboards"], ...] = ("spheres", "billboards")
-    for style in styles:
-        options = gltf.MeshOptions(dense_style=style)
-        path = gltf.export_gltf(world, tmp_path / f"{style}.glb", options)
-        assert gltf.counts(path)["particles"][1] > 0
+    path = gltf.export_gltf(world, tmp_path / "dense.glb")
+    assert gltf.counts(path)["particles"][1] == world.dense_particle_spheres().face_count > 0
+
+
+def test_glb_export_writes_the_scene_the_renderer_draws(tmp_path: Path) -> None:
+    """One scene for both: the renderer draws World.scene_meshes (with its ground moved under
+    the camera: pourkit-render's test checks that leaves the names), glTF writes it."""
+    for model in ("key_particles", "dense_particles"):
+        world = poured_world(model)
+        drawn = [(name, kind) for name, kind, _ in world.scene_meshes()]
+        written = gltf.counts(gltf.export_gltf(world, tmp_path / f"{model}.glb"))
+        assert sorted(written) == sorted(name for name, _ in drawn)
+        assert {"ground", "cup glass", "beaker glass", "beaker liquid"} <= set(written)
 
 
 def test_a_run_is_one_glb_that_plays(tmp_path: Path) -> None:

@@ -112,7 +112,7 @@ def test_mesh_options_are_checked() -> None:
 def test_droplets_are_exported_like_streams(tmp_path: Path) -> None:
     world = splashing_world()
     names = {m.name: m.kind for m in gltf.liquid_meshes(world)}
-    assert names["droplets"] == "stream"
+    assert names["droplets"] == "droplets"
     written = gltf.counts(gltf.export_gltf(world, tmp_path / "splash.glb"))
     mesh = world.droplet_mesh()
     assert written["droplets"] == (mesh.vertex_count, mesh.face_count)

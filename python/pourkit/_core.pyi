@@ -38,6 +38,7 @@ def render_image(
 _Vec3 = tuple[float, float, float] | list[float] | NDArray[np.floating]
 _Rgba = tuple[float, float, float, float] | list[float] | NDArray[np.floating]
 _Quat = tuple[float, float, float, float] | list[float] | NDArray[np.floating]
+_Role = Literal["ground", "glass", "held_liquid", "stream", "droplets", "dense_particles"]
 _Array = NDArray[np.floating] | NDArray[np.integer] | list[list[float]] | list[list[int]]
 
 @final
@@ -393,5 +394,27 @@ class World:
         self, container: ContainerId, thickness: float = 0.002, color: _Rgba = ..., local: bool = False
     ) -> Mesh:
         """The container's wall as a closed mesh (world coordinates, or its own with local=True)."""
+    def scene_meshes(
+        self,
+        *,
+        ground: bool = True,
+        glass: bool = True,
+        liquid: bool = True,
+        ground_centre: tuple[float, float] | list[float] | NDArray[np.floating] = ...,
+        ground_size: float = 4.0,
+        glass_thickness: float = 0.002,
+        glass_color: _Rgba = ...,
+        surface_spacing: float = 0.005,
+        sides: int = 12,
+        rings_between: int = 4,
+        cap_rings: int = 3,
+        particle_radius: float = 0.00125,
+    ) -> list[tuple[str, _Role, Mesh]]:
+        """The scene now, assembled once in the core for the renderer and glTF export: (name,
+        role, mesh) for the ground (``ground``), each container's glass (``<name> glass``) and
+        held liquid (``<name> liquid``), each segment's stream (``stream <id>``), the splash
+        droplets (``droplets``) and the dense particles (``particles``, spheres of
+        ``particle_radius`` m). ``ground``, ``glass`` and ``liquid`` say what to draw. World
+        coordinates; empty meshes are left out."""
     def dense_particle_spheres(self, radius: float = 0.00125, subdivisions: int = 1) -> Mesh: ...
     def dense_particle_billboards(self, camera: _Vec3, size: float = 0.0025) -> Mesh: ...

@@ -30,10 +30,9 @@ import pourkit
 from pourkit._core import Mesh
 from pourkit.playback import frame_times
 
-#: Default tint of container glass, linear RGBA.
-GLASS_COLOR = (0.85, 0.92, 1.0, 0.18)
-
-Kind = Literal["glass", "liquid", "stream", "particles"]
+#: The roles of the core's scene (``World.scene_meshes``): how each mesh is drawn.
+Kind = Literal["ground", "glass", "held_liquid", "stream", "droplets", "dense_particles"]
+KINDS: tuple[Kind, ...] = ("ground", "glass", "held_liquid", "stream", "droplets", "dense_particles")
 
 
 @dataclass
@@ -47,16 +46,16 @@ class SceneMesh:
 
 @dataclass
 class MeshOptions:
-    """How the world's liquid becomes meshes (the envelope's and the held body's settings)."""
+    """How the world becomes meshes (the envelope's, the held body's and the glass's settings);
+    the defaults are the core's (``World.scene_meshes``)."""
 
     sides: int = 12
     rings_between: int = 4
     cap_rings: int = 3
     surface_spacing: float = 0.005
     glass_thickness: float = 0.002
-    dense_style: Literal["spheres", "billboards"] = "spheres"
+    #: Diameter of a dense particle's sphere, m.
     particle_size: float = 0.0025
-    camera: tuple[float, float, float] = (0.6, 0.5, 1.0)
 
 
 def to_trimesh(mesh: Mesh) -> trimesh.Trimesh:
@@ -73,35 +72,40 @@ def to_trimesh(mesh: Mesh) -> trimesh.Trimesh:
     return tm
 
 
-def liquid_meshes(world: pourkit.World, options: MeshOptions | None = None) -> list[SceneMesh]:
-    """Held liquid, streams, splash droplets (one mesh, named "droplets", drawn like streams) and
-    dense particles of ``world`` now, in world coordinates."""
+def scene_meshes(
+    world: pourkit.World,
+    options: MeshOptions | None = None,
+    *,
+    ground: bool = True,
+    glass: bool = True,
+    liquid: bool = True,
+) -> list[SceneMesh]:
+    """The core's one scene of ``world`` now (what the renderer draws too), in world
+    coordinates: ground, glass, held liquid, streams, droplets and dense particles."""
     o = options or MeshOptions()
-    out: list[SceneMesh] = []
-    for c in world.containers():
-        body = world.liquid_mesh(c, surface_spacing=o.surface_spacing)
-        if body.face_count:
-            out.append(SceneMesh(f"{world.container_name(c)} liquid", "liquid", body))
-    for segment, mesh in world.stream_meshes(sides=o.sides, rings_between=o.rings_between, cap_rings=o.cap_rings):
-        out.append(SceneMesh(f"stream {segment}", "stream", mesh))
-    if world.droplet_count:
-        out.append(SceneMesh("droplets", "stream", world.droplet_mesh(sides=o.sides, cap_rings=o.cap_rings)))
-    if world.dense_particle_count:
-        if o.dense_style == "spheres":
-            particles = world.dense_particle_spheres(radius=o.particle_size / 2)
-        else:
-            particles = world.dense_particle_billboards(camera=o.camera, size=o.particle_size)
-        out.append(SceneMesh("particles", "particles", particles))
-    return out
+    meshes = world.scene_meshes(
+        ground=ground,
+        glass=glass,
+        liquid=liquid,
+        glass_thickness=o.glass_thickness,
+        surface_spacing=o.surface_spacing,
+        sides=o.sides,
+        rings_between=o.rings_between,
+        cap_rings=o.cap_rings,
+        particle_radius=o.particle_size / 2,
+    )
+    return [SceneMesh(name, kind, mesh) for name, kind, mesh in meshes]
+
+
+def liquid_meshes(world: pourkit.World, options: MeshOptions | None = None) -> list[SceneMesh]:
+    """Held liquid, streams, splash droplets (one mesh, named "droplets") and dense particles
+    of ``world`` now, in world coordinates."""
+    return scene_meshes(world, options, ground=False, glass=False)
 
 
 def glass_meshes(world: pourkit.World, options: MeshOptions | None = None) -> list[SceneMesh]:
     """Each container's glass in world coordinates."""
-    o = options or MeshOptions()
-    return [
-        SceneMesh(f"{world.container_name(c)} glass", "glass", world.glass_mesh(c, thickness=o.glass_thickness))
-        for c in world.containers()
-    ]
+    return scene_meshes(world, options, ground=False, liquid=False)
 
 
 def _material(kind: Kind) -> pygltflib.Material:
@@ -121,14 +125,14 @@ def _material(kind: Kind) -> pygltflib.Material:
 def _with_materials(glb: bytes, kinds: dict[str, Kind]) -> pygltflib.GLTF2:
     """Loads trimesh's GLB and gives every primitive its kind's transparent material."""
     gltf = pygltflib.GLTF2.load_from_bytes(glb)
-    order: list[Kind] = ["glass", "liquid", "stream", "particles"]
+    order = list(KINDS)
     gltf.materials = [_material(k) for k in order]
     by_mesh: dict[int, Kind] = {}
     for node in gltf.nodes:
         if node.mesh is not None and node.name in kinds:
             by_mesh[node.mesh] = kinds[node.name]
     for index, mesh in enumerate(gltf.meshes):
-        kind = by_mesh.get(index, "liquid")
+        kind = by_mesh.get(index, "held_liquid")
         for primitive in mesh.primitives:
             primitive.material = order.index(kind)
     gltf.asset.generator = f"pourkit {pourkit.__version__} (trimesh + pygltflib)"
@@ -155,9 +159,10 @@ def _unique(name: str, taken: dict[str, Kind]) -> str:
 
 
 def export_gltf(world: pourkit.World, path: str | PathLike[str], options: MeshOptions | None = None) -> Path:
-    """Writes the scene now (containers as glass, held liquid, streams, particles) as GLB."""
+    """Writes the scene now (the core's, as the renderer draws it: ground, glass, held liquid,
+    streams, droplets, particles) as GLB."""
     path = Path(path)
-    glb, kinds = _scene([*glass_meshes(world, options), *liquid_meshes(world, options)])
+    glb, kinds = _scene(scene_meshes(world, options))
     _with_materials(glb, kinds).save_binary(str(path))
     return path
 
@@ -198,15 +203,17 @@ def export_animation(
     poses: dict[pourkit.ContainerId, list[tuple[NDArray[np.float32], NDArray[np.float32]]]] = {c: [] for c in containers}
     frames: list[list[SceneMesh]] = []
     times: list[float] = []
+    ground = scene_meshes(world, options, glass=False, liquid=False)
     for t in frame_times(world, seconds, fps, dt, progress, "animation"):
         times.append(t - times[0] if times else 0.0)
         for c in containers:
             poses[c].append(world.pose(c))
         frames.append(liquid_meshes(world, options))
-    scene_meshes = [SceneMesh(f"{world.container_name(c)} glass", "glass", glass_local[c]) for c in containers]
+    meshes = [SceneMesh(f"{world.container_name(c)} glass", "glass", glass_local[c]) for c in containers]
+    meshes += ground
     for k, frame in enumerate(frames):
-        scene_meshes += [SceneMesh(f"frame {k:04d} {m.name}", m.kind, m.mesh) for m in frame]
-    glb, kinds = _scene(scene_meshes)
+        meshes += [SceneMesh(f"frame {k:04d} {m.name}", m.kind, m.mesh) for m in frame]
+    glb, kinds = _scene(meshes)
     gltf = _with_materials(glb, kinds)
     _animate(gltf, times, {f"{world.container_name(c)} glass": poses[c] for c in containers}, len(frames))
     gltf.save_binary(str(path))

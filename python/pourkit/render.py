@@ -43,7 +43,7 @@ def render_image(
     world: pourkit.World,
     camera: Camera | None = None,
     size: tuple[int, int] = (1280, 720),
-    particle_size: float = 0.003,
+    particle_size: float = 0.0025,
     background: tuple[float, float, float, float] = WHITE,
 ) -> NDArray[np.uint8]:
     """The world now as an (height, width, 4) RGBA8 array (moved out of Rust, not copied)."""
@@ -57,7 +57,7 @@ def render_png(
     path: str | PathLike[str],
     camera: Camera | None = None,
     size: tuple[int, int] = (1280, 720),
-    particle_size: float = 0.003,
+    particle_size: float = 0.0025,
 ) -> Path:
     """Draws the world now and writes it as PNG."""
     path = Path(path)

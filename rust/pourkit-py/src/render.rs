@@ -59,11 +59,6 @@ pub(crate) fn render_image<'py>(
             "fov_y_degrees must lie in (0, 180), got {fov_y_degrees}"
         )));
     }
-    if !(particle_size > 0.0 && particle_size.is_finite()) {
-        return Err(Error::value(format!(
-            "particle_size must be finite and greater than 0, got {particle_size}"
-        )));
-    }
     let (position, target) = (Vec3::from_array(position), Vec3::from_array(target));
     if !position.is_finite() || !target.is_finite() || position == target {
         return Err(Error::value(
@@ -78,7 +73,7 @@ pub(crate) fn render_image<'py>(
         width,
         height,
     };
-    let meshes = pourkit_render::world_meshes(&world.0, &camera, particle_size);
+    let meshes = pourkit_render::world_meshes(&world.0, &camera, particle_size)?;
     let image = py.detach(|| {
         let refs: Vec<(&MeshBuffers, Material)> = meshes.iter().map(|(m, k)| (m, *k)).collect();
         with_renderer(|r| r.render(&camera, &refs, background))

@@ -3,10 +3,10 @@
 
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pourkit::container::ContainerParams;
-use pourkit::glam::{Quat, Vec3, Vec4};
+use pourkit::glam::{Quat, Vec2, Vec3, Vec4};
 use pourkit::{
     BreakUpParams, Composition, Concentrations, ContainerId, FallingModel, LiquidParams,
-    MAX_SPECIES, SplashParams, TapId, TapParams, TrackParams, World, WorldParams,
+    MAX_SPECIES, SceneParams, SplashParams, TapId, TapParams, TrackParams, World, WorldParams,
 };
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -668,6 +668,77 @@ impl PyWorld {
         } else {
             wall.transformed(&c.pose())
         }))
+    }
+
+    /// The scene now, assembled once in the core for the renderer and glTF export: (name,
+    /// role, mesh) for the ground (``ground``, centred at ``ground_centre`` (x, z) m, side
+    /// ``ground_size`` m), each container's glass (``<name> glass``, ``glass_thickness`` m,
+    /// tinted ``glass_color``) and held liquid (``<name> liquid``, surface edges about
+    /// ``surface_spacing`` m), each segment's stream (``stream <id>``), the splash droplets
+    /// (``droplets``) and the dense particles (``particles``, spheres of ``particle_radius``
+    /// m); roles are ``ground``, ``glass``, ``held_liquid``, ``stream``, ``droplets``,
+    /// ``dense_particles``. ``ground``, ``glass`` and ``liquid`` say what to draw. World
+    /// coordinates; empty meshes are left out.
+    #[pyo3(
+        signature = (
+            *,
+            ground = None,
+            glass = None,
+            liquid = None,
+            ground_centre = None,
+            ground_size = None,
+            glass_thickness = None,
+            glass_color = None,
+            surface_spacing = None,
+            sides = None,
+            rings_between = None,
+            cap_rings = None,
+            particle_radius = None,
+        ),
+        text_signature = "($self, *, ground=True, glass=True, liquid=True, ground_centre=(0.0, 0.0), \
+            ground_size=4.0, glass_thickness=0.002, glass_color=(0.85, 0.92, 1.0, 0.18), \
+            surface_spacing=0.005, sides=12, rings_between=4, cap_rings=3, particle_radius=0.00125)"
+    )]
+    #[allow(clippy::too_many_arguments)]
+    fn scene_meshes(
+        &self,
+        ground: Option<bool>,
+        glass: Option<bool>,
+        liquid: Option<bool>,
+        ground_centre: Option<[f32; 2]>,
+        ground_size: Option<f32>,
+        glass_thickness: Option<f32>,
+        glass_color: Option<[f32; 4]>,
+        surface_spacing: Option<f32>,
+        sides: Option<u32>,
+        rings_between: Option<u32>,
+        cap_rings: Option<u32>,
+        particle_radius: Option<f32>,
+    ) -> Result<Vec<(String, &'static str, PyMesh)>> {
+        let d = SceneParams::default();
+        let e = d.envelope;
+        let params = SceneParams {
+            ground: ground.unwrap_or(d.ground),
+            ground_centre: ground_centre.map_or(d.ground_centre, Vec2::from_array),
+            ground_size: ground_size.unwrap_or(d.ground_size),
+            ground_color: d.ground_color,
+            glass: glass.unwrap_or(d.glass),
+            glass_thickness: glass_thickness.unwrap_or(d.glass_thickness),
+            glass_color: glass_color.map_or(d.glass_color, Vec4::from_array),
+            liquid: liquid.unwrap_or(d.liquid),
+            surface_spacing: surface_spacing.unwrap_or(d.surface_spacing),
+            envelope: pourkit::EnvelopeParams {
+                sides: sides.unwrap_or(e.sides),
+                rings_between: rings_between.unwrap_or(e.rings_between),
+                cap_rings: cap_rings.unwrap_or(e.cap_rings),
+            },
+            particle_radius: particle_radius.unwrap_or(d.particle_radius),
+        };
+        let scene = pourkit::scene::assemble(&self.0, &params)?;
+        Ok(scene
+            .into_iter()
+            .map(|m| (m.name, m.role.name(), PyMesh(m.mesh)))
+            .collect())
     }
 
     /// Dense particles as small closed spheres of `radius` (m).

@@ -48,7 +48,7 @@ fn render_720p(c: &mut Criterion) {
     };
     let mut renderer = Renderer::new().expect("an adapter (install mesa-vulkan-drivers)");
     println!("adapter: {}", renderer.adapter_description());
-    let meshes = world_meshes(&world, &camera, 0.004);
+    let meshes = world_meshes(&world, &camera, 0.004).expect("a valid particle size");
     let refs: Vec<(&MeshBuffers, Material)> = meshes.iter().map(|(m, k)| (m, *k)).collect();
     let triangles: usize = meshes.iter().map(|(m, _)| m.indices.len()).sum();
     println!("scene: {} meshes, {triangles} triangles", meshes.len());

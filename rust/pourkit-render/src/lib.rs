@@ -1,7 +1,8 @@
 //! pourkit-render: pourkit worlds drawn off-screen with wgpu, to RGBA images and PNG files.
 //!
-//! [`world_meshes`] gathers what a [`World`](pourkit::World) shows (ground, glass, held
-//! liquid, streams, dense particles) as meshes with a [`Material`]; a [`Renderer`] draws them
+//! [`world_meshes`] takes the core's one scene of a [`World`](pourkit::World)
+//! ([`pourkit::scene::assemble`]: ground, glass, held liquid, streams, droplets, dense
+//! particles) and gives each mesh a [`Material`]; a [`Renderer`] draws them
 //! seen by a [`Camera`] into an [`Image`]; [`Image::save_png`] writes it. The renderer uses a
 //! GPU when there is one and Mesa's lavapipe (software Vulkan) otherwise, and says which
 //! ([`Renderer::adapter_description`]).
@@ -22,7 +23,7 @@
 //! world.add_container(cup)?;
 //! let camera = Camera { position: Vec3::new(0.0, 0.25, 0.35), target: Vec3::new(0.0, 0.05, 0.0),
 //!                       up: Vec3::Y, fov_y_degrees: 40.0, width: 640, height: 480 };
-//! let meshes = world_meshes(&world, &camera, 0.004);
+//! let meshes = world_meshes(&world, &camera, 0.004)?;
 //! let refs: Vec<_> = meshes.iter().map(|(mesh, material)| (mesh, *material)).collect();
 //! let mut renderer = Renderer::new()?;
 //! let image = renderer.render(&camera, &refs, [0.8, 0.85, 0.9, 1.0])?;
@@ -42,7 +43,4 @@ pub use camera::{Camera, FAR, NEAR};
 pub use error::RenderError;
 pub use image::Image;
 pub use renderer::{Material, Renderer};
-pub use scene::{
-    GLASS_THICKNESS, GLASS_TINT, GROUND_COLOR, GROUND_SIZE, SURFACE_SPACING, ground_quad,
-    world_meshes,
-};
+pub use scene::{material, scene_params, world_meshes};

@@ -467,7 +467,7 @@ mod tests {
     }
 
     fn square(centre: Vec3, size: f32) -> MeshBuffers {
-        crate::scene::ground_quad(centre, size)
+        pourkit::scene::ground_quad(centre, size, pourkit::SceneParams::default().ground_color)
     }
 
     #[test]

@@ -1,36 +1,40 @@
-//! What to draw of a [`World`]: the ground, each container's glass and liquid, the streams and
-//! their splash droplets, and the dense particles.
+//! What the renderer draws of a [`World`]: the core's one scene ([`pourkit::scene::assemble`]),
+//! its ground centred under the camera's target, each mesh's role drawn as a [`Material`].
 
-use glam::{Vec3, Vec4};
-use pourkit::container::{container_liquid, glass};
-use pourkit::envelope::{billboards, world_droplets, world_envelopes};
-use pourkit::{EnvelopeParams, MeshBuffers, World};
+use pourkit::glam::Vec2;
+use pourkit::scene::{Role, SceneParams, assemble};
+use pourkit::{MeshBuffers, World};
 
 use crate::camera::Camera;
 use crate::renderer::Material;
 
-/// Side of the ground quad, m.
-pub const GROUND_SIZE: f32 = 4.0;
-/// Ground colour, linear RGBA: a neutral grey.
-pub const GROUND_COLOR: Vec4 = Vec4::new(0.45, 0.45, 0.45, 1.0);
-/// Glass wall thickness, m.
-pub const GLASS_THICKNESS: f32 = 0.002;
-/// Glass tint, linear RGBA: faintly blue and mostly clear.
-pub const GLASS_TINT: Vec4 = Vec4::new(0.85, 0.92, 1.0, 0.12);
-/// Spacing of the held liquid's surface triangulation, m.
-pub const SURFACE_SPACING: f32 = 0.005;
+/// The scene the renderer draws for `camera`: the core's defaults, the ground centred under
+/// the camera's target, dense particles as spheres of diameter `particle_size`, m.
+#[must_use]
+pub fn scene_params(camera: &Camera, particle_size: f32) -> SceneParams {
+    SceneParams {
+        ground_centre: Vec2::new(camera.target.x, camera.target.z),
+        particle_radius: 0.5 * particle_size,
+        ..SceneParams::default()
+    }
+}
 
-/// Everything of a world to draw, in world coordinates.
+/// How each role of the scene is drawn.
+#[must_use]
+pub fn material(role: Role) -> Material {
+    match role {
+        Role::Ground => Material::Ground,
+        Role::Glass => Material::Glass,
+        Role::HeldLiquid | Role::Stream | Role::Droplets => Material::Liquid,
+        Role::DenseParticles => Material::Particles,
+    }
+}
+
+/// Everything of a world to draw, in world coordinates, with its material: the core's scene
+/// ([`assemble`]) with [`scene_params`]. Empty meshes are left out.
 ///
-/// - a ground quad ([`Material::Ground`], [`GROUND_SIZE`] wide, centred under the camera's
-///   target, at the world's ground height);
-/// - each container's glass ([`glass`] of its cavity, [`GLASS_THICKNESS`] thick, tinted
-///   [`GLASS_TINT`], moved to its pose) and held liquid ([`container_liquid`]);
-/// - each stream segment's envelope ([`world_envelopes`] with default parameters) and the splash
-///   droplets as one mesh of closed drops ([`world_droplets`]);
-/// - the dense particles as camera-facing squares of side `particle_size`, m ([`billboards`]).
-///
-/// Empty meshes (an empty cup, no particles) are left out.
+/// # Errors
+/// `particle_size` not finite and positive (what [`SceneParams::validate`] refuses).
 ///
 /// ```
 /// use std::sync::Arc;
@@ -43,66 +47,19 @@ pub const SURFACE_SPACING: f32 = 0.005;
 /// world.add_container(cup)?;
 /// let camera = Camera { position: Vec3::new(0.0, 0.3, 0.5), target: Vec3::ZERO, up: Vec3::Y,
 ///                       fov_y_degrees: 45.0, width: 320, height: 240 };
-/// let meshes = world_meshes(&world, &camera, 0.004);
+/// let meshes = world_meshes(&world, &camera, 0.004)?;
 /// let materials: Vec<Material> = meshes.iter().map(|(_, m)| *m).collect();
 /// assert_eq!(materials, [Material::Ground, Material::Glass, Material::Liquid]);
 /// # Ok::<(), pourkit::PourError>(())
 /// ```
-#[must_use]
 pub fn world_meshes(
     world: &World,
     camera: &Camera,
     particle_size: f32,
-) -> Vec<(MeshBuffers, Material)> {
-    let mut meshes = vec![(
-        ground_quad(
-            Vec3::new(
-                camera.target.x,
-                world.params().ground_height,
-                camera.target.z,
-            ),
-            GROUND_SIZE,
-        ),
-        Material::Ground,
-    )];
-    for (_, container) in world.containers() {
-        let wall =
-            glass(container.cavity(), GLASS_THICKNESS, GLASS_TINT).transformed(&container.pose());
-        meshes.push((wall, Material::Glass));
-        meshes.push((
-            container_liquid(container, SURFACE_SPACING),
-            Material::Liquid,
-        ));
-    }
-    for (_, envelope) in world_envelopes(world, &EnvelopeParams::default()) {
-        meshes.push((envelope, Material::Liquid));
-    }
-    meshes.push((
-        world_droplets(world, &EnvelopeParams::default()),
-        Material::Liquid,
-    ));
-    let positions: Vec<Vec3> = world.dense_particle_positions().collect();
-    let colors: Vec<Vec4> = world.dense_particle_colors().collect();
-    meshes.push((
-        billboards(&positions, &colors, camera.position, particle_size),
-        Material::Particles,
-    ));
-    meshes.retain(|(mesh, _)| !mesh.is_empty());
-    meshes
-}
-
-/// A horizontal square of side `size`, m, centred on `centre`, facing up, [`GROUND_COLOR`].
-#[must_use]
-pub fn ground_quad(centre: Vec3, size: f32) -> MeshBuffers {
-    let h = 0.5 * size;
-    let positions = [(-h, -h), (h, -h), (h, h), (-h, h)]
-        .map(|(x, z)| centre + Vec3::new(x, 0.0, z))
-        .to_vec();
-    MeshBuffers {
-        positions,
-        normals: vec![Vec3::Y; 4],
-        colors: vec![GROUND_COLOR; 4],
-        // Counter-clockwise seen from above (+Y).
-        indices: vec![[0, 3, 2], [0, 2, 1]],
-    }
+) -> Result<Vec<(MeshBuffers, Material)>, pourkit::PourError> {
+    let scene = assemble(world, &scene_params(camera, particle_size))?;
+    Ok(scene
+        .into_iter()
+        .map(|m| (m.mesh, material(m.role)))
+        .collect())
 }

@@ -8,8 +8,9 @@ use std::sync::Arc;
 use pourkit::container::glass;
 use pourkit::envelope::spheres;
 use pourkit::glam::{Quat, Vec3, Vec4};
+use pourkit::scene::{SceneParams, assemble, ground_quad};
 use pourkit::{Cavity, ContainerParams, MeshBuffers, Pose, TapParams, World, WorldParams};
-use pourkit_render::{Camera, GLASS_TINT, Image, Material, Renderer, ground_quad, world_meshes};
+use pourkit_render::{Camera, Image, Material, Renderer, scene_params, world_meshes};
 
 const DARK: [f32; 4] = [0.02, 0.02, 0.02, 1.0];
 const GREY: [f32; 4] = [0.6, 0.6, 0.6, 1.0];
@@ -143,7 +144,7 @@ fn stream_in_front_changes_the_glass_and_the_ground_hides_what_is_below() {
         180,
     );
     let cup = Cavity::cup(0.04, 0.1, 48).expect("a valid cup");
-    let wall = glass(&cup, 0.002, GLASS_TINT);
+    let wall = glass(&cup, 0.002, SceneParams::default().glass_color);
     let stream = cuboid(
         Vec3::new(-0.004, 0.0, 0.05),
         Vec3::new(0.004, 0.15, 0.058),
@@ -176,7 +177,7 @@ fn stream_in_front_changes_the_glass_and_the_ground_hides_what_is_below() {
     // The glass itself is there (not the bare background) under the stream's column.
     assert!((top..bottom).any(|y| differs(alone.pixel(x, y), alone.pixel(0, 0), 2)));
 
-    let ground = ground_quad(Vec3::ZERO, 2.0);
+    let ground = ground_quad(Vec3::ZERO, 2.0, SceneParams::default().ground_color);
     let buried = cuboid(
         Vec3::new(-0.05, -0.2, -0.05),
         Vec3::new(0.05, -0.05, 0.05),
@@ -224,7 +225,7 @@ fn world_with_a_tap_and_a_cup_renders_liquid_inside_the_rim() {
         320,
         240,
     );
-    let meshes = world_meshes(&world, &camera, 0.004);
+    let meshes = world_meshes(&world, &camera, 0.004).expect("a valid particle size");
     assert!(meshes.iter().any(|(_, m)| *m == Material::Liquid));
     let refs: Vec<(&MeshBuffers, Material)> = meshes.iter().map(|(m, k)| (m, *k)).collect();
     let mut renderer = renderer();
@@ -270,7 +271,7 @@ fn world_meshes_draw_splash_droplets_as_liquid() {
     }
     let camera = camera(Vec3::new(0.0, 0.3, 0.6), Vec3::ZERO, 320, 240);
     let drops = pourkit::envelope::world_droplets(&world, &pourkit::EnvelopeParams::default());
-    let meshes = world_meshes(&world, &camera, 0.004);
+    let meshes = world_meshes(&world, &camera, 0.004).expect("a valid particle size");
     assert!(
         meshes
             .iter()
@@ -312,4 +313,30 @@ fn zero_size_is_an_error() {
     let mut renderer = renderer();
     let camera = camera(Vec3::Z, Vec3::ZERO, 0, 10);
     assert!(renderer.render(&camera, &[], DARK).is_err());
+}
+
+#[test]
+fn the_renderer_draws_the_scene_glb_export_writes() {
+    let mut world = World::new(WorldParams::default()).expect("default parameters are valid");
+    world.add_tap(TapParams::default()).expect("a valid tap");
+    let mut cup = pourkit::ContainerParams::new(std::sync::Arc::new(
+        Cavity::cup(0.04, 0.1, 32).expect("a valid cup"),
+    ));
+    cup.volume = 100e-6;
+    world.add_container(cup).expect("a valid container");
+    for _ in 0..30 {
+        world.step(1.0 / 60.0).expect("the step succeeds");
+    }
+    let camera = camera(Vec3::new(0.0, 0.3, 0.6), Vec3::ZERO, 320, 240);
+    let names = |params: &SceneParams| -> Vec<(String, pourkit::Role)> {
+        let scene = assemble(&world, params).expect("valid scene parameters");
+        scene.into_iter().map(|m| (m.name, m.role)).collect()
+    };
+    // glTF export writes the scene of the defaults; the renderer only moves the ground.
+    let drawn = names(&scene_params(&camera, 0.004));
+    assert_eq!(drawn, names(&SceneParams::default()));
+    assert!(
+        drawn.len() >= 4,
+        "ground, glass, liquid and a stream: {drawn:?}"
+    );
 }

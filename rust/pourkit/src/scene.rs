@@ -1,0 +1,191 @@
+//! What is drawn of a [`World`], assembled once for every output: the ground, each
+//! container's glass and held liquid, the streams, the splash droplets and the dense
+//! particles, as named meshes with their material roles. The renderer (`pourkit-render`) and
+//! glTF export (Python, through `World.scene_meshes`) both draw what [`assemble`] returns.
+
+use glam::{Vec2, Vec3, Vec4};
+
+use crate::container::{container_liquid, glass};
+use crate::envelope::{EnvelopeParams, spheres, world_droplets, world_envelopes};
+use crate::error::{self, PourError};
+use crate::mesh::MeshBuffers;
+use crate::world::World;
+
+/// How a mesh of the scene is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Role {
+    /// The floor: opaque.
+    Ground,
+    /// A container's wall: mostly clear.
+    Glass,
+    /// The liquid a container holds.
+    HeldLiquid,
+    /// The envelope of one segment of falling liquid.
+    Stream,
+    /// Every splash droplet, one mesh of closed drops.
+    Droplets,
+    /// The dense particles of the baseline model, one mesh of small spheres.
+    DenseParticles,
+}
+
+impl Role {
+    /// The role's name, as Python and glTF material names spell it.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Role::Ground => "ground",
+            Role::Glass => "glass",
+            Role::HeldLiquid => "held_liquid",
+            Role::Stream => "stream",
+            Role::Droplets => "droplets",
+            Role::DenseParticles => "dense_particles",
+        }
+    }
+}
+
+/// One mesh of the scene: its node name, how it is drawn and its buffers (world coordinates).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneMesh {
+    /// Unique within the scene: `ground`, `<container> glass`, `<container> liquid`,
+    /// `stream <segment id>`, `droplets`, `particles`.
+    pub name: String,
+    /// How it is drawn.
+    pub role: Role,
+    /// The mesh.
+    pub mesh: MeshBuffers,
+}
+
+/// What to draw and how (validated by [`SceneParams::validate`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneParams {
+    /// Draw the ground quad. Default true.
+    pub ground: bool,
+    /// Centre of the ground quad on the ground plane, (x, z) m. Default (0, 0).
+    pub ground_centre: Vec2,
+    /// Side of the ground quad, m (> 0). Default 4.
+    pub ground_size: f32,
+    /// Ground colour, linear RGBA in [0, 1]. Default a neutral grey.
+    pub ground_color: Vec4,
+    /// Draw the containers' glass. Default true.
+    pub glass: bool,
+    /// Glass wall thickness, m (> 0). Default 0.002.
+    pub glass_thickness: f32,
+    /// Glass tint, linear RGBA in [0, 1]. Default faintly blue, alpha 0.18.
+    pub glass_color: Vec4,
+    /// Draw liquid: held bodies, streams, droplets and dense particles. Default true.
+    pub liquid: bool,
+    /// Edge length of the held liquid's surface triangulation, m (> 0). Default 0.005.
+    pub surface_spacing: f32,
+    /// Sides and rings of the streams' and droplets' envelopes.
+    pub envelope: EnvelopeParams,
+    /// Radius of each dense particle's sphere, m (> 0). Default 0.00125.
+    pub particle_radius: f32,
+}
+
+impl Default for SceneParams {
+    fn default() -> Self {
+        Self {
+            ground: true,
+            ground_centre: Vec2::ZERO,
+            ground_size: 4.0,
+            ground_color: Vec4::new(0.45, 0.45, 0.45, 1.0),
+            glass: true,
+            glass_thickness: 0.002,
+            glass_color: Vec4::new(0.85, 0.92, 1.0, 0.18),
+            liquid: true,
+            surface_spacing: 0.005,
+            envelope: EnvelopeParams::default(),
+            particle_radius: 0.00125,
+        }
+    }
+}
+
+impl SceneParams {
+    /// Checks every field.
+    ///
+    /// # Errors
+    /// A non-finite centre; a size, thickness, spacing or radius not finite and positive; a
+    /// colour outside [0, 1]; what [`EnvelopeParams::validate`] refuses.
+    pub fn validate(&self) -> Result<(), PourError> {
+        error::finite_vec("ground_centre", &self.ground_centre.to_array())?;
+        error::positive("ground_size", f64::from(self.ground_size))?;
+        error::unit_interval("ground_color", &self.ground_color.to_array())?;
+        error::positive("glass_thickness", f64::from(self.glass_thickness))?;
+        error::unit_interval("glass_color", &self.glass_color.to_array())?;
+        error::positive("surface_spacing", f64::from(self.surface_spacing))?;
+        error::positive("particle_radius", f64::from(self.particle_radius))?;
+        self.envelope.validate()
+    }
+}
+
+/// The scene of `world` now: the ground, then for each container its glass and its liquid,
+/// then each segment's stream, the droplets and the dense particles. Empty meshes (an empty
+/// cup, no particles) are left out.
+///
+/// # Errors
+/// What [`SceneParams::validate`] refuses.
+pub fn assemble(world: &World, params: &SceneParams) -> Result<Vec<SceneMesh>, PourError> {
+    params.validate()?;
+    let mut out = Vec::new();
+    let mut push = |name: String, role: Role, mesh: MeshBuffers| {
+        if !mesh.is_empty() {
+            out.push(SceneMesh { name, role, mesh });
+        }
+    };
+    if params.ground {
+        let c = params.ground_centre;
+        let centre = Vec3::new(c.x, world.params().ground_height, c.y);
+        let quad = ground_quad(centre, params.ground_size, params.ground_color);
+        push("ground".to_owned(), Role::Ground, quad);
+    }
+    for (_, container) in world.containers() {
+        let name = container.name();
+        if params.glass {
+            let wall = glass(
+                container.cavity(),
+                params.glass_thickness,
+                params.glass_color,
+            );
+            push(
+                format!("{name} glass"),
+                Role::Glass,
+                wall.transformed(&container.pose()),
+            );
+        }
+        if params.liquid {
+            let body = container_liquid(container, params.surface_spacing);
+            push(format!("{name} liquid"), Role::HeldLiquid, body);
+        }
+    }
+    if params.liquid {
+        for (id, envelope) in world_envelopes(world, &params.envelope) {
+            push(format!("stream {}", id.0), Role::Stream, envelope);
+        }
+        push(
+            "droplets".to_owned(),
+            Role::Droplets,
+            world_droplets(world, &params.envelope),
+        );
+        let positions: Vec<Vec3> = world.dense_particle_positions().collect();
+        let colors: Vec<Vec4> = world.dense_particle_colors().collect();
+        let cloud = spheres(&positions, &colors, params.particle_radius, 1);
+        push("particles".to_owned(), Role::DenseParticles, cloud);
+    }
+    Ok(out)
+}
+
+/// A horizontal square of side `size`, m, centred on `centre`, facing up, of `color`.
+#[must_use]
+pub fn ground_quad(centre: Vec3, size: f32, color: Vec4) -> MeshBuffers {
+    let h = 0.5 * size;
+    let positions = [(-h, -h), (h, -h), (h, h), (-h, h)]
+        .map(|(x, z)| centre + Vec3::new(x, 0.0, z))
+        .to_vec();
+    MeshBuffers {
+        positions,
+        normals: vec![Vec3::Y; 4],
+        colors: vec![color; 4],
+        // Counter-clockwise seen from above (+Y).
+        indices: vec![[0, 3, 2], [0, 2, 1]],
+    }
+}
