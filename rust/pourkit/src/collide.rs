@@ -120,13 +120,19 @@ pub(crate) struct SurfaceHit {
 }
 
 impl CavityCollider {
-    /// The collider of the closed `solid` whose triangles flagged in `opening` are its opening.
+    /// The collider of the closed mesh of `vertices` and `triangles` (a cavity's solid) whose
+    /// triangles flagged in `opening` are its opening. Built from slices, so this module needs
+    /// nothing of `container`.
     ///
     /// # Errors
     /// parry refuses the mesh (it was validated as a closed mesh already, so this is rare).
-    pub fn new(solid: &crate::Solid, opening: &[bool]) -> Result<Self, crate::PourError> {
-        let vertices = solid.vertices().to_vec();
-        let triangles = solid.triangles().to_vec();
+    pub fn new(
+        vertices: &[Vec3],
+        triangles: &[[u32; 3]],
+        opening: &[bool],
+    ) -> Result<Self, crate::PourError> {
+        let vertices = vertices.to_vec();
+        let triangles = triangles.to_vec();
         let normals = triangles
             .iter()
             .map(|t| {

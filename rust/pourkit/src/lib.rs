@@ -39,6 +39,7 @@ mod integrate;
 mod ledger;
 pub mod mesh;
 mod mix;
+mod outlet;
 mod params;
 pub mod pose;
 pub mod scene;

@@ -3,8 +3,8 @@
 use glam::Vec3;
 
 use crate::error::PourError;
+use crate::outlet::OutletState;
 use crate::params::{self, TapParams};
-use crate::stream::OutletState;
 
 /// Below this exit speed the outlet's stream radius (from continuity) is taken at this speed,
 /// m/s, so a dripping tap still has a finite mouth.

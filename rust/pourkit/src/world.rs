@@ -12,11 +12,12 @@ use crate::error::{self, PourError};
 use crate::handles::{ContainerId, SegmentId, TapId};
 use crate::ledger::{self, Ledger, Total};
 use crate::mix::{Composition, Concentrations};
+use crate::outlet::OutletState;
 use crate::params::{FallingModel, TapParams, WorldParams};
 use crate::pose::Pose;
 use crate::species::{Account, Registry};
 use crate::spread::{self, WorldRng};
-use crate::stream::{Emission, KeyParticle, Landing, OutletState, Segment, Splasher, Streams};
+use crate::stream::{Emission, KeyParticle, Landing, Segment, Splasher, Streams};
 use crate::tap::{Tap, stream_radius};
 
 /// The step length assumed before the first step, s. Any positive value gives the same

@@ -17,9 +17,9 @@ use crate::collide::CavityCollider;
 use crate::error::{self, PourError};
 use crate::ledger::Total;
 use crate::mix::{Composition, Concentrations, MAX_SPECIES};
+use crate::outlet::OutletState;
 use crate::params::LiquidParams;
 use crate::pose::{Pose, PoseTrack, TrackParams};
-use crate::stream::OutletState;
 
 /// Liquid leaving a lip starts this far outside the rim, m, so its first path does not start on
 /// the container's own surface.

@@ -499,7 +499,7 @@ impl Cavity {
             }
         }
         let rim = rim_loop(&solid, &flags)?;
-        let collider = CavityCollider::new(&solid, &flags)?;
+        let collider = CavityCollider::new(solid.vertices(), solid.triangles(), &flags)?;
         Ok(Self {
             solid,
             opening: flags,

@@ -10,8 +10,9 @@ use glam::Vec3;
 use crate::catch::Whereabouts;
 use crate::integrate::Motion;
 use crate::mix::Composition;
+use crate::outlet::OutletState;
 use crate::spread::{self, WorldRng};
-use crate::stream::{Emission, OutletState};
+use crate::stream::Emission;
 
 /// One dense particle.
 #[derive(Debug, Clone, Copy, PartialEq)]

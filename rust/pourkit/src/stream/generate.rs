@@ -7,11 +7,12 @@
 
 use glam::Vec3;
 
-use super::{KeyParticle, OutletState, Segment, Streams};
+use super::{KeyParticle, Segment, Streams};
 use crate::catch::{Fate, Whereabouts};
 use crate::handles::ContainerId;
 use crate::integrate::Motion;
 use crate::mix::Composition;
+use crate::outlet::OutletState;
 
 /// Liquid that left an outlet during one frame.
 #[derive(Debug, Clone, Copy)]

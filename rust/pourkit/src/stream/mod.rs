@@ -7,12 +7,10 @@
 
 mod break_up;
 mod generate;
-mod outlet;
 mod splash;
 mod split;
 
 pub(crate) use generate::Emission;
-pub(crate) use outlet::OutletState;
 pub(crate) use splash::{Landing, Splasher};
 
 use glam::{Vec3, Vec4};

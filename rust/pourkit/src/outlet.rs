@@ -1,6 +1,8 @@
 //! What an outlet (a tap's mouth, a container's lip) remembers between frames, and the
-//! generation rule's reset: an outlet that did not flow last frame starts a new segment
-//! (design of the seed paper, "generation rule").
+//! generation rule's reset: an outlet that did not flow last frame starts a new segment (the
+//! seed paper's generation rule). Its own module beside `stream`, which reads it: under
+//! `stream/` it would make `container` depend on `stream`, and `stream` -> `catch` ->
+//! `container` would close a cycle.
 
 use glam::Vec3;
 
