@@ -10,9 +10,9 @@ use glam::Vec3;
 use crate::catch::Whereabouts;
 use crate::integrate::Motion;
 use crate::mix::Composition;
+use crate::outlet::OutletState;
 use crate::spread::{self, WorldRng};
 use crate::stream::Emission;
-use crate::tap::OutletState;
 
 /// One dense particle.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -12,7 +12,7 @@ use crate::catch::{Fate, Whereabouts};
 use crate::handles::ContainerId;
 use crate::integrate::Motion;
 use crate::mix::Composition;
-use crate::tap::OutletState;
+use crate::outlet::OutletState;
 
 /// Liquid that left an outlet during one frame.
 #[derive(Debug, Clone, Copy)]
