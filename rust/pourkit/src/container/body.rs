@@ -113,6 +113,8 @@ pub struct Container {
     pub(crate) outlet: OutletState,
     /// The rim and opening as the outflow measures them (from the cavity: not compared).
     rim: Rim,
+    /// The speed of the liquid through the opening, m/s: the draining column's state.
+    drain: f64,
     /// Each rim point's head at the start and the end of the step being poured (scratch).
     heads: [Vec<f64>; 2],
 }
@@ -147,6 +149,7 @@ impl PartialEq for Container {
             // The normal and volume `level` was solved for: where the next pour's step starts.
             level_at,
             outlet,
+            drain,
             // A cache: the rim as the outflow measures it, a function of `cavity`.
             rim: _,
             // Scratch: each rim point's head while a step pours.
@@ -171,6 +174,7 @@ impl PartialEq for Container {
             && *spin == other.spin
             && *bend == other.bend
             && *level_at == other.level_at
+            && *drain == other.drain
             && *outlet == other.outlet
     }
 }
@@ -224,6 +228,7 @@ impl Container {
             level_at: level_key(up, params.volume),
             outlet: OutletState::default(),
             rim,
+            drain: 0.0,
             heads: [Vec::new(), Vec::new()],
         };
         Ok(container)
@@ -594,6 +599,7 @@ impl Container {
         let volume = self.volume();
         let mut out = PouredPieces::default();
         if volume.is_nan() || volume <= 0.0 {
+            self.drain = 0.0;
             self.relevel(gravity);
             return out;
         }
@@ -603,6 +609,7 @@ impl Container {
         let [h0, h1] = &self.heads;
         let step = Step {
             ends: [start, end],
+            drain: self.drain,
             heads: [h0, h1],
             rim: &self.rim,
             points: self.cavity.rim(),
@@ -613,7 +620,8 @@ impl Container {
         let max_piece = pour_step::max_piece(&self.previous_pose, &self.pose, centre);
         let tolerance = pour_step::tolerance(self.cavity.volume());
         let mut pieces = Pieces::default();
-        let mut left = step.integrate(dt, tolerance, max_piece, &mut pieces);
+        let (mut left, drain) = step.integrate(dt, tolerance, max_piece, &mut pieces);
+        self.drain = drain;
         if left < volume {
             left = left.max(self.floor_after(volume, left));
         }

@@ -14,9 +14,11 @@
 //! the free surface's area. The contraction coefficient of a sharp-edged opening is Weisbach's
 //! `C_c = 0.63 + 0.37 (A/A_s)³` (Weisbach, *Lehrbuch der Ingenieur- und Maschinen-Mechanik*,
 //! 1855; as tabulated in Idelchik, *Handbook of Hydraulic Resistance*, 1966, §3): 0.63 for a
-//! small hole, 1 for an opening as wide as the liquid above it. Nothing drains faster than the
-//! column above the opening falls, `Q ≤ A_s √(2 g h)`: a full cup turned upside down empties in
-//! the free-fall time of its column, `√(2H/g)`.
+//! small hole, 1 for an opening as wide as the liquid above it. The speed through the opening is
+//! a state, the column's, which the unsteady Bernoulli equation carries ([`drain_speed`]): it
+//! reaches Torricelli's within milliseconds through a small hole, and through an opening as wide
+//! as the liquid above it the column falls freely, so a full cup turned upside down empties in
+//! the free-fall time of its column, `√(2H/g)`, its last liquid leaving fastest.
 //!
 //! **Air.** Where the whole opening is under the liquid, air must come in through the same
 //! opening as the liquid leaves (a bottle glugs). The counter-current flooding limit of Wallis
@@ -43,35 +45,70 @@ const DENSITY_RATIO_QUARTER: f64 = 0.186;
 pub(crate) struct Orifice {
     /// Discharge, m³/s.
     pub rate: f64,
-    /// Speed of the jet at its narrowest (the vena contracta), m/s: at most `√(2 g h)`.
+    /// Speed of the liquid through the opening's narrowest section (the vena contracta),
+    /// m/s: the column's state, carried from step to step.
     pub speed: f64,
 }
 
-/// The orifice law (see the module's docs) for `area` m² of an opening under a mean head `head`
-/// (m) of liquid whose free surface has area `surface` m², under gravity `g` (m/s²). With
-/// `flooded` the whole opening (of total area `opening` m²) is under the liquid and the air
-/// must come in through it too. `None` when nothing is submerged.
-pub(crate) fn orifice(
-    area: f64,
-    head: f64,
-    surface: f64,
-    opening: f64,
-    flooded: bool,
-    g: f64,
-) -> Option<Orifice> {
+/// The part of an opening under the liquid, as the orifice law sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Window {
+    /// Submerged area, m².
+    pub area: f64,
+    /// Its mean head, m.
+    pub head: f64,
+    /// Area of the free surface above it, m².
+    pub surface: f64,
+    /// Area of the whole opening, m².
+    pub opening: f64,
+    /// Whether the whole opening is under the liquid (the air must come in through it too).
+    pub flooded: bool,
+}
+
+/// The liquid's speed through `window` after `time` seconds from `speed` (m/s), under gravity
+/// `g`: the unsteady Bernoulli equation of the column over the opening,
+/// `(h m + ℓ) du/dt = g h − ½ u² (1 − m²)`, `m = C_c A / A_s`, `ℓ` the inertia of the flow
+/// converging on the opening from inside: Rayleigh's end correction `8r/3π`, `r` the opening's
+/// equivalent radius (*The Theory of Sound*, 1896, §307), times `1 − m`, since an opening as
+/// wide as the liquid above it has no converging flow (outside, the jet is free), solved in
+/// closed form for the window held over `time` (a Riccati equation: `tanh`
+/// toward the steady speed, `coth` from above it). The steady speed is Torricelli's with the
+/// approach velocity, `√(2gh / (1 − m²))`, reached in milliseconds through a small hole; an
+/// opening as wide as the liquid above it (`m = 1`) lets the column fall freely, `du/dt ≈ g`,
+/// so a full cup turned over empties in the free-fall time of its column.
+pub(crate) fn drain_speed(window: &Window, speed: f64, time: f64, g: f64) -> f64 {
+    let Window {
+        area,
+        head,
+        surface,
+        ..
+    } = *window;
+    if !(area > 0.0 && head > 0.0 && surface > 0.0 && g > 0.0) {
+        return 0.0;
+    }
+    let a = contraction(area / surface) * area;
+    let m = (a / surface).min(1.0);
+    let end = (1.0 - m) * (8.0 / (3.0 * std::f64::consts::PI)) * (a / std::f64::consts::PI).sqrt();
+    let length = head * m + end;
+    let (alpha, beta) = (g * head / length, 0.5 * (1.0 - m * m) / length);
+    riccati(speed.max(0.0), alpha, beta, time.max(0.0))
+}
+
+/// The orifice law (see the module's docs) through `window` with the liquid moving at `speed`
+/// there (from [`drain_speed`]), under gravity `g`. `None` when nothing is submerged.
+pub(crate) fn orifice(window: &Window, speed: f64, g: f64) -> Option<Orifice> {
+    let Window {
+        area,
+        head,
+        surface,
+        opening,
+        flooded,
+    } = *window;
     if !(area > 0.0 && head > 0.0 && surface > 0.0 && g > 0.0) {
         return None;
     }
-    let m = (area / surface).min(1.0);
-    let contraction = ORIFICE_CONTRACTION + (1.0 - ORIFICE_CONTRACTION) * m * m * m;
-    let torricelli = (2.0 * g * head).sqrt();
-    let approach = 1.0 - (contraction * m) * (contraction * m);
-    let free_fall = surface * torricelli;
-    let mut rate = if approach > 0.0 {
-        (contraction * area * torricelli / approach.sqrt()).min(free_fall)
-    } else {
-        free_fall
-    };
+    let a = contraction(area / surface) * area;
+    let mut rate = a * speed;
     let whole = (opening / surface).min(1.0);
     if flooded && whole < 1.0 {
         let diameter = (4.0 * opening / std::f64::consts::PI).sqrt();
@@ -79,12 +116,41 @@ pub(crate) fn orifice(
         let flooding = star * opening * (g * diameter).sqrt() / (1.0 - whole);
         rate = rate.min(flooding);
     }
-    // The jet is never faster than a fall from the surface (the approach term raises the rate
-    // of a wide opening, not the speed of what leaves it).
     Some(Orifice {
         rate,
-        speed: (rate / (contraction * area)).min(torricelli),
+        speed: rate / a,
     })
+}
+
+/// Weisbach's contraction coefficient of a sharp-edged opening whose area is `ratio` of the
+/// liquid's above it.
+fn contraction(ratio: f64) -> f64 {
+    let m = ratio.clamp(0.0, 1.0);
+    ORIFICE_CONTRACTION + (1.0 - ORIFICE_CONTRACTION) * m * m * m
+}
+
+/// `u(t)` of `du/dt = α − β u²` from `u(0) = u0 ≥ 0`, exactly.
+fn riccati(u0: f64, alpha: f64, beta: f64, t: f64) -> f64 {
+    if t == 0.0 {
+        return u0;
+    }
+    if beta <= 1e-12 * alpha.max(1e-300) || beta <= 0.0 {
+        return u0 + alpha * t;
+    }
+    if alpha <= 0.0 {
+        return u0 / (1.0 + beta * u0 * t);
+    }
+    let steady = (alpha / beta).sqrt();
+    let rate = (alpha * beta).sqrt() * t;
+    let y = u0 / steady;
+    if y < 1.0 {
+        steady * (y.atanh() + rate).tanh()
+    } else if y > 1.0 {
+        let x = 0.5 * ((y + 1.0) / (y - 1.0)).ln() + rate;
+        steady / x.tanh()
+    } else {
+        steady
+    }
 }
 
 /// `(∫ H^{3/2} ds, ∫ H ds)` along one straight rim edge of length `edge` m whose head varies
@@ -232,18 +298,37 @@ mod tests {
         assert!((rate / ((2.0 / 3.0) * depth) / w.speed - 1.0).abs() < 1e-12);
     }
 
+    fn window(area: f64, head: f64, surface: f64, flooded: bool) -> Window {
+        Window {
+            area,
+            head,
+            surface,
+            opening: area,
+            flooded,
+        }
+    }
+
     #[test]
     fn a_small_hole_drains_by_torricelli_and_a_wide_one_as_the_column_falls() {
         let g = 9.81;
-        // A 1 mm² hole under 10 cm of a wide body: C_c √(2gh), the approach negligible.
-        let small = orifice(1e-6, 0.1, 1e-2, 1e-6, false, g).expect("submerged");
+        // A 1 mm² hole under 10 cm of a wide body: C_c √(2gh) within milliseconds.
+        let small = window(1e-6, 0.1, 1e-2, false);
+        let u = drain_speed(&small, 0.0, 0.01, g);
+        let q = orifice(&small, u, g).expect("submerged");
         let want = 0.63 * 1e-6 * (2.0 * g * 0.1_f64).sqrt();
-        assert!((small.rate / want - 1.0).abs() < 1e-6, "{small:?}");
-        // An opening as wide as the body: the column falls, Q = A √(2gh), never faster.
-        let wide = orifice(1e-2, 0.1, 1e-2, 1e-2, true, g).expect("submerged");
-        assert!((wide.rate / (1e-2 * (2.0 * g * 0.1_f64).sqrt()) - 1.0).abs() < 1e-12);
-        assert!(orifice(0.0, 0.1, 1e-2, 1e-2, true, g).is_none());
-        assert!(orifice(1e-4, -0.1, 1e-2, 1e-2, true, g).is_none());
+        assert!((q.rate / want - 1.0).abs() < 1e-4, "{q:?}");
+        // Held longer, it stays there; one long step or many short ones agree.
+        let mut many = 0.0;
+        for _ in 0..100 {
+            many = drain_speed(&small, many, 1e-4, g);
+        }
+        assert!((many / u - 1.0).abs() < 1e-9, "{many} vs {u}");
+        // An opening as wide as the body: the column falls freely, u = g t.
+        let wide = window(1e-2, 0.1, 1e-2, true);
+        let u = drain_speed(&wide, 0.0, 0.05, g);
+        assert!((u / (g * 0.05) - 1.0).abs() < 1e-9, "{u}");
+        assert_eq!(drain_speed(&window(0.0, 0.1, 1e-2, true), 1.0, 0.1, g), 0.0);
+        assert!(orifice(&window(1e-4, -0.1, 1e-2, true), 1.0, g).is_none());
     }
 
     #[test]
@@ -253,12 +338,32 @@ mod tests {
         let (d, body) = (0.02_f64, 0.08_f64);
         let a = std::f64::consts::PI * d * d / 4.0;
         let s = std::f64::consts::PI * body * body / 4.0;
-        let flooded = orifice(a, 0.2, s, a, true, g).expect("submerged");
+        let neck = window(a, 0.2, s, true);
+        let u = drain_speed(&neck, 0.0, 1.0, g);
+        let flooded = orifice(&neck, u, g).expect("submerged");
         let star = (0.725_f64 / 1.186).powi(2);
         let want = star * a * (g * d).sqrt() / (1.0 - a / s);
         assert!((flooded.rate / want - 1.0).abs() < 1e-9, "{flooded:?}");
-        let open = orifice(a, 0.2, s, a, false, g).expect("submerged");
+        let open = orifice(&window(a, 0.2, s, false), u, g).expect("submerged");
         assert!(open.rate > 2.0 * flooded.rate);
+    }
+
+    #[test]
+    fn the_riccati_solution_joins_up() {
+        // Steps of any length compose: u(t1 + t2) = u(t2; u(t1)).
+        for (u0, alpha, beta) in [
+            (0.0, 50.0, 20.0),
+            (3.0, 50.0, 20.0),
+            (1.0, 0.0, 5.0),
+            (0.5, 9.81, 0.0),
+        ] {
+            let whole = riccati(u0, alpha, beta, 0.3);
+            let halves = riccati(riccati(u0, alpha, beta, 0.1), alpha, beta, 0.2);
+            assert!(
+                (whole - halves).abs() < 1e-12 * (1.0 + whole),
+                "{u0} {alpha} {beta}"
+            );
+        }
     }
 
     #[test]

@@ -25,7 +25,7 @@
 use glam::Vec3;
 
 use super::cavity::{Cavity, Vec64, Widen};
-use super::outflow::{self, Orifice};
+use super::outflow::{self, Orifice, Window};
 use crate::pose::Pose;
 
 /// The most sub-steps (and so emissions) of one step.
@@ -33,16 +33,18 @@ pub(crate) const MAX_PIECES: usize = 8;
 /// Facing `a · up` (the opening's outward normal against world up) over which the weir gives
 /// way to the orifice law: ±0.1, about ±6° from a vertical opening.
 const FACING_BLEND: f64 = 0.1;
-/// The integration's tolerance on the volume of one sub-step, as a fraction of the cavity's
-/// volume.
+/// The integration's tolerance on the volume of one sub-step: this fraction of the cavity's
+/// volume ...
 const TOLERANCE: f64 = 1e-8;
 /// Sub-steps at most this many radians of turn ...
 const TURN_PER_PIECE: f32 = 0.052;
 /// ... and this many metres of travel of the opening's centre.
 const TRAVEL_PER_PIECE: f32 = 0.005;
-/// The integration gives up refining after this many tries and finishes the step in
-/// volume-limited pieces.
-const MAX_TRIES: usize = 48;
+/// ... plus this fraction of the volume the sub-step pours.
+const RELATIVE_TOLERANCE: f64 = 1e-5;
+/// The integration gives up refining after this many tries and finishes the step at the last
+/// rate it measured.
+const MAX_TRIES: usize = 200;
 
 /// The rim and the opening as the outflow measures them, in the cavity's frame: fixed for a
 /// cavity, so measured once per container.
@@ -132,6 +134,8 @@ pub(crate) struct Flow {
     pub lip: usize,
     /// The middle of the submerged part of the opening, cavity frame, m.
     pub window: Vec3,
+    /// The speed of the liquid through the opening (the column's state), m/s.
+    pub drain: f64,
 }
 
 /// One sub-step's outflow: the fractions of the step it spans, the volume that left, and the
@@ -150,6 +154,8 @@ pub(crate) struct Piece {
 /// `volume`), the rim, gravity.
 pub(crate) struct Step<'a> {
     pub ends: [End; 2],
+    /// The speed of the liquid through the opening at the step's start, m/s.
+    pub drain: f64,
     pub heads: [&'a [f64]; 2],
     pub rim: &'a Rim,
     pub points: &'a [Vec3],
@@ -158,8 +164,9 @@ pub(crate) struct Step<'a> {
 }
 
 impl Step<'_> {
-    /// The flow at fraction `s` of the step with `volume` held.
-    pub(crate) fn flow(&self, s: f64, volume: f64) -> Flow {
+    /// The flow at fraction `s` of a step of `dt` seconds with `volume` held, the liquid having
+    /// moved through the opening at `drain` m/s at fraction `from`.
+    pub(crate) fn flow(&self, s: f64, volume: f64, (from, drain): (f64, f64), dt: f64) -> Flow {
         if volume.is_nan() || volume <= 0.0 {
             return Flow::default();
         }
@@ -175,7 +182,7 @@ impl Step<'_> {
         let (mut flux, mut depth) = (0.0_f64, 0.0_f64);
         let (mut deepest, mut lip) = (0.0_f64, 0);
         let (mut wet, mut moment, mut flooded) = (0.0_f64, 0.0_f64, true);
-        let (mut window, mut weights) = (Vec3::ZERO, 0.0_f64);
+        let (mut centroid, mut weights) = (Vec3::ZERO, 0.0_f64);
         let mut head_a = head(0);
         for i in 0..n {
             let j = if i + 1 == n { 0 } else { i + 1 };
@@ -197,7 +204,7 @@ impl Step<'_> {
                     moment += area * mean;
                     let middle = (self.rim.centre + self.points[i] + self.points[j]) / 3.0;
                     let weight = area * mean.sqrt();
-                    window += middle * weight as f32;
+                    centroid += middle * weight as f32;
                     weights += weight;
                 }
             }
@@ -213,12 +220,18 @@ impl Step<'_> {
         } else {
             (0.0, 0.0)
         };
-        let surface = lerp(a.area, b.area);
-        let mean = if wet > 0.0 { moment / wet } else { 0.0 };
-        let jet = outflow::orifice(wet, mean, surface, self.rim.area, flooded, g);
+        let window = Window {
+            area: wet,
+            head: if wet > 0.0 { moment / wet } else { 0.0 },
+            surface: lerp(a.area, b.area),
+            opening: self.rim.area,
+            flooded,
+        };
+        let speed = outflow::drain_speed(&window, drain, (s - from) * dt, g);
+        let jet = outflow::orifice(&window, speed, g);
         let orifice = jet.map_or((0.0, 0.0), |Orifice { rate, speed }| (rate * weight, speed));
-        let window = if weights > 0.0 {
-            window / weights as f32
+        let middle = if weights > 0.0 {
+            centroid / weights as f32
         } else {
             self.rim.centre
         };
@@ -227,40 +240,46 @@ impl Step<'_> {
             weir,
             orifice,
             lip,
-            window,
+            window: middle,
+            drain: orifice.1,
         }
     }
 
-    /// Integrates the held volume over the step of `dt` seconds; returns the volume left and
-    /// the pieces poured (at most [`MAX_PIECES`], consecutive ones merged past that).
+    /// Integrates the held volume over the step of `dt` seconds; returns the volume left and the
+    /// liquid's speed through the opening at the end, and the pieces poured (at most
+    /// [`MAX_PIECES`], consecutive ones merged past that).
     pub(crate) fn integrate(
         &self,
         dt: f64,
         tolerance: f64,
         max_piece: f64,
         pieces: &mut Pieces,
-    ) -> f64 {
-        let rate = |s: f64, v: f64| -dt * self.flow(s, v).rate;
+    ) -> (f64, f64) {
         let mut s = 0.0_f64;
         let mut v = self.volume;
-        let mut k1 = rate(0.0, v);
+        let mut start = (0.0, self.drain);
+        let mut k1 = -dt * self.flow(0.0, v, start, dt).rate;
         let mut ds = max_piece;
         let mut tries = 0;
         while s < 1.0 && v > 0.0 {
             if k1 == 0.0 && self.still_dry(s, v) {
                 // Below the rim from here to the step's end, at both ends: nothing leaves.
+                start.1 = 0.0;
                 break;
             }
             ds = ds.min(1.0 - s).min(max_piece);
-            let mid = self.flow(s + 0.5 * ds, (v + 0.5 * ds * k1).max(0.0));
+            let mid = self.flow(s + 0.5 * ds, (v + 0.5 * ds * k1).max(0.0), start, dt);
             let k2 = -dt * mid.rate;
-            let k3 = rate(s + 0.75 * ds, (v + 0.75 * ds * k2).max(0.0));
+            let third = (v + 0.75 * ds * k2).max(0.0);
+            let k3 = -dt * self.flow(s + 0.75 * ds, third, start, dt).rate;
             let next = (v + ds * (2.0 * k1 + 3.0 * k2 + 4.0 * k3) / 9.0).max(0.0);
-            let k4 = rate(s + ds, next);
+            let end = self.flow(s + ds, next, start, dt);
+            let k4 = -dt * end.rate;
             let error = (ds * (-5.0 * k1 / 72.0 + k2 / 12.0 + k3 / 9.0 - k4 / 8.0)).abs();
+            let allowed = tolerance + RELATIVE_TOLERANCE * (v - next).abs();
             tries += 1;
             let give_up = tries >= MAX_TRIES;
-            if error <= tolerance || give_up || ds <= 1e-9 {
+            if error <= allowed || give_up || ds <= 1e-9 {
                 let next = if give_up {
                     // Out of tries: the rest of the step at the mean rate, never below empty.
                     let rest = 1.0 - s;
@@ -282,15 +301,19 @@ impl Step<'_> {
                 s += ds;
                 v = next;
                 k1 = k4;
+                start = (s, end.drain);
             }
             let grow = if error > 0.0 {
-                (0.9 * (tolerance / error).cbrt()).clamp(0.2, 5.0)
+                (0.9 * (allowed / error).cbrt()).clamp(0.2, 5.0)
             } else {
                 5.0
             };
             ds *= grow;
         }
-        v
+        if v <= 0.0 {
+            start.1 = 0.0;
+        }
+        (v, start.1)
     }
 
     /// Whether no rim point is under the surface at fraction `s`, nor at the step's end, with

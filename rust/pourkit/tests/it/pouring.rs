@@ -50,9 +50,7 @@ fn issue_11_a_shaken_full_cup_under_a_tap_throws_nothing_fast() {
 }
 
 /// A full cup turned upside down in one frame is empty within the free-fall time of its column
-/// (the orifice law with Weisbach's contraction of an opening as wide as the cup) and two
-/// frames: the turn takes the first, and the quasi-steady orifice law drains the last
-/// millilitres more slowly than a falling slug would (1.4 frames over at 60 and 144 Hz).
+/// and a frame (the turn's): through an opening as wide as the cup the column falls freely.
 #[test]
 fn a_full_cup_turned_over_empties_as_its_column_falls() {
     let (r, h) = (0.04_f32, 0.1_f32);
@@ -75,7 +73,7 @@ fn a_full_cup_turned_over_empties_as_its_column_falls() {
         }
         eprintln!("{hz} Hz: empty {t:.4} s after the turn began (free fall {fall:.4} s)");
         assert!(
-            t <= fall + 2.0 / hz + 1e-9,
+            t <= fall + 1.0 / hz + 1e-9,
             "{hz} Hz: {t} s (free fall {fall} s)"
         );
     }
