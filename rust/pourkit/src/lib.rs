@@ -49,7 +49,7 @@ mod stream;
 mod tap;
 mod world;
 
-pub use container::{Cavity, Container, ContainerParams, Opening, Solid};
+pub use container::{Cavity, Container, ContainerParams, Hole, Opening, Solid};
 pub use envelope::{EnvelopeParams, Outlet, StreamPoint};
 pub use error::PourError;
 pub use glam;

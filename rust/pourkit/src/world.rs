@@ -286,10 +286,12 @@ impl World {
         for p in &mut self.dense.particles {
             p.at.forget(id);
         }
-        if c.outlet.pending > 0.0 {
-            self.spilled.add(c.outlet.pending);
-            let pending = (c.outlet.pending, c.outlet.pending_composition);
-            self.species.book(Account::Spilled, pending.0, &pending.1);
+        for outlet in c.outlets() {
+            if outlet.pending > 0.0 {
+                self.spilled.add(outlet.pending);
+                let pending = (outlet.pending, outlet.pending_composition);
+                self.species.book(Account::Spilled, pending.0, &pending.1);
+            }
         }
         Ok(())
     }
@@ -578,11 +580,13 @@ impl World {
         let mut poured = Total::default();
         for (id, c) in &mut self.containers {
             let pieces = c.pour(dt, gravity);
-            if pieces.as_slice().is_empty() {
-                c.outlet.stop();
-                continue;
-            }
+            // The opening and each hole: whether it flowed this step (at most 1 + MAX_HOLES).
+            let mut flowed = [false; 1 + crate::container::MAX_HOLES];
             for out in pieces.as_slice() {
+                let Some(outlet) = c.outlet_mut(out.outlet) else {
+                    continue;
+                };
+                flowed[out.outlet] = true;
                 poured.add(out.volume);
                 let emission = Emission {
                     position: out.position,
@@ -601,12 +605,19 @@ impl World {
                 emit_into(
                     &self.params,
                     falling,
-                    &mut c.outlet,
+                    outlet,
                     &emission,
                     &mouth,
                     h,
                     &mut self.rng,
                 );
+            }
+            for (index, flowed) in flowed.iter().enumerate() {
+                if !flowed {
+                    if let Some(outlet) = c.outlet_mut(index) {
+                        outlet.stop();
+                    }
+                }
             }
         }
         poured.value()
@@ -660,7 +671,7 @@ impl World {
     /// velocity m/s, stream radius m). The envelope of that segment hangs from the outlet.
     pub fn flowing_outlets(&self) -> impl Iterator<Item = (SegmentId, Vec3, Vec3, f32)> + '_ {
         let taps = self.taps.values().map(|t| &t.outlet);
-        let lips = self.containers.values().map(|c| &c.outlet);
+        let lips = self.containers.values().flat_map(Container::outlets);
         taps.chain(lips).filter_map(|o| {
             let (position, velocity, radius) = o.mouth?;
             Some((o.segment?, position, velocity, radius))
@@ -772,7 +783,7 @@ impl World {
         }
         let amount = |volume: f64, liquid: &Composition| liquid.species[index] * volume;
         let outlets = self.taps.values().map(|t| &t.outlet);
-        let lips = self.containers.values().map(|c| &c.outlet);
+        let lips = self.containers.values().flat_map(Container::outlets);
         let pending = outlets
             .chain(lips)
             .map(|o| amount(o.pending, &o.pending_composition));
@@ -861,7 +872,10 @@ impl World {
     #[must_use]
     pub fn ledger(&self) -> Ledger {
         let outlets = self.taps.values().map(|t| t.outlet.pending);
-        let lips = self.containers.values().map(|c| c.outlet.pending);
+        let lips = self
+            .containers
+            .values()
+            .flat_map(|c| c.outlets().map(|o| o.pending));
         let pending = ledger::sum(outlets.chain(lips));
         Ledger {
             initial: self.initial.value(),

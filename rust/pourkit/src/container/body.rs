@@ -7,9 +7,10 @@ use std::sync::Arc;
 use glam::{Vec3, Vec4};
 
 use super::cavity::{Cavity, Widen};
+use super::hole::{Hole, MAX_HOLES};
 use super::level::Level;
 use super::plume::Plume;
-use super::pour_step::{self, End, Piece, Pieces, Rim, Step};
+use super::pour_step::{self, Drains, End, Piece, Pieces, Rim, Step};
 use super::section::Section;
 use super::slosh::{self, Slosh};
 use super::surface::{self, Paraboloid, Surface};
@@ -48,6 +49,9 @@ pub struct ContainerParams {
     pub species: Concentrations,
     /// How fed poses become poses at step times (filtering, extrapolation).
     pub track: TrackParams,
+    /// Holes in its wall, each draining as its own stream (at most
+    /// [`MAX_HOLES`](super::hole::MAX_HOLES)). Default none.
+    pub holes: Vec<Hole>,
 }
 
 impl ContainerParams {
@@ -62,6 +66,7 @@ impl ContainerParams {
             color: Vec4::new(0.55, 0.75, 0.95, 0.5),
             species: [0.0; MAX_SPECIES],
             track: TrackParams::default(),
+            holes: Vec::new(),
         }
     }
 }
@@ -113,8 +118,12 @@ pub struct Container {
     pub(crate) outlet: OutletState,
     /// The rim and opening as the outflow measures them (from the cavity: not compared).
     rim: Rim,
-    /// The speed of the liquid through the opening, m/s: the draining column's state.
-    drain: f64,
+    /// The liquid's speeds through the opening and the holes, m/s: the draining columns' state.
+    drains: Drains,
+    /// Its holes ...
+    holes: Vec<Hole>,
+    /// ... and the outlet each one's stream leaves from.
+    pub(crate) hole_outlets: Vec<OutletState>,
     /// Each rim point's head at the start and the end of the step being poured (scratch).
     heads: [Vec<f64>; 2],
 }
@@ -149,7 +158,9 @@ impl PartialEq for Container {
             // The normal and volume `level` was solved for: where the next pour's step starts.
             level_at,
             outlet,
-            drain,
+            drains,
+            holes,
+            hole_outlets,
             // A cache: the rim as the outflow measures it, a function of `cavity`.
             rim: _,
             // Scratch: each rim point's head while a step pours.
@@ -174,7 +185,9 @@ impl PartialEq for Container {
             && *spin == other.spin
             && *bend == other.bend
             && *level_at == other.level_at
-            && *drain == other.drain
+            && *drains == other.drains
+            && *holes == other.holes
+            && *hole_outlets == other.hole_outlets
             && *outlet == other.outlet
     }
 }
@@ -197,6 +210,19 @@ impl Container {
         let up = pose.vector_in_local(Vec3::Y);
         let level = params.cavity.solid().level_for_volume(up, params.volume);
         let rim = Rim::new(&params.cavity);
+        if params.holes.len() > MAX_HOLES {
+            return Err(PourError::OutOfRange {
+                argument: "holes",
+                value: params.holes.len() as f64,
+                min: 0.0,
+                max: MAX_HOLES as f64,
+            });
+        }
+        let holes = params
+            .holes
+            .iter()
+            .map(|h| h.validated())
+            .collect::<Result<Vec<_>, _>>()?;
         let container = Self {
             name: params.name,
             track,
@@ -228,7 +254,9 @@ impl Container {
             level_at: level_key(up, params.volume),
             outlet: OutletState::default(),
             rim,
-            drain: 0.0,
+            drains: Drains::default(),
+            hole_outlets: vec![OutletState::default(); holes.len()],
+            holes,
             heads: [Vec::new(), Vec::new()],
         };
         Ok(container)
@@ -599,7 +627,7 @@ impl Container {
         let volume = self.volume();
         let mut out = PouredPieces::default();
         if volume.is_nan() || volume <= 0.0 {
-            self.drain = 0.0;
+            self.drains = Drains::default();
             self.relevel(gravity);
             return out;
         }
@@ -609,7 +637,8 @@ impl Container {
         let [h0, h1] = &self.heads;
         let step = Step {
             ends: [start, end],
-            drain: self.drain,
+            drains: self.drains,
+            holes: &self.holes,
             heads: [h0, h1],
             rim: &self.rim,
             points: self.cavity.rim(),
@@ -620,9 +649,9 @@ impl Container {
         let max_piece = pour_step::max_piece(&self.previous_pose, &self.pose, centre);
         let tolerance = pour_step::tolerance(self.cavity.volume());
         let mut pieces = Pieces::default();
-        let (mut left, drain) = step.integrate(dt, tolerance, max_piece, &mut pieces);
-        self.drain = drain;
-        if left < volume {
+        let (mut left, drains) = step.integrate(dt, tolerance, max_piece, &mut pieces);
+        self.drains = drains;
+        if left < volume && self.holes.is_empty() {
             left = left.max(self.floor_after(volume, left));
         }
         let poured = volume - left;
@@ -646,8 +675,20 @@ impl Container {
             0.0
         };
         for piece in pieces.as_slice() {
-            out.push(self.leaving(piece, piece.volume * scale, dt));
+            let volume = piece.volume * scale;
+            let rate = piece.flow.rate;
+            if rate <= 0.0 {
+                continue;
+            }
+            let share = |part: f64| volume * (part / rate);
+            out.push(self.leaving(piece, share(piece.flow.opening()), dt));
+            for (i, hole) in self.holes.iter().enumerate() {
+                let (part, speed) = piece.flow.holes[i];
+                out.push(self.through_hole(piece, hole, i, share(part), (part, speed), dt));
+            }
         }
+        // Rounding: what the shares left over goes with the last piece.
+        out.settle(taken);
         self.relevel(gravity);
         out
     }
@@ -717,12 +758,17 @@ impl Container {
         // or of the face beside it: the liquid's area is never taken below a tenth of the
         // opening's, so the lift stays finite.
         let area = surface.area.max(0.1 * self.rim.area());
+        let mut holes = [0.0; MAX_HOLES];
+        for (h, hole) in holes.iter_mut().zip(&self.holes) {
+            *h = head(hole.centre);
+        }
         End {
             centre_head: head(pour_step::rim_centre(&self.rim)),
             lift: 1.0 / (area * vertical),
             area,
             facing: f64::from(self.rim.normal().dot(up)),
             pose,
+            holes,
         }
     }
     /// Places the surface over the held volume, and bends it by the swirl.
@@ -815,6 +861,55 @@ impl Container {
             composition: self.composition,
             age: ((1.0 - piece.to) * dt) as f32,
             span: ((piece.to - piece.from) * dt) as f32,
+            outlet: 0,
+        }
+    }
+
+    /// The liquid of volume `volume` that left through `hole` (its index `index`) in `piece`,
+    /// at `(rate, speed)`: out along the hole's normal, plus the container's velocity there.
+    fn through_hole(
+        &self,
+        piece: &Piece,
+        hole: &Hole,
+        index: usize,
+        volume: f64,
+        (rate, speed): (f64, f64),
+        dt: f64,
+    ) -> Poured {
+        let pose = piece.pose;
+        let out = pose.vector_in_world(hole.normal);
+        let point = pose.point_in_world(hole.centre);
+        let own = out * speed as f32;
+        Poured {
+            position: point + out * LIP_MARGIN,
+            velocity: own + self.velocity_at(point),
+            direction: out,
+            volume,
+            rate,
+            speed: speed as f32,
+            composition: self.composition,
+            age: ((1.0 - piece.to) * dt) as f32,
+            span: ((piece.to - piece.from) * dt) as f32,
+            outlet: index + 1,
+        }
+    }
+
+    /// Its holes, container frame.
+    #[must_use]
+    pub fn holes(&self) -> &[Hole] {
+        &self.holes
+    }
+
+    /// Every outlet it pours from: its opening's, then each hole's.
+    pub(crate) fn outlets(&self) -> impl Iterator<Item = &OutletState> {
+        std::iter::once(&self.outlet).chain(&self.hole_outlets)
+    }
+
+    /// Outlet `index` of [`outlets`](Self::outlets).
+    pub(crate) fn outlet_mut(&mut self, index: usize) -> Option<&mut OutletState> {
+        match index {
+            0 => Some(&mut self.outlet),
+            i => self.hole_outlets.get_mut(i - 1),
         }
     }
 }
@@ -838,13 +933,24 @@ pub(crate) struct Poured {
     pub age: f32,
     /// Length of its sub-step, s.
     pub span: f32,
+    /// Which outlet it left by: 0 the opening, `i + 1` hole `i`.
+    pub outlet: usize,
 }
 
 /// The liquid that left a container during one step, in time order, without allocating.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub(crate) struct PouredPieces {
-    items: [Poured; pour_step::MAX_PIECES],
+    items: [Poured; pour_step::MAX_PIECES * (1 + MAX_HOLES)],
     len: usize,
+}
+
+impl Default for PouredPieces {
+    fn default() -> Self {
+        Self {
+            items: [Poured::default(); pour_step::MAX_PIECES * (1 + MAX_HOLES)],
+            len: 0,
+        }
+    }
 }
 
 impl PouredPieces {
@@ -858,5 +964,16 @@ impl PouredPieces {
     /// The pieces, in time order.
     pub(crate) fn as_slice(&self) -> &[Poured] {
         &self.items[..self.len]
+    }
+
+    /// Makes the pieces' volumes add up to `total` exactly (the shares of each sub-step's flow
+    /// leave a rounding), putting the difference on the largest piece.
+    fn settle(&mut self, total: f64) {
+        let sum = crate::ledger::sum(self.as_slice().iter().map(|p| p.volume));
+        let largest =
+            (0..self.len).max_by(|&a, &b| self.items[a].volume.total_cmp(&self.items[b].volume));
+        if let Some(i) = largest {
+            self.items[i].volume += total - sum;
+        }
     }
 }

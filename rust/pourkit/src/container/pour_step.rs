@@ -25,6 +25,7 @@
 use glam::Vec3;
 
 use super::cavity::{Cavity, Vec64, Widen};
+use super::hole::{Hole, MAX_HOLES};
 use super::outflow::{self, Orifice, Window};
 use crate::pose::Pose;
 
@@ -119,6 +120,8 @@ pub(crate) struct End {
     pub facing: f64,
     /// The container's pose.
     pub pose: Pose,
+    /// The head over each hole's centre, m, world vertical.
+    pub holes: [f64; MAX_HOLES],
 }
 
 /// What flows out at one time and volume.
@@ -136,6 +139,24 @@ pub(crate) struct Flow {
     pub window: Vec3,
     /// The speed of the liquid through the opening (the column's state), m/s.
     pub drain: f64,
+    /// Each hole's discharge (m³/s) and speed through it (m/s, the state as `drain`).
+    pub holes: [(f64, f64); MAX_HOLES],
+}
+
+impl Flow {
+    /// The opening's part of the discharge, m³/s.
+    pub(crate) fn opening(&self) -> f64 {
+        self.weir.0 + self.orifice.0
+    }
+}
+
+/// Where the draining columns stand at the start of a sub-step: its fraction of the step and
+/// the liquid's speed through the opening and through each hole, m/s.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub(crate) struct Drains {
+    pub from: f64,
+    pub opening: f64,
+    pub holes: [f64; MAX_HOLES],
 }
 
 /// One sub-step's outflow: the fractions of the step it spans, the volume that left, and the
@@ -154,8 +175,10 @@ pub(crate) struct Piece {
 /// `volume`), the rim, gravity.
 pub(crate) struct Step<'a> {
     pub ends: [End; 2],
-    /// The speed of the liquid through the opening at the step's start, m/s.
-    pub drain: f64,
+    /// The liquid's speeds through the opening and the holes at the step's start.
+    pub drains: Drains,
+    /// The container's holes (the heads over them are in `ends`).
+    pub holes: &'a [Hole],
     pub heads: [&'a [f64]; 2],
     pub rim: &'a Rim,
     pub points: &'a [Vec3],
@@ -165,8 +188,8 @@ pub(crate) struct Step<'a> {
 
 impl Step<'_> {
     /// The flow at fraction `s` of a step of `dt` seconds with `volume` held, the liquid having
-    /// moved through the opening at `drain` m/s at fraction `from`.
-    pub(crate) fn flow(&self, s: f64, volume: f64, (from, drain): (f64, f64), dt: f64) -> Flow {
+    /// moved through the opening and holes at `drains`.
+    pub(crate) fn flow(&self, s: f64, volume: f64, drains: &Drains, dt: f64) -> Flow {
         if volume.is_nan() || volume <= 0.0 {
             return Flow::default();
         }
@@ -227,7 +250,8 @@ impl Step<'_> {
             opening: self.rim.area,
             flooded,
         };
-        let speed = outflow::drain_speed(&window, drain, (s - from) * dt, g);
+        let time = (s - drains.from) * dt;
+        let speed = outflow::drain_speed(&window, drains.opening, time, g);
         let jet = outflow::orifice(&window, speed, g);
         let orifice = jet.map_or((0.0, 0.0), |Orifice { rate, speed }| (rate * weight, speed));
         let middle = if weights > 0.0 {
@@ -235,18 +259,37 @@ impl Step<'_> {
         } else {
             self.rim.centre
         };
+        let mut holes = [(0.0, 0.0); MAX_HOLES];
+        let mut through_holes = 0.0;
+        for (i, hole) in self.holes.iter().enumerate().take(MAX_HOLES) {
+            let head = lerp(a.holes[i], b.holes[i]) + lift;
+            let (area, mean) = hole.submerged(head);
+            let window = Window {
+                area,
+                head: mean,
+                surface: window.surface,
+                opening: hole.area(),
+                flooded: false,
+            };
+            let speed = outflow::drain_speed(&window, drains.holes[i], time, g);
+            if let Some(jet) = outflow::orifice(&window, speed, g) {
+                holes[i] = (jet.rate, jet.speed);
+                through_holes += jet.rate;
+            }
+        }
         Flow {
-            rate: weir.0 + orifice.0,
+            rate: weir.0 + orifice.0 + through_holes,
             weir,
             orifice,
             lip,
             window: middle,
             drain: orifice.1,
+            holes,
         }
     }
 
     /// Integrates the held volume over the step of `dt` seconds; returns the volume left and the
-    /// liquid's speed through the opening at the end, and the pieces poured (at most
+    /// liquid's speeds through the opening and holes at the end, and the pieces poured (at most
     /// [`MAX_PIECES`], consecutive ones merged past that).
     pub(crate) fn integrate(
         &self,
@@ -254,26 +297,29 @@ impl Step<'_> {
         tolerance: f64,
         max_piece: f64,
         pieces: &mut Pieces,
-    ) -> (f64, f64) {
+    ) -> (f64, Drains) {
         let mut s = 0.0_f64;
         let mut v = self.volume;
-        let mut start = (0.0, self.drain);
-        let mut k1 = -dt * self.flow(0.0, v, start, dt).rate;
+        let mut start = Drains {
+            from: 0.0,
+            ..self.drains
+        };
+        let mut k1 = -dt * self.flow(0.0, v, &start, dt).rate;
         let mut ds = max_piece;
         let mut tries = 0;
         while s < 1.0 && v > 0.0 {
             if k1 == 0.0 && self.still_dry(s, v) {
-                // Below the rim from here to the step's end, at both ends: nothing leaves.
-                start.1 = 0.0;
+                // Below the rim and the holes from here to the step's end: nothing leaves.
+                start = Drains::default();
                 break;
             }
             ds = ds.min(1.0 - s).min(max_piece);
-            let mid = self.flow(s + 0.5 * ds, (v + 0.5 * ds * k1).max(0.0), start, dt);
+            let mid = self.flow(s + 0.5 * ds, (v + 0.5 * ds * k1).max(0.0), &start, dt);
             let k2 = -dt * mid.rate;
             let third = (v + 0.75 * ds * k2).max(0.0);
-            let k3 = -dt * self.flow(s + 0.75 * ds, third, start, dt).rate;
+            let k3 = -dt * self.flow(s + 0.75 * ds, third, &start, dt).rate;
             let next = (v + ds * (2.0 * k1 + 3.0 * k2 + 4.0 * k3) / 9.0).max(0.0);
-            let end = self.flow(s + ds, next, start, dt);
+            let end = self.flow(s + ds, next, &start, dt);
             let k4 = -dt * end.rate;
             let error = (ds * (-5.0 * k1 / 72.0 + k2 / 12.0 + k3 / 9.0 - k4 / 8.0)).abs();
             let allowed = tolerance + RELATIVE_TOLERANCE * (v - next).abs();
@@ -301,7 +347,11 @@ impl Step<'_> {
                 s += ds;
                 v = next;
                 k1 = k4;
-                start = (s, end.drain);
+                start = Drains {
+                    from: s,
+                    opening: end.drain,
+                    holes: end.holes.map(|(_, speed)| speed),
+                };
             }
             let grow = if error > 0.0 {
                 (0.9 * (allowed / error).cbrt()).clamp(0.2, 5.0)
@@ -311,9 +361,9 @@ impl Step<'_> {
             ds *= grow;
         }
         if v <= 0.0 {
-            start.1 = 0.0;
+            start = Drains::default();
         }
-        (v, start.1)
+        (v, start)
     }
 
     /// Whether no rim point is under the surface at fraction `s`, nor at the step's end, with
@@ -328,7 +378,14 @@ impl Step<'_> {
                 .zip(h1)
                 .all(|(x, y)| x + (y - x) * t + lift <= 0.0)
         };
-        dry(s) && dry(1.0)
+        let holes_dry = |t: f64| {
+            let lift = lift_at(t);
+            self.holes.iter().enumerate().all(|(i, hole)| {
+                let (x, y) = (a.holes[i], b.holes[i]);
+                x + (y - x) * t + lift <= -f64::from(hole.radius)
+            })
+        };
+        dry(s) && dry(1.0) && holes_dry(s) && holes_dry(1.0)
     }
 }
 

@@ -211,3 +211,57 @@ fn a_shaken_spun_tipped_pour_is_the_same_at_any_frame_rate() {
     }
     assert!(failed.is_empty(), "{failed:#?}");
 }
+
+/// A cup with a hole in its side drains by Torricelli's law: with the small hole's contraction
+/// `C_c = 0.63`, `√h` falls linearly, `√h(t) = √h₀ − (C_c a / A) √(g/2) t`, `h` the level over
+/// the hole's centre.
+#[test]
+fn a_hole_in_the_side_drains_by_torricelli() {
+    let (r, height, hole_r, hole_y) = (0.04_f32, 0.1_f32, 0.002_f32, 0.01_f32);
+    for model in MODELS {
+        for hz in [30.0, 60.0, 144.0] {
+            let mut world = world_with(model);
+            let cup = Arc::new(Cavity::cup(r, height, 64).expect("cup"));
+            let area = cup.volume() / f64::from(height);
+            let id = world
+                .add_container(pourkit::ContainerParams {
+                    pose: pourkit::Pose::try_new(Vec3::new(0.0, 0.3, 0.0), Quat::IDENTITY)
+                        .expect("pose"),
+                    volume: 400e-6,
+                    holes: vec![pourkit::Hole {
+                        centre: Vec3::new(r, hole_y, 0.0),
+                        normal: Vec3::X,
+                        radius: hole_r,
+                    }],
+                    ..pourkit::ContainerParams::new(cup)
+                })
+                .expect("cup with a hole");
+            let a = std::f64::consts::PI * f64::from(hole_r).powi(2);
+            let k = 0.63 * a / area * (9.81_f64 / 2.0).sqrt();
+            let h0 = 400e-6 / area - f64::from(hole_y);
+            let (mut t, mut worst) = (0.0, 0.0_f64);
+            let dt = 1.0 / hz;
+            loop {
+                world.step(dt).expect("step");
+                sane(&world);
+                t += dt;
+                let c = world.container(id).expect("cup");
+                let h = c.volume() / area - f64::from(hole_y);
+                let want = (h0.sqrt() - k * t).powi(2);
+                if want < 4.0 * f64::from(hole_r) {
+                    break;
+                }
+                worst = worst.max((h / want - 1.0).abs());
+            }
+            eprintln!(
+                "{model:?} {hz} Hz: level against Torricelli within {:.3} % over {t:.1} s",
+                100.0 * worst
+            );
+            assert!(worst < 0.02, "{model:?} {hz} Hz: {worst}");
+            assert!(
+                world.ledger().spilled > 300e-6,
+                "the hole's stream reached the ground"
+            );
+        }
+    }
+}
