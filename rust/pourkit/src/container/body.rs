@@ -677,11 +677,21 @@ impl Container {
         for piece in pieces.as_slice() {
             let volume = piece.volume * scale;
             let rate = piece.flow.rate;
-            if rate <= 0.0 {
-                continue;
-            }
-            let share = |part: f64| volume * (part / rate);
-            out.push(self.leaving(piece, share(piece.flow.opening()), dt));
+            // Shares by the flow at the piece's middle; a piece whose middle saw no flow (it
+            // began or ended within it) leaves by the opening.
+            let share = |part: f64| {
+                if rate > 0.0 {
+                    volume * (part / rate)
+                } else {
+                    0.0
+                }
+            };
+            let opening = if rate > 0.0 {
+                share(piece.flow.opening())
+            } else {
+                volume
+            };
+            out.push(self.leaving(piece, opening, dt));
             for (i, hole) in self.holes.iter().enumerate() {
                 let (part, speed) = piece.flow.holes[i];
                 out.push(self.through_hole(piece, hole, i, share(part), (part, speed), dt));
