@@ -3,7 +3,9 @@
 Random worlds (both models, D, seed), taps, containers of every shape in random poses (upside
 down too), poses and tracks fed while the world runs, and frame times from 1e-5 to 0.5 s:
 
-- after every step the ledger balances and every array is finite, no volume negative;
+- after every step the ledger balances and every array is finite, no volume negative, and no
+  liquid is faster than free fall from the highest point seen plus the sources' speeds (taps,
+  container walls), nor further from the scene than that carries it;
 - the same calls on two worlds give the same read-outs;
 - bad input raises ValueError, KeyError or TypeError and leaves every read-out as it was.
 
@@ -262,10 +264,51 @@ def balanced_and_finite(world: pourkit.World) -> None:
         assert all(bool(np.isfinite(a).all()) for a in arrays), arrays
 
 
+class Plausible:
+    """What a run has shown so far (the highest point, the fastest source, the scene's box), and
+    the bound it sets: the same as the Rust tests' (rust/pourkit/tests/it/plausible.rs)."""
+
+    SOURCES, SLACK, MARGIN = 3.0, 1.1, 0.5
+
+    def __init__(self, scene: Scene) -> None:
+        taps = [np.asarray(t["position"], dtype=np.float64) for t in scene.taps]
+        self.top = max((float(p[1]) for p in taps), default=-math.inf)
+        self.fastest = max((float(t["speed"]) for t in scene.taps), default=0.0)
+        self.low = np.min(taps, axis=0) if taps else np.full(3, math.inf)
+        self.high = np.max(taps, axis=0) if taps else np.full(3, -math.inf)
+
+    def __call__(self, world: pourkit.World) -> None:
+        balanced_and_finite(world)
+        for c in world.containers():
+            glass = world.glass_mesh(c).positions().astype(np.float64)
+            position = world.pose(c)[0].astype(np.float64)
+            linear, angular = (v.astype(np.float64) for v in world.velocity(c))
+            reach = float(np.linalg.norm(glass - position, axis=1).max())
+            self.fastest = max(self.fastest, float(np.linalg.norm(linear) + np.linalg.norm(angular) * reach))
+            self.top = max(self.top, float(glass[:, 1].max()), world.level(c) if world.volume(c) > 0 else -math.inf)
+            self.low = np.minimum(self.low, glass.min(axis=0))
+            self.high = np.maximum(self.high, glass.max(axis=0))
+        if not math.isfinite(self.top):
+            return
+        g, ground = 9.81, 0.0
+        most = math.sqrt(2 * g * max(self.top - ground, 0.0)) + self.SOURCES * self.fastest
+        reach = most * (most / g + math.sqrt(2 * max(self.top - ground, 0.0) / g)) + 1.0
+        for positions, velocities in (
+            (world.key_particle_positions(), world.key_particle_velocities()),
+            (world.droplet_positions(), world.droplet_velocities()),
+        ):
+            fall = np.sqrt(2 * g * np.maximum(self.top - positions[:, 1].astype(np.float64), 0.0))
+            bound = (fall + self.SOURCES * self.fastest) * self.SLACK + self.MARGIN
+            speed = np.linalg.norm(velocities.astype(np.float64), axis=1)
+            assert bool((speed <= bound).all()), (speed.max(), self.top, self.fastest)
+            outside = np.maximum(np.maximum(self.low - positions, positions - self.high), 0.0)
+            assert bool((np.hypot(outside[:, 0], outside[:, 2]) <= reach).all()), (positions, reach)
+
+
 @deterministic(max_examples=60)
 @given(runs(most_frames=25))
 def test_random_scenes_keep_the_ledger_balanced_and_arrays_finite(run: Run) -> None:
-    play(run, balanced_and_finite)
+    play(run, Plausible(run.scene))
 
 
 @deterministic(max_examples=30)

@@ -6,7 +6,8 @@
 //! - nothing panics;
 //! - an `Err` leaves the world as it was (equal to a clone taken before the call);
 //! - while every accepted number lies in the [`Envelope`], an `Ok` leaves the ledger balanced
-//!   (relative imbalance < 1e-12), every read-out finite and no volume negative;
+//!   (relative imbalance < 1e-12), every read-out finite, no volume negative, and no liquid
+//!   faster or further than it could be (the integration tests' plausibility bound);
 //! - at the end, the same calls on a fresh world give the same world.
 //!
 //! The core refuses NaN, infinities, negative rates and a dt outside f32's normal range, but
@@ -336,8 +337,15 @@ fn finite_volume(v: f64, what: &str) {
     assert!(v.is_finite() && v >= 0.0, "{what}: {v:e}");
 }
 
+/// No liquid faster or further than it could be: the integration tests' bound.
+#[path = "../../rust/pourkit/tests/it/plausible.rs"]
+mod plausible;
+
 /// What every accepted call must leave.
-fn check(world: &World) {
+fn check(world: &World, plausible: &mut plausible::Plausible) {
+    if let Err(e) = plausible.check(world) {
+        panic!("{e}");
+    }
     let l = world.ledger();
     assert!(l.relative_imbalance() < 1e-12, "ledger off: {l:?}");
     let parts = [l.initial, l.emitted, l.held, l.falling, l.spilled];
@@ -394,6 +402,7 @@ fn run(input: &Input) -> Option<World> {
     };
     let mut ids = Ids::default();
     let mut within = s.within();
+    let mut plausible = plausible::Plausible::default();
     for c in &input.calls {
         let before = world.clone();
         match call(&mut world, &mut ids, c) {
@@ -401,7 +410,7 @@ fn run(input: &Input) -> Option<World> {
             Some(Ok(())) => {
                 within &= c.within();
                 if within {
-                    check(&world);
+                    check(&world, &mut plausible);
                 }
             }
             Some(Err(e)) => {

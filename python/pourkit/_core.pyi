@@ -343,10 +343,13 @@ class World:
         name: str | None = None,
         filter: OneEuroFilter | None = None,
         max_extrapolation: float | None = None,
+        holes: list[tuple[_Vec3, _Vec3, float]] | None = None,
     ) -> ContainerId:
         """Adds a container at ``position`` (m) and ``rotation`` (quaternion x, y, z, w; default
         identity) holding ``volume`` m³ of liquid of ``color``. ``filter`` smooths fed poses;
-        ``max_extrapolation`` (s, default 0.05) is how long a late track is extrapolated."""
+        ``max_extrapolation`` (s, default 0.05) is how long a late track is extrapolated.
+        ``holes``: up to 4 round holes in its wall, each ``(centre, normal, radius)`` in the
+        container's frame (m, outward, m), draining by the orifice law as their own streams."""
     def remove_container(self, container: ContainerId) -> None:
         """Removes a container; the liquid it held counts as spilled."""
     def containers(self) -> list[ContainerId]:

@@ -783,6 +783,8 @@ impl PyWorld {
     /// Adds a container at ``position`` (m) and ``rotation`` (quaternion x, y, z, w; default
     /// identity) holding ``volume`` m³ of liquid of ``color``. ``filter`` smooths fed poses;
     /// ``max_extrapolation`` (s, default 0.05) is how long a late track is extrapolated.
+    /// ``holes``: up to 4 round holes in its wall, each ``(centre, normal, radius)`` in the
+    /// container's frame (m, outward, m), draining by the orifice law as their own streams.
     #[pyo3(
         signature = (
             container,
@@ -795,10 +797,11 @@ impl PyWorld {
             name = None,
             filter = None,
             max_extrapolation = None,
+            holes = None,
         ),
         text_signature = "($self, container, *, position=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0, 1.0), \
             volume=0.0, color=(0.55, 0.75, 0.95, 0.5), species=None, name=None, filter=None, \
-            max_extrapolation=None)"
+            max_extrapolation=None, holes=None)"
     )]
     #[allow(clippy::too_many_arguments)]
     fn add_container(
@@ -812,6 +815,7 @@ impl PyWorld {
         name: Option<String>,
         filter: Option<PyOneEuro>,
         max_extrapolation: Option<f64>,
+        holes: Option<Vec<([f32; 3], [f32; 3], f32)>>,
     ) -> Result<PyContainerId> {
         let defaults = TrackParams::default();
         let count = self.0.containers().count();
@@ -826,6 +830,15 @@ impl PyWorld {
                 filter: filter.map(|f| f.0),
                 max_extrapolation: max_extrapolation.unwrap_or(defaults.max_extrapolation),
             },
+            holes: holes
+                .unwrap_or_default()
+                .into_iter()
+                .map(|(centre, normal, radius)| pourkit::Hole {
+                    centre: Vec3::from_array(centre),
+                    normal: Vec3::from_array(normal),
+                    radius,
+                })
+                .collect(),
         };
         Ok(self.0.add_container(params).map(PyContainerId)?)
     }

@@ -1,0 +1,137 @@
+//! No liquid faster or further than it could be: free fall from the highest point any liquid
+//! or source has been at, plus the speeds of the taps and container points that moved it, plus
+//! a margin; and nothing further from the scene than that speed carries it before it falls to
+//! the ground. Shared by the integration tests and the fuzz target.
+
+use std::cell::RefCell;
+
+use pourkit::World;
+use pourkit::glam::Vec3;
+
+thread_local! {
+    /// The history of the tests: kept per test thread (each test runs on its own), over every
+    /// world the thread has seen; a looser bound than one world's, but one the code under test
+    /// did not compute.
+    #[allow(dead_code)]
+    static SEEN: RefCell<Plausible> = RefCell::new(Plausible::default());
+}
+
+/// Adds `world`'s sources to this thread's history, then checks every falling particle;
+/// panics with what is implausible.
+#[allow(dead_code)] // The fuzz target includes this file and keeps its own history.
+pub fn check(world: &World) {
+    if let Err(e) = SEEN.with(|s| s.borrow_mut().check(world)) {
+        panic!("{e}");
+    }
+}
+
+/// Margin on the speed bound: m/s added, and the fraction added (the spread term's kicks, f32
+/// rounding of the Verlet velocity).
+const MARGIN: f32 = 0.5;
+const SLACK: f32 = 1.1;
+/// A wall that stops a particle gives it the wall's normal speed and leaves its tangential one,
+/// which other walls or a lip may have given it: walls moving every way at once (random scenes
+/// teleport containers in 10 µs steps) can stack up to three normal speeds on the one it left
+/// with.
+const SOURCES: f32 = 3.0;
+
+/// What has been seen so far: the highest point, the fastest source, the scene's box.
+#[derive(Debug, Clone, Copy)]
+pub struct Plausible {
+    top: f32,
+    fastest: f32,
+    low: Vec3,
+    high: Vec3,
+}
+
+impl Default for Plausible {
+    fn default() -> Self {
+        Self {
+            top: f32::NEG_INFINITY,
+            fastest: 0.0,
+            low: Vec3::INFINITY,
+            high: Vec3::NEG_INFINITY,
+        }
+    }
+}
+
+impl Plausible {
+    /// Adds `world`'s sources to what has been seen, then checks every falling particle.
+    ///
+    /// # Errors
+    /// What is faster or further than it could be.
+    pub fn check(&mut self, world: &World) -> Result<(), String> {
+        let g = world.params().gravity.length().max(1e-6);
+        let ground = world.params().ground_height;
+        self.observe(world);
+        if !self.top.is_finite() {
+            return Ok(()); // Nothing has poured yet.
+        }
+        let most = (2.0 * g * (self.top - ground).max(0.0)).sqrt() + SOURCES * self.fastest;
+        let flight = most / g + (2.0 * (self.top - ground).max(0.0) / g).sqrt();
+        let reach = most * flight + 1.0;
+        let ceiling = self.top + most * most / (2.0 * g) + 0.1;
+        let where_ok = |p: Vec3, what: &str| {
+            let outside = (self.low - p).max(p - self.high).max(Vec3::ZERO);
+            let far = Vec3::new(outside.x, 0.0, outside.z).length();
+            if far <= reach && p.y <= ceiling {
+                Ok(())
+            } else {
+                Err(format!(
+                    "t = {}: {what} at {p} is {far} m out of the scene (at most {reach}), ceiling {ceiling}",
+                    world.time()
+                ))
+            }
+        };
+        let keys = world.segments().iter().flat_map(|s| s.particles());
+        for p in keys.chain(world.droplets()) {
+            let velocity = world.key_particle_velocity(p);
+            let v = velocity.length();
+            let fall = (2.0 * g * (self.top - p.position().y).max(0.0)).sqrt();
+            let bound = (fall + SOURCES * self.fastest) * SLACK + MARGIN;
+            if v.is_nan() || v > bound {
+                return Err(format!(
+                    "t = {}: liquid at {} moves at {velocity} ({v} m/s); free fall from {} m and sources at {} m/s allow {bound}",
+                    world.time(),
+                    p.position(),
+                    self.top,
+                    self.fastest
+                ));
+            }
+            where_ok(p.position(), "key particle")?;
+        }
+        for p in world.dense_particle_positions() {
+            where_ok(p, "dense particle")?;
+        }
+        Ok(())
+    }
+
+    /// Adds the taps, container points and held surfaces of `world` to what has been seen.
+    fn observe(&mut self, world: &World) {
+        for (_, tap) in world.taps() {
+            let p = tap.params();
+            self.top = self.top.max(p.position.y);
+            self.fastest = self.fastest.max(p.speed);
+            self.low = self.low.min(p.position);
+            self.high = self.high.max(p.position);
+        }
+        for (_, c) in world.containers() {
+            let vertices = c.cavity().solid().vertices();
+            let reach = vertices.iter().map(|v| v.length()).fold(0.0_f32, f32::max);
+            let speed = c.linear_velocity().length() + c.angular_velocity().length() * reach;
+            self.fastest = self.fastest.max(speed);
+            // Held liquid stands as high as its surface (a heap over a full cavity included).
+            if c.volume() > 0.0 {
+                self.top = self.top.max(c.level_height() as f32);
+            }
+            for pose in [c.pose(), c.previous_pose()] {
+                for &v in vertices {
+                    let p = pose.point_in_world(v);
+                    self.top = self.top.max(p.y);
+                    self.low = self.low.min(p);
+                    self.high = self.high.max(p);
+                }
+            }
+        }
+    }
+}
