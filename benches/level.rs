@@ -7,8 +7,8 @@
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use pourkit::Cavity;
-use pourkit::container::liquid_body;
 use pourkit::glam::{Quat, Vec3, Vec4};
+use pourkit::meshing::liquid_body;
 use rand::{Rng, SeedableRng};
 use std::hint::black_box;
 

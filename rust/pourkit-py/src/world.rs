@@ -641,7 +641,7 @@ impl PyWorld {
     fn liquid_mesh(&self, container: PyContainerId, surface_spacing: f32) -> Result<PyMesh> {
         positive("surface_spacing", surface_spacing)?;
         let c = self.0.container(container.0)?;
-        Ok(PyMesh(pourkit::container::container_liquid(
+        Ok(PyMesh(pourkit::meshing::container_liquid(
             c,
             surface_spacing,
         )))
@@ -662,7 +662,7 @@ impl PyWorld {
     ) -> Result<PyMesh> {
         positive("thickness", thickness)?;
         let c = self.0.container(container.0)?;
-        let wall = pourkit::container::glass(c.cavity(), thickness, Vec4::from_array(color));
+        let wall = pourkit::meshing::glass(c.cavity(), thickness, Vec4::from_array(color));
         Ok(PyMesh(if local {
             wall
         } else {

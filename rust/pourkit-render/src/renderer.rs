@@ -454,7 +454,7 @@ impl Frame {
 mod tests {
     use super::*;
     use pourkit::Cavity;
-    use pourkit::container::{glass, liquid_body};
+    use pourkit::meshing::{glass, liquid_body};
 
     /// The material id of each draw, in order.
     fn materials(frame: &Frame, draws: &[Draw]) -> Vec<u32> {

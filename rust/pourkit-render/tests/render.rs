@@ -5,9 +5,9 @@
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use pourkit::container::glass;
 use pourkit::envelope::spheres;
 use pourkit::glam::{Quat, Vec3, Vec4};
+use pourkit::meshing::glass;
 use pourkit::scene::{SceneParams, assemble, ground_quad};
 use pourkit::{Cavity, ContainerParams, MeshBuffers, Pose, TapParams, World, WorldParams};
 use pourkit_render::{Camera, Image, Material, Renderer, scene_params, world_meshes};

@@ -38,6 +38,7 @@ mod handles;
 mod integrate;
 mod ledger;
 pub mod mesh;
+pub mod meshing;
 mod mix;
 mod outlet;
 mod params;

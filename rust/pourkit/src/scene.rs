@@ -5,10 +5,10 @@
 
 use glam::{Vec2, Vec3, Vec4};
 
-use crate::container::{container_liquid, glass};
 use crate::envelope::{EnvelopeParams, spheres, world_droplets, world_envelopes};
 use crate::error::{self, PourError};
 use crate::mesh::MeshBuffers;
+use crate::meshing::{container_liquid, glass};
 use crate::world::World;
 
 /// How a mesh of the scene is drawn.

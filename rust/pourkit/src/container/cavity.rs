@@ -48,17 +48,17 @@ pub struct Solid {
     volume: f64,
     /// Mean of the used vertices: the fixed point of the per-triangle terms, so that they stay
     /// small and the sum keeps its precision wherever the solid sits.
-    pub(super) centre: Vec64,
+    pub(crate) centre: Vec64,
     /// The vertices that some triangle uses, in f64: an unused vertex would otherwise count as
     /// the solid's lowest or highest point.
-    pub(super) points: Vec<Vec64>,
+    pub(crate) points: Vec<Vec64>,
     /// The triangles, indexing `points`.
-    pub(super) corners: Vec<[u32; 3]>,
+    pub(crate) corners: Vec<[u32; 3]>,
     /// Per triangle, `(a - centre) · N`: six times the signed tetrahedron it makes with the
     /// centre.
-    pub(super) moments: Vec<f64>,
+    pub(crate) moments: Vec<f64>,
     /// Per triangle, `N = (b - a) × (c - a)`: twice its outward area vector.
-    pub(super) area_vectors: Vec<Vec64>,
+    pub(crate) area_vectors: Vec<Vec64>,
     /// The solid seen along its own +Y, made once: a container stands upright most of the
     /// time, and making a sweep costs more than the pass over it that solves a level.
     pub(super) upright: Sweep,
@@ -252,26 +252,26 @@ impl Solid {
 /// A 3-vector of f64, for the sums that need more than f32: this crate builds glam without its
 /// f64 types, and the few operations below are all the queries use.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub(super) struct Vec64 {
-    pub(super) x: f64,
-    pub(super) y: f64,
-    pub(super) z: f64,
+pub(crate) struct Vec64 {
+    pub(crate) x: f64,
+    pub(crate) y: f64,
+    pub(crate) z: f64,
 }
 
 impl Vec64 {
-    pub(super) const ZERO: Self = Self::new(0.0, 0.0, 0.0);
-    pub(super) const INFINITY: Self = Self::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
-    pub(super) const NEG_INFINITY: Self = Self::new(-f64::INFINITY, -f64::INFINITY, -f64::INFINITY);
+    pub(crate) const ZERO: Self = Self::new(0.0, 0.0, 0.0);
+    pub(crate) const INFINITY: Self = Self::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    pub(crate) const NEG_INFINITY: Self = Self::new(-f64::INFINITY, -f64::INFINITY, -f64::INFINITY);
 
-    pub(super) const fn new(x: f64, y: f64, z: f64) -> Self {
+    pub(crate) const fn new(x: f64, y: f64, z: f64) -> Self {
         Self { x, y, z }
     }
 
-    pub(super) fn dot(self, o: Self) -> f64 {
+    pub(crate) fn dot(self, o: Self) -> f64 {
         self.x * o.x + self.y * o.y + self.z * o.z
     }
 
-    pub(super) fn cross(self, o: Self) -> Self {
+    pub(crate) fn cross(self, o: Self) -> Self {
         Self::new(
             self.y * o.z - self.z * o.y,
             self.z * o.x - self.x * o.z,
@@ -279,23 +279,23 @@ impl Vec64 {
         )
     }
 
-    pub(super) fn length_squared(self) -> f64 {
+    pub(crate) fn length_squared(self) -> f64 {
         self.dot(self)
     }
 
-    pub(super) fn length(self) -> f64 {
+    pub(crate) fn length(self) -> f64 {
         self.length_squared().sqrt()
     }
 
-    pub(super) fn min(self, o: Self) -> Self {
+    pub(crate) fn min(self, o: Self) -> Self {
         Self::new(self.x.min(o.x), self.y.min(o.y), self.z.min(o.z))
     }
 
-    pub(super) fn max(self, o: Self) -> Self {
+    pub(crate) fn max(self, o: Self) -> Self {
         Self::new(self.x.max(o.x), self.y.max(o.y), self.z.max(o.z))
     }
 
-    pub(super) fn is_finite(self) -> bool {
+    pub(crate) fn is_finite(self) -> bool {
         self.x.is_finite() && self.y.is_finite() && self.z.is_finite()
     }
 }
@@ -353,7 +353,7 @@ impl std::iter::Sum for Vec64 {
 }
 
 /// An f32 vector's exact value in f64.
-pub(super) trait Widen {
+pub(crate) trait Widen {
     fn widen(self) -> Vec64;
 }
 
@@ -363,9 +363,14 @@ impl Widen for Vec3 {
     }
 }
 
+/// An f64 vector rounded to f32.
+pub(crate) fn narrow(p: Vec64) -> Vec3 {
+    Vec3::new(p.x as f32, p.y as f32, p.z as f32)
+}
+
 /// The plane normal used for heights: in f64, and zero where the input is not finite, so that
 /// no NaN reaches a comparison.
-pub(super) fn plane_normal(normal: Vec3) -> Vec64 {
+pub(crate) fn plane_normal(normal: Vec3) -> Vec64 {
     let n = normal.widen();
     if n.is_finite() { n } else { Vec64::ZERO }
 }

@@ -10,8 +10,8 @@
 
 use glam::Vec3;
 
+use super::cavity::narrow;
 use super::cavity::{Solid, Vec64, plane_normal};
-use super::liquid_mesh::narrow;
 
 impl Solid {
     /// The centroid, m (solid's frame), of the part of the solid where `normal · x <= offset`;

@@ -10,8 +10,6 @@
 //!   (a solid plus the faces of its opening and the rim around them).
 //! - [`level`]: volume below a plane, cross-section area, and the level for a volume.
 //! - [`primitives`]: cups, beakers, cones, boxes and spheres built to exact volumes.
-//! - [`liquid_mesh`]: the held liquid as a closed mesh, its free surface finely triangulated.
-//! - [`glass_mesh`]: the container's wall around its cavity, as a closed mesh.
 //! - [`slosh`]: the first sloshing mode, a damped oscillator per horizontal axis, stepped
 //!   exactly; [`surface`]: the free surface, its plane bent by the swirl.
 //! - `centroid`: the centre of mass of the liquid under a plane
@@ -23,9 +21,7 @@
 mod body;
 pub mod cavity;
 mod centroid;
-pub mod glass_mesh;
 pub mod level;
-pub mod liquid_mesh;
 mod outflow;
 pub mod plume;
 pub mod primitives;
@@ -33,11 +29,12 @@ mod section;
 pub mod slosh;
 pub mod surface;
 
+/// The meshers, at their old path: `tests/it/properties.rs` (the lead's, being changed)
+/// still imports them from here. Use [`crate::meshing`].
+pub use crate::meshing::{container_liquid, glass, liquid_body, liquid_under};
 pub use body::{Container, ContainerParams};
 pub use cavity::{Cavity, Opening, Solid};
-pub use glass_mesh::glass;
 pub use level::Level;
-pub use liquid_mesh::{container_liquid, liquid_body, liquid_under};
 pub use outflow::WEIR_COEFFICIENT;
 pub use plume::Plume;
 pub use section::Section;

@@ -11,8 +11,8 @@
 
 use glam::Vec3;
 
+use super::cavity::narrow;
 use super::cavity::{Solid, Vec64, plane_normal};
-use super::liquid_mesh::narrow;
 
 /// A plane's cross-section of a solid.
 #[derive(Debug, Clone, Copy, PartialEq)]

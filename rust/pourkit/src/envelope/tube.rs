@@ -204,6 +204,186 @@ struct Knot {
     color: Vec4,
 }
 
+/// The tube's rings, knot by knot: `rings_between` rings on the centripetal Catmull-Rom span
+/// from each knot to the next (the chord from the head's control point `head_point` to the
+/// first knot, and from the last knot on to `after`, give the end spans their tangents), each
+/// ring's radius following the key particles' (linear in area along key spans, in radius
+/// beyond them, toward the outlet), its tangent the span's derivative or a mitre where that
+/// vanishes; then the last knot's ring. Appended to `rings`.
+fn tube_rings(
+    knots: &[Knot],
+    key_spans: usize,
+    rb: u32,
+    (head_point, after): (Vec3, Vec3),
+    head_axis: Vec3,
+    rings: &mut Vec<Ring>,
+) {
+    let before = |k: usize| {
+        if k == 0 {
+            head_point
+        } else {
+            knots[k - 1].position
+        }
+    };
+    let beyond = |k: usize| knots.get(k + 1).map_or(after, |kn| kn.position);
+    let mut previous_tangent = -head_axis;
+    // The plane of a straight joint: the tangent without smoothing, and the fallback with
+    // it (only where the curve's derivative vanishes), so worked out only when needed.
+    let mitre_at = |k: usize, fallback: Vec3| {
+        let position = knots[k].position;
+        mitre(unit(position - before(k)), unit(beyond(k) - position)).unwrap_or(fallback)
+    };
+    let mut last_span: Option<Span> = None;
+    // Knot intervals of the chords: from the head's control point to the first knot,
+    // between knots, from the last knot on beyond; each span reads three.
+    let intervals: Vec<f32> = if rb > 0 {
+        (0..=knots.len())
+            .map(|k| {
+                let a = before(k);
+                let b = knots.get(k).map_or(after, |kn| kn.position);
+                catmull_rom::interval(a, b)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    for k in 0..knots.len() {
+        let knot = knots[k];
+        let Some(next) = knots.get(k + 1).copied() else {
+            // The last knot: the end of the last span.
+            let tangent = match last_span {
+                Some(span) => {
+                    unit(span.derivative(1.0)).unwrap_or_else(|| mitre_at(k, previous_tangent))
+                }
+                None => mitre_at(k, previous_tangent),
+            };
+            rings.push(Ring {
+                centre: knot.position,
+                tangent,
+                radius: knot.radius,
+                slope: 0.0,
+                color: knot.color,
+            });
+            break;
+        };
+        let span = (rb > 0).then(|| {
+            let points = [before(k), knot.position, next.position, beyond(k + 1)];
+            Span::with_intervals(points, [intervals[k], intervals[k + 1], intervals[k + 2]])
+        });
+        last_span = span;
+        let linear_in_radius = k >= key_spans;
+        for j in 0..=rb {
+            let u = j as f32 / (rb + 1) as f32;
+            let (centre, tangent) = match &span {
+                Some(s) => {
+                    let tangent = unit(s.derivative(u)).unwrap_or_else(|| {
+                        if j == 0 {
+                            mitre_at(k, previous_tangent)
+                        } else {
+                            previous_tangent
+                        }
+                    });
+                    (s.position(u), tangent)
+                }
+                None => (knot.position, mitre_at(k, previous_tangent)),
+            };
+            let radius = if linear_in_radius {
+                knot.radius + (next.radius - knot.radius) * u
+            } else {
+                let (a, b) = (knot.radius * knot.radius, next.radius * next.radius);
+                (a + (b - a) * u).max(0.0).sqrt()
+            };
+            previous_tangent = tangent;
+            rings.push(Ring {
+                centre,
+                tangent,
+                radius,
+                slope: 0.0,
+                color: knot.color.lerp(next.color, u),
+            });
+        }
+    }
+}
+
+/// The caps' axes: along the head's velocity and against the tail's, steered towards the
+/// stream's own direction at that end (away from the next key particle, or the outlet).
+fn cap_axes(points: &[StreamPoint], knots: &[Knot], outlet_local: Option<Vec3>) -> (Vec3, Vec3) {
+    let n = points.len();
+    let at = |i: usize| knots[i].position;
+    let away_head = (1..n)
+        .find_map(|j| unit(at(0) - at(j)))
+        .or_else(|| outlet_local.and_then(|o| unit(at(0) - o)));
+    let head_axis = steer(unit(points[0].velocity), away_head).unwrap_or(Vec3::NEG_Y);
+    let tail_axis = if n == 1 {
+        -head_axis
+    } else {
+        let away_tail = (0..n - 1).rev().find_map(|j| unit(at(n - 1) - at(j)));
+        steer(unit(-points[n - 1].velocity), away_tail).unwrap_or(-head_axis)
+    };
+    (head_axis, tail_axis)
+}
+
+/// The tail's pole: the outlet's centre while the segment hangs from it (the tube's last
+/// ring is the outlet's disc), else a cap of radius `rt` appended to `rings` along
+/// `tail_axis` from the last knot `last`, `tail_length` long, and its apex.
+fn tail_pole(
+    outlet_local: Option<Vec3>,
+    rings: &mut Vec<Ring>,
+    rt: f32,
+    cap: &[(f32, f32, f32)],
+    (last, tail_axis, tail_length): (Vec3, Vec3, f32),
+    tail_color: Vec4,
+) -> Pole {
+    match outlet_local {
+        Some(at) => Pole {
+            position: at,
+            normal: rings[rings.len() - 1].tangent,
+            color: tail_color,
+        },
+        None => {
+            for &(z, rho, tan) in cap {
+                rings.push(Ring {
+                    centre: last + tail_axis * (tail_length * z),
+                    tangent: tail_axis,
+                    radius: rt * rho,
+                    slope: -(rt / tail_length * tan).min(MAX_SLOPE),
+                    color: tail_color,
+                });
+            }
+            Pole {
+                position: last + tail_axis * tail_length,
+                normal: tail_axis,
+                color: tail_color,
+            }
+        }
+    }
+}
+
+/// The points with a finite position, their velocity made finite and their volume sane
+/// ([`radius::volume`]): the first step of [`Skeleton::new`].
+fn sanitized(points: &[StreamPoint]) -> Cow<'_, [StreamPoint]> {
+    let sanitized = |p: &StreamPoint| StreamPoint {
+        velocity: finite_or_zero(p.velocity),
+        volume: radius::volume(p.volume),
+        ..*p
+    };
+    // Copied only when something needs mending: the common case is clean input.
+    if points
+        .iter()
+        .all(|p| p.position.is_finite() && sanitized(p) == *p)
+    {
+        Cow::Borrowed(points)
+    } else {
+        Cow::Owned(
+            points
+                .iter()
+                .filter(|p| p.position.is_finite())
+                .map(sanitized)
+                .collect(),
+        )
+    }
+}
+
 /// The centre line with its rings and frames, before vertices are made.
 #[derive(Debug, Clone)]
 pub(crate) struct Skeleton {
@@ -217,28 +397,13 @@ pub(crate) struct Skeleton {
 }
 
 impl Skeleton {
-    /// None when no point has a finite position.
+    /// The skeleton of a segment, in steps: the points made sane ([`sanitized`]); the knots
+    /// (each key particle's position and radius, and the outlet's while it feeds the segment);
+    /// the caps' axes ([`cap_axes`]); the head cap's rings; the tube's rings between the knots
+    /// ([`tube_rings`]) and their slopes; the tail's cap or the outlet's disc ([`tail_pole`]);
+    /// the rotation-minimising frames. None when no point has a finite position.
     pub fn new(points: &[StreamPoint], outlet: Option<&Outlet>, shape: &Shape) -> Option<Self> {
-        let sanitized = |p: &StreamPoint| StreamPoint {
-            velocity: finite_or_zero(p.velocity),
-            volume: radius::volume(p.volume),
-            ..*p
-        };
-        // Copied only when something needs mending: the common case is clean input.
-        let points: Cow<'_, [StreamPoint]> = if points
-            .iter()
-            .all(|p| p.position.is_finite() && sanitized(p) == *p)
-        {
-            Cow::Borrowed(points)
-        } else {
-            Cow::Owned(
-                points
-                    .iter()
-                    .filter(|p| p.position.is_finite())
-                    .map(sanitized)
-                    .collect(),
-            )
-        };
+        let points = sanitized(points);
         let origin = points.first()?.position;
         let outlet = outlet.filter(|o| o.position.is_finite()).map(|o| Outlet {
             position: o.position,
@@ -266,19 +431,8 @@ impl Skeleton {
         let head_color = points[0].color;
         let tail_color = points[n - 1].color;
 
-        // Cap axes: along the head's velocity and against the tail's, steered towards the
-        // stream's own direction at that end.
         let outlet_local = outlet.map(|o| o.position - origin);
-        let away_head = (1..n)
-            .find_map(|j| unit(at(0) - at(j)))
-            .or_else(|| outlet_local.and_then(|o| unit(at(0) - o)));
-        let head_axis = steer(unit(points[0].velocity), away_head).unwrap_or(Vec3::NEG_Y);
-        let tail_axis = if n == 1 {
-            -head_axis
-        } else {
-            let away_tail = (0..n - 1).rev().find_map(|j| unit(at(n - 1) - at(j)));
-            steer(unit(-points[n - 1].velocity), away_tail).unwrap_or(-head_axis)
-        };
+        let (head_axis, tail_axis) = cap_axes(&points, &knots, outlet_local);
         let head_length = shape.cap_length * radii[0];
         let tail_length = shape.cap_length * radii[n - 1];
         let (first, last) = (at(0), at(n - 1));
@@ -313,119 +467,27 @@ impl Skeleton {
             });
         }
         let tube_start = rings.len();
-        let before = |k: usize| {
-            if k == 0 {
-                head_point
-            } else {
-                knots[k - 1].position
-            }
-        };
-        let beyond = |k: usize| knots.get(k + 1).map_or(after, |kn| kn.position);
-        let rb = shape.rings_between;
-        let mut previous_tangent = -head_axis;
-        // The plane of a straight joint: the tangent without smoothing, and the fallback with
-        // it (only where the curve's derivative vanishes), so worked out only when needed.
-        let mitre_at = |k: usize, fallback: Vec3| {
-            let position = knots[k].position;
-            mitre(unit(position - before(k)), unit(beyond(k) - position)).unwrap_or(fallback)
-        };
-        let mut last_span: Option<Span> = None;
-        // Knot intervals of the chords: from the head's control point to the first knot,
-        // between knots, from the last knot on beyond; each span reads three.
-        let intervals: Vec<f32> = if rb > 0 {
-            (0..=knots.len())
-                .map(|k| {
-                    let a = before(k);
-                    let b = knots.get(k).map_or(after, |kn| kn.position);
-                    catmull_rom::interval(a, b)
-                })
-                .collect()
-        } else {
-            Vec::new()
-        };
-        for k in 0..knots.len() {
-            let knot = knots[k];
-            let Some(next) = knots.get(k + 1).copied() else {
-                // The last knot: the end of the last span.
-                let tangent = match last_span {
-                    Some(span) => {
-                        unit(span.derivative(1.0)).unwrap_or_else(|| mitre_at(k, previous_tangent))
-                    }
-                    None => mitre_at(k, previous_tangent),
-                };
-                rings.push(Ring {
-                    centre: knot.position,
-                    tangent,
-                    radius: knot.radius,
-                    slope: 0.0,
-                    color: knot.color,
-                });
-                break;
-            };
-            let span = (rb > 0).then(|| {
-                let points = [before(k), knot.position, next.position, beyond(k + 1)];
-                Span::with_intervals(points, [intervals[k], intervals[k + 1], intervals[k + 2]])
-            });
-            last_span = span;
-            let linear_in_radius = k >= key_spans;
-            for j in 0..=rb {
-                let u = j as f32 / (rb + 1) as f32;
-                let (centre, tangent) = match &span {
-                    Some(s) => {
-                        let tangent = unit(s.derivative(u)).unwrap_or_else(|| {
-                            if j == 0 {
-                                mitre_at(k, previous_tangent)
-                            } else {
-                                previous_tangent
-                            }
-                        });
-                        (s.position(u), tangent)
-                    }
-                    None => (knot.position, mitre_at(k, previous_tangent)),
-                };
-                let radius = if linear_in_radius {
-                    knot.radius + (next.radius - knot.radius) * u
-                } else {
-                    let (a, b) = (knot.radius * knot.radius, next.radius * next.radius);
-                    (a + (b - a) * u).max(0.0).sqrt()
-                };
-                previous_tangent = tangent;
-                rings.push(Ring {
-                    centre,
-                    tangent,
-                    radius,
-                    slope: 0.0,
-                    color: knot.color.lerp(next.color, u),
-                });
-            }
-        }
+        tube_rings(
+            &knots,
+            key_spans,
+            shape.rings_between,
+            (head_point, after),
+            head_axis,
+            &mut rings,
+        );
         let tube_end = rings.len();
         set_slopes(&mut rings[tube_start..tube_end]);
 
-        let tail = match outlet_local {
-            Some(at) => Pole {
-                position: at,
-                normal: rings[tube_end - 1].tangent,
-                color: tail_color,
-            },
-            None => {
-                let rt = knots[n - 1].radius;
-                for &(z, rho, tan) in &shape.cap {
-                    rings.push(Ring {
-                        centre: last + tail_axis * (tail_length * z),
-                        tangent: tail_axis,
-                        radius: rt * rho,
-                        slope: -(rt / tail_length * tan).min(MAX_SLOPE),
-                        color: tail_color,
-                    });
-                }
-                Pole {
-                    position: last + tail_axis * tail_length,
-                    normal: tail_axis,
-                    color: tail_color,
-                }
-            }
-        };
+        let tail_end = (last, tail_axis, tail_length);
+        let rt = knots[n - 1].radius;
+        let tail = tail_pole(
+            outlet_local,
+            &mut rings,
+            rt,
+            &shape.cap,
+            tail_end,
+            tail_color,
+        );
         let head = Pole {
             position: head_point,
             normal: head_axis,

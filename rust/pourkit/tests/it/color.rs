@@ -5,9 +5,9 @@
 
 use std::sync::Arc;
 
-use pourkit::container::container_liquid;
 use pourkit::container::plume::mixing_time;
 use pourkit::glam::{Quat, Vec3, Vec4};
+use pourkit::meshing::container_liquid;
 use pourkit::{
     Cavity, Composition, ContainerId, ContainerParams, FallingModel, LiquidParams, Pose, PourError,
     SplashParams, TapParams, World, WorldParams,

@@ -6,8 +6,9 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use super::*;
-use pourkit::container::{Cavity, container_liquid, slosh};
+use pourkit::container::{Cavity, slosh};
 use pourkit::glam::Quat;
+use pourkit::meshing::container_liquid;
 use pourkit::{ContainerId, LiquidParams};
 
 const R: f32 = 0.04;

@@ -1,5 +1,5 @@
 //! The glass around a cavity: a closed wall of a given thickness, for drawing the container
-//! (the liquid inside is [`liquid_mesh`](super::liquid_mesh)).
+//! (the liquid inside is [`liquid`](super::liquid)).
 //!
 //! The inner surface is the cavity's own surface without its opening, turned to face the
 //! liquid. The outer surface is that surface offset outward: each vertex moves by the `d` that
@@ -18,8 +18,9 @@ use std::collections::HashSet;
 
 use glam::Vec4;
 
-use super::cavity::{Cavity, Vec64};
-use super::liquid_mesh::{angle_weighted_normals, narrow, unit_normals};
+use super::normals::{angle_weighted_normals, unit_normals};
+use crate::container::Cavity;
+use crate::container::cavity::{Vec64, narrow};
 use crate::mesh::MeshBuffers;
 
 /// No vertex, in index maps.
@@ -104,31 +105,7 @@ pub fn glass(cavity: &Cavity, thickness: f32, color: Vec4) -> MeshBuffers {
 
     // Per vertex, the angle-weighted normal and the least-squares system of its faces.
     let sums = angle_weighted_normals(&points, &walls);
-    let mut systems = vec![([0.0f64; 6], Vec64::ZERO); points.len()];
-    for tri in &walls {
-        let p = tri.map(|i| points[i as usize]);
-        let n = (p[1] - p[0]).cross(p[2] - p[0]);
-        let length = n.length();
-        if length.is_nan() || length <= 0.0 {
-            continue;
-        }
-        let n = n / length;
-        for k in 0..3 {
-            let (u, v) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
-            let w = u.cross(v).length().atan2(u.dot(v));
-            let (m, b) = &mut systems[tri[k] as usize];
-            let outer = [
-                n.x * n.x,
-                n.x * n.y,
-                n.x * n.z,
-                n.y * n.y,
-                n.y * n.z,
-                n.z * n.z,
-            ];
-            (0..6).for_each(|j| m[j] += w * outer[j]);
-            *b = *b + n * w;
-        }
-    }
+    let systems = face_systems(&points, &walls);
     let mut all = points.clone();
     for (i, p) in points.iter().enumerate() {
         let s = sums[i];
@@ -161,6 +138,38 @@ pub fn glass(cavity: &Cavity, thickness: f32, color: Vec4) -> MeshBuffers {
         colors: vec![color; all.len()],
         indices,
     }
+}
+
+/// Per vertex, the least-squares system of its faces for the even-thickness offset:
+/// `(Σ w n nᵀ, Σ w n)` over its faces' unit normals `n`, weighted by the faces' angles `w` at
+/// the vertex; `Σ w n nᵀ` as `[xx, xy, xz, yy, yz, zz]`.
+fn face_systems(points: &[Vec64], walls: &[[u32; 3]]) -> Vec<([f64; 6], Vec64)> {
+    let mut systems = vec![([0.0f64; 6], Vec64::ZERO); points.len()];
+    for tri in walls {
+        let p = tri.map(|i| points[i as usize]);
+        let n = (p[1] - p[0]).cross(p[2] - p[0]);
+        let length = n.length();
+        if length.is_nan() || length <= 0.0 {
+            continue;
+        }
+        let n = n / length;
+        for k in 0..3 {
+            let (u, v) = (p[(k + 1) % 3] - p[k], p[(k + 2) % 3] - p[k]);
+            let w = u.cross(v).length().atan2(u.dot(v));
+            let (m, b) = &mut systems[tri[k] as usize];
+            let outer = [
+                n.x * n.x,
+                n.x * n.y,
+                n.x * n.z,
+                n.y * n.y,
+                n.y * n.z,
+                n.z * n.z,
+            ];
+            (0..6).for_each(|j| m[j] += w * outer[j]);
+            *b = *b + n * w;
+        }
+    }
+    systems
 }
 
 /// The least-squares move `d` of a vertex: `(M + εI) d = rhs`, with `M = Σ w n nᵀ` given as
@@ -198,7 +207,7 @@ fn offset(m: [f64; 6], rhs: Vec64, normal: Vec64, thickness: f64) -> Vec64 {
 mod tests {
     use super::*;
     use crate::container::cavity::Widen;
-    use crate::container::liquid_mesh::tests::{boot, bottle};
+    use crate::meshing::liquid::tests::{boot, bottle};
     use glam::Vec3;
     use std::f64::consts::PI;
 
