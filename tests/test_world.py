@@ -157,3 +157,13 @@ def test_random_frame_times_keep_the_ledger_and_no_nan(
         world.step(dt)
         assert world.ledger().relative_imbalance < 1e-12
     assert all_finite(world)
+
+
+def test_step_returns_what_it_did() -> None:
+    world = pourkit.World()
+    world.add_tap((0.0, 0.35, 0.0), flow_rate=30 * pourkit.ML)
+    stats = world.step(1 / 60)
+    assert isinstance(stats, pourkit.StepStats)
+    assert stats.emitted == world.ledger().emitted
+    assert stats.key_particles == world.key_particle_count and stats.segments == world.segment_count
+    assert stats.spilled == stats.caught == stats.poured == 0.0

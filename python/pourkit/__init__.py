@@ -8,7 +8,7 @@ ledger. SI units throughout (m, s, m³); :data:`ML` converts millilitres.
 >>> world = pourkit.World()
 >>> tap = world.add_tap((0.0, 0.35, 0.0), flow_rate=30 * pourkit.ML)
 >>> for _ in range(60):
-...     world.step(1 / 60)
+...     stats = world.step(1 / 60)
 >>> world.ledger().relative_imbalance < 1e-12
 True
 """
@@ -21,6 +21,7 @@ from pourkit._core import (
     Ledger,
     Mesh,
     OneEuroFilter,
+    StepStats,
     TapId,
     World,
     __version__,
@@ -45,6 +46,7 @@ __all__ = [
     "Ledger",
     "Mesh",
     "OneEuroFilter",
+    "StepStats",
     "TapId",
     "World",
     "__version__",

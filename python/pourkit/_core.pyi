@@ -12,6 +12,7 @@ __all__ = [
     "Ledger",
     "Mesh",
     "OneEuroFilter",
+    "StepStats",
     "TapId",
     "World",
     "__version__",
@@ -137,6 +138,46 @@ class Ledger:
     @property
     def held_by(self) -> dict[ContainerId, float]:
         """Volume held by each container, m³."""
+    def __eq__(self, value: object, /) -> bool: ...
+
+@final
+class StepStats:
+    """What one step did: particles and segments in flight after it, and the volumes (m³) it
+    emitted, spilled, caught, poured and splashed. Frozen; compared by value."""
+
+    @property
+    def key_particles(self) -> int:
+        """Key particles in flight after the step."""
+    @property
+    def segments(self) -> int:
+        """Segments (unbroken pieces of falling liquid) after the step."""
+    @property
+    def dense_particles(self) -> int:
+        """Dense particles in flight after the step."""
+    @property
+    def droplets(self) -> int:
+        """Splash droplets in flight after the step."""
+    @property
+    def emitted(self) -> float:
+        """Volume the taps emitted during the step, m³."""
+    @property
+    def spilled(self) -> float:
+        """Volume that reached the ground during the step, m³."""
+    @property
+    def caught(self) -> float:
+        """Volume that joined liquid held in containers during the step, m³."""
+    @property
+    def poured(self) -> float:
+        """Volume that left containers over their lips during the step, m³."""
+    @property
+    def splashes(self) -> int:
+        """Impacts that threw droplets during the step."""
+    @property
+    def splashed(self) -> float:
+        """Volume the splashes of the step threw, m³."""
+    @property
+    def break_ups(self) -> int:
+        """Breaks of unfed segments into drops during the step (each adds a segment)."""
     def __eq__(self, value: object, /) -> bool: ...
 
 @final
@@ -289,8 +330,8 @@ class World:
         """Whether ``tap`` is open."""
     def set_flow_rate(self, tap: TapId, flow_rate: float) -> None:
         """Sets what ``tap`` emits, m³/s (finite, >= 0; 0 emits nothing)."""
-    def step(self, dt: float) -> None:
-        """Advances by ``dt`` seconds (any positive, finite length)."""
+    def step(self, dt: float) -> StepStats:
+        """Advances by ``dt`` seconds (any positive, finite length); returns what the step did."""
     @property
     def key_particle_count(self) -> int:
         """Key particles in flight in segments (splash droplets not counted)."""

@@ -7,6 +7,7 @@ mod errors;
 mod ledger;
 mod mesh;
 mod render;
+mod stats;
 mod world;
 
 use pyo3::prelude::*;
@@ -24,6 +25,8 @@ mod _core {
     use crate::mesh::PyMesh;
     #[pymodule_export]
     use crate::render::{render_image, renderer_adapter};
+    #[pymodule_export]
+    use crate::stats::PyStepStats;
     #[pymodule_export]
     use crate::world::{PyContainerId, PyTapId, PyWorld};
 

@@ -17,6 +17,7 @@ use crate::convert;
 use crate::errors::{Error, Result};
 use crate::ledger::PyLedger;
 use crate::mesh::PyMesh;
+use crate::stats::PyStepStats;
 
 /// Two small float32 vectors: (position, rotation) or (linear, angular) velocity.
 type VectorPair<'py> = (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>);
@@ -499,9 +500,10 @@ impl PyWorld {
     }
 
     /// Advances by ``dt`` seconds (any positive, finite length).
-    fn step(&mut self, py: Python<'_>, dt: f64) -> Result<()> {
-        self.0.step(dt)?;
-        self.apply_color_function(py)
+    fn step(&mut self, py: Python<'_>, dt: f64) -> Result<PyStepStats> {
+        let stats = self.0.step(dt)?;
+        self.apply_color_function(py)?;
+        Ok(PyStepStats(stats))
     }
 
     /// Key particles in flight in segments (splash droplets not counted).
