@@ -17,6 +17,7 @@ use crate::convert;
 use crate::errors::{Error, Result};
 use crate::ledger::PyLedger;
 use crate::mesh::PyMesh;
+use crate::stats::PyStepStats;
 
 /// Two small float32 vectors: (position, rotation) or (linear, angular) velocity.
 type VectorPair<'py> = (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>);
@@ -499,9 +500,10 @@ impl PyWorld {
     }
 
     /// Advances by ``dt`` seconds (any positive, finite length).
-    fn step(&mut self, py: Python<'_>, dt: f64) -> Result<()> {
-        self.0.step(dt)?;
-        self.apply_color_function(py)
+    fn step(&mut self, py: Python<'_>, dt: f64) -> Result<PyStepStats> {
+        let stats = self.0.step(dt)?;
+        self.apply_color_function(py)?;
+        Ok(PyStepStats(stats))
     }
 
     /// Key particles in flight in segments (splash droplets not counted).
@@ -641,7 +643,7 @@ impl PyWorld {
     fn liquid_mesh(&self, container: PyContainerId, surface_spacing: f32) -> Result<PyMesh> {
         positive("surface_spacing", surface_spacing)?;
         let c = self.0.container(container.0)?;
-        Ok(PyMesh(pourkit::container::container_liquid(
+        Ok(PyMesh(pourkit::meshing::container_liquid(
             c,
             surface_spacing,
         )))
@@ -662,7 +664,7 @@ impl PyWorld {
     ) -> Result<PyMesh> {
         positive("thickness", thickness)?;
         let c = self.0.container(container.0)?;
-        let wall = pourkit::container::glass(c.cavity(), thickness, Vec4::from_array(color));
+        let wall = pourkit::meshing::glass(c.cavity(), thickness, Vec4::from_array(color));
         Ok(PyMesh(if local {
             wall
         } else {
