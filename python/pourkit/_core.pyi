@@ -1,6 +1,6 @@
 """Type stub of the compiled core (checked against the module by mypy's stubtest)."""
 
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from typing import Literal, final
 
 import numpy as np
@@ -384,7 +384,7 @@ class World:
         name: str | None = None,
         filter: OneEuroFilter | None = None,
         max_extrapolation: float | None = None,
-        holes: list[tuple[_Vec3, _Vec3, float]] | None = None,
+        holes: Sequence[tuple[_Vec3, _Vec3, float]] | None = None,
     ) -> ContainerId:
         """Adds a container at ``position`` (m) and ``rotation`` (quaternion x, y, z, w; default
         identity) holding ``volume`` m³ of liquid of ``color``. ``filter`` smooths fed poses;
