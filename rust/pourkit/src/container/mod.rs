@@ -16,7 +16,10 @@
 //!   ([`Solid::centroid_below`]); `section`: a plane's cross-section, its centroid and mean
 //!   square radius ([`Solid::section`]).
 //! - [`plume`]: colour spread, the fresh part of the held liquid that has not mixed in yet.
-//! - `body`: [`Container`], a cavity on a pose track holding a volume; `outflow`: the weir.
+//! - `body`: [`Container`], a cavity on a pose track holding a volume (`body/pour.rs`: what
+//!   leaves it, piece by piece); `pour_step`: its outflow over a step, integrated in time;
+//!   `outflow`: the laws (the weir over the rim, the orifice law through a submerged opening,
+//!   the draining column's speed, the flooding limit); [`hole`]: holes in its wall.
 
 mod body;
 pub mod cavity;
@@ -31,9 +34,6 @@ mod section;
 pub mod slosh;
 pub mod surface;
 
-/// The meshers, at their old path: `tests/it/properties.rs` (the lead's, being changed)
-/// still imports them from here. Use [`crate::meshing`].
-pub use crate::meshing::{container_liquid, glass, liquid_body, liquid_under};
 pub use body::{Container, ContainerParams};
 pub use cavity::{Cavity, Opening, Solid};
 pub use hole::{Hole, MAX_HOLES};

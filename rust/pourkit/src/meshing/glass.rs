@@ -45,7 +45,7 @@ const REGULARISATION: f64 = 1e-9;
 /// enclosed volume is that of the glass itself: the offset solid's minus the cavity's.
 ///
 /// ```
-/// use pourkit::container::glass;
+/// use pourkit::meshing::glass;
 /// use pourkit::glam::Vec4;
 /// let cup = pourkit::Cavity::cup(0.04, 0.1, 64)?;
 /// let wall = glass(&cup, 0.003, Vec4::new(0.9, 0.95, 1.0, 0.2));

@@ -140,7 +140,7 @@ pub fn liquid_under(
 ///
 /// ```
 /// use std::sync::Arc;
-/// use pourkit::container::container_liquid;
+/// use pourkit::meshing::container_liquid;
 /// use pourkit::glam::{Quat, Vec3};
 /// use pourkit::{Cavity, ContainerParams, Pose, World, WorldParams};
 /// let mut world = World::new(WorldParams::default())?;

@@ -4,21 +4,21 @@ use glam::{Quat, Vec3, Vec4};
 use rand::SeedableRng;
 use slotmap::SlotMap;
 
-use crate::catch::{Arrivals, Fate, Obstacles, swept_bounds};
 use crate::collide::{Broadphase, Ground};
 use crate::container::{Container, ContainerParams};
-use crate::dense::{DenseCloud, Mouth};
+use crate::dense::DenseCloud;
 use crate::error::{self, PourError};
 use crate::handles::{ContainerId, SegmentId, TapId};
 use crate::ledger::{self, Ledger, Total};
 use crate::mix::{Composition, Concentrations};
-use crate::outlet::OutletState;
-use crate::params::{FallingModel, TapParams, WorldParams};
+use crate::params::{TapParams, WorldParams};
 use crate::pose::Pose;
 use crate::species::{Account, Registry};
-use crate::spread::{self, WorldRng};
-use crate::stream::{Emission, KeyParticle, Landing, Segment, Splasher, Streams};
-use crate::tap::{Tap, stream_radius};
+use crate::spread::WorldRng;
+use crate::stream::{Emission, KeyParticle, Segment, Streams};
+use crate::tap::Tap;
+
+mod pipeline;
 
 /// The step length assumed before the first step, s. Any positive value gives the same
 /// trajectories (particles are launched consistently with it); 1/60 s is the usual frame.
@@ -49,24 +49,6 @@ pub struct StepStats {
     pub splashed: f64,
     /// Breaks of unfed segments into drops during the step (each adds a segment).
     pub break_ups: usize,
-}
-
-/// What the landing of particles did in one pass.
-#[derive(Debug, Clone, Copy, Default)]
-struct Landed {
-    spilled: f64,
-    caught: f64,
-    splashes: usize,
-    splashed: f64,
-}
-
-impl Landed {
-    fn add(&mut self, other: Landed) {
-        self.spilled += other.spilled;
-        self.caught += other.caught;
-        self.splashes += other.splashes;
-        self.splashed += other.splashed;
-    }
 }
 
 /// A scene of liquid: taps, containers, falling liquid and the ground, advanced by
@@ -403,270 +385,6 @@ impl World {
         self.container_mut(id)?.track_mut().push_rows(rows)
     }
 
-    /// Advances the world by `dt` seconds: falling liquid moves, liquid that reaches the
-    /// ground is spilled, open taps emit.
-    ///
-    /// # Errors
-    /// `dt` not finite, not positive, or outside `[f32::MIN_POSITIVE, f32::MAX]` (too small
-    /// or large for an f32 step).
-    pub fn step(&mut self, dt: f64) -> Result<StepStats, PourError> {
-        error::positive("dt", dt)?;
-        // The step runs in f32: `dt` in this range makes `h` a normal, finite f32 (a subnormal
-        // one is positive but keeps almost no precision).
-        let (min, max) = (f64::from(f32::MIN_POSITIVE), f64::from(f32::MAX));
-        if !(min..=max).contains(&dt) {
-            return Err(PourError::OutOfRange {
-                argument: "dt",
-                value: dt,
-                min,
-                max,
-            });
-        }
-        let h = dt as f32;
-        let end = self.time + dt;
-        let gravity = f64::from(self.params.gravity.length());
-        for c in self.containers.values_mut() {
-            c.move_to(end, dt, &self.params.liquid, gravity);
-        }
-        self.advance(h);
-        let mut landed = self.land(h, None);
-        let placed = self.dense.len();
-        let poured = self.pour(dt, h);
-        let emitted = self.emit(dt, h);
-        if self.dense.len() > placed {
-            // Dense particles are placed along their first step's path: test that path too.
-            landed.add(self.land(h, Some(placed)));
-        }
-        let break_ups = self.streams.break_up(&self.params.break_up);
-        self.time = end;
-        self.last_step = h;
-        Ok(StepStats {
-            key_particles: self.streams.particle_count(),
-            segments: self.streams.segments().len(),
-            dense_particles: self.dense.len(),
-            emitted,
-            spilled: landed.spilled,
-            caught: landed.caught,
-            poured,
-            droplets: self.streams.droplets().len(),
-            splashes: landed.splashes,
-            splashed: landed.splashed,
-            break_ups,
-        })
-    }
-
-    /// Moves every falling particle by one step of `h`.
-    fn advance(&mut self, h: f32) {
-        let (g, last, sigma) = (self.params.gravity, self.last_step, self.params.spread);
-        let rng = &mut self.rng;
-        for p in self.streams.particles_mut() {
-            p.motion.advance(g, h, last, spread::kick(rng, sigma, h));
-        }
-        for p in &mut self.dense.particles {
-            p.motion.advance(g, h, last, spread::kick(rng, sigma, h));
-        }
-    }
-
-    /// Resolves particles' paths against containers and the ground: caught liquid joins its
-    /// container, spilled liquid leaves, and what lands fast on either splashes (a part of it
-    /// thrown back up as droplets). With `fresh_from`, only the dense particles from that index
-    /// on (placed during this step) are resolved.
-    fn land(&mut self, h: f32, fresh_from: Option<usize>) -> Landed {
-        let fresh = fresh_from.is_some();
-        let skip = fresh_from.unwrap_or(0);
-        self.broadphase.update(swept_bounds(&self.containers));
-        let mut obstacles = Obstacles::new(
-            &self.containers,
-            &self.broadphase,
-            &self.ground,
-            self.params.gravity,
-            h,
-        );
-        let mut splasher = Splasher {
-            params: &self.params.splash,
-            gravity: self.params.gravity,
-            step: h,
-            rng: &mut self.rng,
-        };
-        let mut arrivals = Arrivals::default();
-        let mut spilled = Total::default();
-        let (mut splashes, mut splashed) = (0, Total::default());
-        let species = &mut self.species;
-        if !fresh {
-            for p in self.streams.particles_mut() {
-                p.fate = obstacles.resolve(&mut p.motion, &mut p.at, false);
-            }
-            let (mut landed, mut droplets) = (Vec::new(), Vec::new());
-            self.streams.remove_landed(&mut landed, &mut droplets);
-            // Droplets land like any key particle, but do not splash again.
-            let splashing = landed.iter().map(|p| (p, splasher.params.enabled));
-            for (p, splashing) in splashing.chain(droplets.iter().map(|p| (p, false))) {
-                let landing = splashing.then(|| Landing::of(p.fate, &p.motion, &obstacles));
-                let thrown = landing.flatten().map_or(0.0, |at| {
-                    splasher.splash(&mut self.streams, &at, p.volume(), p.composition())
-                });
-                if thrown > 0.0 {
-                    splashes += 1;
-                    splashed.add(thrown);
-                }
-                match p.fate {
-                    Fate::Joins(c, _) => {
-                        let volume = p.volume() - thrown;
-                        arrivals.push((c, volume, *p.composition(), p.position()));
-                    }
-                    Fate::Spilled(_) => {
-                        let volume = p.volume() - thrown;
-                        spilled.add(volume);
-                        species.book(Account::Spilled, volume, p.composition());
-                    }
-                    Fate::Falling => {}
-                }
-            }
-        }
-        let mut index = 0;
-        let streams = &mut self.streams;
-        self.dense.particles.retain_mut(|p| {
-            index += 1;
-            if index <= skip {
-                return true;
-            }
-            let fate = obstacles.resolve(&mut p.motion, &mut p.at, fresh);
-            let landing = splasher
-                .params
-                .enabled
-                .then(|| Landing::of(fate, &p.motion, &obstacles));
-            if let Some(at) = landing.flatten() {
-                if splasher.splash_whole(streams, &at, p.volume, &p.composition) {
-                    splashes += 1;
-                    splashed.add(p.volume);
-                    return false;
-                }
-            }
-            match fate {
-                Fate::Falling => true,
-                Fate::Joins(c, _) => {
-                    arrivals.push((c, p.volume, p.composition, p.motion.position));
-                    false
-                }
-                Fate::Spilled(_) => {
-                    spilled.add(p.volume);
-                    species.book(Account::Spilled, p.volume, &p.composition);
-                    false
-                }
-            }
-        });
-        let mut caught = Total::default();
-        let spread = self.params.liquid.color_spread;
-        for (id, volume, liquid, at) in arrivals.drain() {
-            if let Some(c) = self.containers.get_mut(id) {
-                c.absorb(volume, &liquid, at, spread);
-                caught.add(volume);
-            }
-        }
-        let spilled = spilled.value();
-        self.spilled.add(spilled);
-        Landed {
-            spilled,
-            caught: caught.value(),
-            splashes,
-            splashed: splashed.value(),
-        }
-    }
-
-    /// Lets every container pour for a frame of `dt`; returns the volume poured. Each piece
-    /// of a step's outflow leaves where the lip was at its time within the step.
-    fn pour(&mut self, dt: f64, h: f32) -> f64 {
-        let gravity = f64::from(self.params.gravity.length());
-        let mut poured = Total::default();
-        for (id, c) in &mut self.containers {
-            let pieces = c.pour(dt, gravity);
-            // The opening and each hole: whether it flowed this step (at most 1 + MAX_HOLES).
-            let mut flowed = [false; 1 + crate::container::MAX_HOLES];
-            for out in pieces.as_slice() {
-                let Some(outlet) = c.outlet_mut(out.outlet) else {
-                    continue;
-                };
-                flowed[out.outlet] = true;
-                poured.add(out.volume);
-                let emission = Emission {
-                    position: out.position,
-                    velocity: out.velocity,
-                    volume: out.volume,
-                    composition: out.composition,
-                    source: Some(id),
-                    age: out.age,
-                    span: out.span,
-                };
-                let mouth = Mouth {
-                    axis: out.direction,
-                    radius: stream_radius(out.rate, out.speed),
-                };
-                let falling = (&mut self.streams, &mut self.dense);
-                emit_into(
-                    &self.params,
-                    falling,
-                    outlet,
-                    &emission,
-                    &mouth,
-                    h,
-                    &mut self.rng,
-                );
-            }
-            for (index, flowed) in flowed.iter().enumerate() {
-                if !flowed {
-                    if let Some(outlet) = c.outlet_mut(index) {
-                        outlet.stop();
-                    }
-                }
-            }
-        }
-        poured.value()
-    }
-
-    /// Lets every open tap emit for a frame of `dt`; returns the volume emitted.
-    fn emit(&mut self, dt: f64, h: f32) -> f64 {
-        let mut emitted = Total::default();
-        for tap in self.taps.values_mut() {
-            let p = tap.params();
-            if !p.open || p.flow_rate == 0.0 {
-                tap.outlet.stop();
-                continue;
-            }
-            let emission = Emission {
-                position: p.position,
-                velocity: tap.exit_velocity(),
-                volume: p.flow_rate * dt,
-                composition: Composition {
-                    color: p.color,
-                    species: p.species,
-                },
-                source: None,
-                age: 0.0,
-                span: h,
-            };
-            self.species
-                .book(Account::Emitted, emission.volume, &emission.composition);
-            let mouth = Mouth {
-                axis: p.direction,
-                radius: tap.mouth_radius(),
-            };
-            emitted.add(emission.volume);
-            let falling = (&mut self.streams, &mut self.dense);
-            emit_into(
-                &self.params,
-                falling,
-                &mut tap.outlet,
-                &emission,
-                &mouth,
-                h,
-                &mut self.rng,
-            );
-        }
-        let emitted = emitted.value();
-        self.emitted.add(emitted);
-        emitted
-    }
-
     /// Every outlet that is flowing now, with the segment it feeds: (segment, position m,
     /// velocity m/s, stream radius m). The envelope of that segment hangs from the outlet.
     pub fn flowing_outlets(&self) -> impl Iterator<Item = (SegmentId, Vec3, Vec3, f32)> + '_ {
@@ -883,27 +601,6 @@ impl World {
             held: ledger::sum(self.containers.values().map(Container::volume)),
             falling: self.streams.volume() + self.dense.volume() + pending,
             spilled: self.spilled.value(),
-        }
-    }
-}
-
-/// Liquid leaving an outlet becomes falling liquid of the world's model.
-fn emit_into(
-    params: &WorldParams,
-    (streams, dense): (&mut Streams, &mut DenseCloud),
-    outlet: &mut OutletState,
-    emission: &Emission,
-    mouth: &Mouth,
-    h: f32,
-    rng: &mut WorldRng,
-) {
-    let g = params.gravity;
-    outlet.mouth = Some((emission.position, emission.velocity, mouth.radius));
-    match params.model {
-        FallingModel::KeyParticles => streams.emit(outlet, emission, params.join_distance, g, h),
-        FallingModel::DenseParticles => {
-            let vp = params.dense_particle_volume();
-            dense.emit(outlet, emission, mouth, vp, g, h, rng);
         }
     }
 }

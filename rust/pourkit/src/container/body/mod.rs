@@ -10,7 +10,7 @@ use super::cavity::{Cavity, Widen};
 use super::hole::{Hole, MAX_HOLES};
 use super::level::Level;
 use super::plume::Plume;
-use super::pour_step::{self, Drains, End, Piece, Pieces, Rim, Step};
+use super::pour_step::{Drains, Rim};
 use super::section::Section;
 use super::slosh::{self, Slosh};
 use super::surface::{self, Paraboloid, Surface};
@@ -21,6 +21,8 @@ use crate::mix::{Composition, Concentrations, MAX_SPECIES};
 use crate::outlet::OutletState;
 use crate::params::LiquidParams;
 use crate::pose::{Pose, PoseTrack, TrackParams};
+
+mod pour;
 
 /// Liquid leaving a lip starts this far outside the rim, m, so its first path does not start on
 /// the container's own surface.
@@ -618,169 +620,6 @@ impl Container {
         }
     }
 
-    /// Pours for a step of `dt` (see [`pour_step`](super::pour_step)): the held volume is
-    /// integrated over the step as the container moves from its previous pose to its pose now,
-    /// the weir over the rim where the opening faces up, the orifice law through the opening's
-    /// submerged part where it faces sideways or down. Returns the liquid that left, one piece
-    /// per sub-step (world frame), and re-levels the surface.
-    pub(crate) fn pour(&mut self, dt: f64, gravity: f64) -> PouredPieces {
-        let volume = self.volume();
-        let mut out = PouredPieces::default();
-        if volume.is_nan() || volume <= 0.0 {
-            self.drains = Drains::default();
-            self.relevel(gravity);
-            return out;
-        }
-        let start = self.start_of_step();
-        self.relevel(gravity);
-        let end = self.end_of_step();
-        let [h0, h1] = &self.heads;
-        let step = Step {
-            ends: [start, end],
-            drains: self.drains,
-            holes: &self.holes,
-            heads: [h0, h1],
-            rim: &self.rim,
-            points: self.cavity.rim(),
-            volume,
-            gravity,
-        };
-        let centre = pour_step::rim_centre(&self.rim);
-        let max_piece = pour_step::max_piece(&self.previous_pose, &self.pose, centre);
-        let tolerance = pour_step::tolerance(self.cavity.volume());
-        let mut pieces = Pieces::default();
-        let (mut left, drains) = step.integrate(dt, tolerance, max_piece, &mut pieces);
-        self.drains = drains;
-        if left < volume && self.holes.is_empty() {
-            left = left.max(self.floor_after(volume, left));
-        }
-        let poured = volume - left;
-        if poured.is_nan() || poured <= 0.0 {
-            return out;
-        }
-        // All of it leaves exactly none behind (`Total::take`), and none of its species.
-        let taken = self.volume.take(poured);
-        if self.volume() == 0.0 {
-            self.amounts = [Total::default(); MAX_SPECIES];
-        } else {
-            for (amount, c) in self.amounts.iter_mut().zip(self.composition.species) {
-                amount.add(-c * taken);
-            }
-        }
-        self.plume.drain(volume, self.volume());
-        // The pieces' volumes, scaled to what was taken (to rounding, the same).
-        let scale = if pieces.volume() > 0.0 {
-            taken / pieces.volume()
-        } else {
-            0.0
-        };
-        for piece in pieces.as_slice() {
-            let volume = piece.volume * scale;
-            let rate = piece.flow.rate;
-            // Shares by the flow at the piece's middle; a piece whose middle saw no flow (it
-            // began or ended within it) leaves by the opening.
-            let share = |part: f64| {
-                if rate > 0.0 {
-                    volume * (part / rate)
-                } else {
-                    0.0
-                }
-            };
-            let opening = if rate > 0.0 {
-                share(piece.flow.opening())
-            } else {
-                volume
-            };
-            out.push(self.leaving(piece, opening, dt));
-            for (i, hole) in self.holes.iter().enumerate() {
-                let (part, speed) = piece.flow.holes[i];
-                out.push(self.through_hole(piece, hole, i, share(part), (part, speed), dt));
-            }
-        }
-        // Rounding: what the shares left over goes with the last piece.
-        out.settle(taken);
-        self.relevel(gravity);
-        out
-    }
-
-    /// The least volume a step that started with `volume` may leave when it would leave
-    /// `left`: the integration lifts every head linearly with the volume, which a cavity whose
-    /// section changes fast can carry past the rim. Where the surface holding `left` is under
-    /// no rim point now, the step has drained to a rim; it may not go below the capacity at
-    /// either end of the step (the pose moves between them along one path).
-    fn floor_after(&self, volume: f64, left: f64) -> f64 {
-        let surface = Surface {
-            swirl: self.bend,
-            ..Surface::flat(self.normal, self.surface_for(left).offset, 0.0)
-        };
-        let n = surface.normal.widen();
-        let dry = self
-            .cavity
-            .rim()
-            .iter()
-            .all(|&p| surface.offset + surface.rise_at(p) - n.dot(p.widen()) <= 0.0);
-        if !dry {
-            return 0.0;
-        }
-        let before = self
-            .cavity
-            .capacity(self.previous_pose.vector_in_local(Vec3::Y))
-            .0;
-        let now = self.cavity.capacity(self.up).0;
-        volume.min(before).min(now)
-    }
-
-    /// The surface at the start of the step, holding today's volume: the level last solved
-    /// (for its normal and volume) carried to the volume held now, seen from the previous
-    /// pose. Fills `heads[0]`.
-    fn start_of_step(&mut self) -> End {
-        let (bits, volume_bits) = self.level_at;
-        let normal = Vec3::from_array(bits.map(f32::from_bits));
-        let solved = f64::from_bits(volume_bits);
-        let up = self.previous_pose.vector_in_local(Vec3::Y);
-        let mut level = self.level;
-        if level.area > 0.0 {
-            level.offset += (self.volume() - solved) / level.area;
-        }
-        let surface = Surface {
-            swirl: self.bend,
-            ..Surface::flat(normal, level.offset, level.area)
-        };
-        self.end(0, &surface, up, self.previous_pose)
-    }
-
-    /// The surface at the end of the step (just re-levelled). Fills `heads[1]`.
-    fn end_of_step(&mut self) -> End {
-        let surface = self.surface();
-        self.end(1, &surface, self.up, self.pose)
-    }
-
-    /// One end of the step: each rim point's head under `surface` into `heads[index]`, world
-    /// up `up` in the container's frame.
-    fn end(&mut self, index: usize, surface: &Surface, up: Vec3, pose: Pose) -> End {
-        let n = surface.normal.widen();
-        let vertical = n.dot(up.widen()).max(1e-3);
-        let head = |p: Vec3| (surface.offset + surface.rise_at(p) - n.dot(p.widen())) / vertical;
-        let heads = &mut self.heads[index];
-        heads.clear();
-        heads.extend(self.cavity.rim().iter().map(|&p| head(p)));
-        // A plane at a cavity's extreme (full, or through a flat face) has a section of area 0
-        // or of the face beside it: the liquid's area is never taken below a tenth of the
-        // opening's, so the lift stays finite.
-        let area = surface.area.max(0.1 * self.rim.area());
-        let mut holes = [0.0; MAX_HOLES];
-        for (h, hole) in holes.iter_mut().zip(&self.holes) {
-            *h = head(hole.centre);
-        }
-        End {
-            centre_head: head(pour_step::rim_centre(&self.rim)),
-            lift: 1.0 / (area * vertical),
-            area,
-            facing: f64::from(self.rim.normal().dot(up)),
-            pose,
-            holes,
-        }
-    }
     /// Places the surface over the held volume, and bends it by the swirl.
     fn relevel(&mut self, gravity: f64) {
         let volume = self.volume();
@@ -836,74 +675,6 @@ impl Container {
         level
     }
 
-    /// The liquid of volume `volume` that left in `piece` of a step of `dt`: over the lip
-    /// horizontally away from the body of the container (its centroid; right past 90° of tilt
-    /// too, where the direction from the rim's centre to the lip turns back toward the cup) at
-    /// the weir's speed, and out along the opening's normal at the jet's speed, each in
-    /// proportion to its part of the flow, plus the container's own velocity there.
-    fn leaving(&self, piece: &Piece, volume: f64, dt: f64) -> Poured {
-        let (pose, flow) = (piece.pose, piece.flow);
-        let (weir, jet) = (flow.weir, flow.orifice);
-        let rate = weir.0 + jet.0;
-        let lip = pose.point_in_world(self.cavity.rim()[flow.lip]);
-        let centre = pose.point_in_world(self.centroid);
-        let over = ((lip - centre) * Vec3::new(1.0, 0.0, 1.0))
-            .try_normalize()
-            .unwrap_or(Vec3::NEG_Y);
-        let out = pose.vector_in_world(self.rim.normal());
-        let window = pose.point_in_world(flow.window);
-        let (w, o) = if rate > 0.0 {
-            ((weir.0 / rate) as f32, (jet.0 / rate) as f32)
-        } else {
-            (1.0, 0.0)
-        };
-        let point = lip * w + window * o;
-        let direction = (over * w + out * o).try_normalize().unwrap_or(over);
-        let own = over * (weir.1 as f32 * w) + out * (jet.1 as f32 * o);
-        let position = point + direction * LIP_MARGIN;
-        Poured {
-            position,
-            velocity: own + self.velocity_at(point),
-            direction,
-            volume,
-            rate,
-            speed: own.length(),
-            composition: self.composition,
-            age: ((1.0 - piece.to) * dt) as f32,
-            span: ((piece.to - piece.from) * dt) as f32,
-            outlet: 0,
-        }
-    }
-
-    /// The liquid of volume `volume` that left through `hole` (its index `index`) in `piece`,
-    /// at `(rate, speed)`: out along the hole's normal, plus the container's velocity there.
-    fn through_hole(
-        &self,
-        piece: &Piece,
-        hole: &Hole,
-        index: usize,
-        volume: f64,
-        (rate, speed): (f64, f64),
-        dt: f64,
-    ) -> Poured {
-        let pose = piece.pose;
-        let out = pose.vector_in_world(hole.normal);
-        let point = pose.point_in_world(hole.centre);
-        let own = out * speed as f32;
-        Poured {
-            position: point + out * LIP_MARGIN,
-            velocity: own + self.velocity_at(point),
-            direction: out,
-            volume,
-            rate,
-            speed: speed as f32,
-            composition: self.composition,
-            age: ((1.0 - piece.to) * dt) as f32,
-            span: ((piece.to - piece.from) * dt) as f32,
-            outlet: index + 1,
-        }
-    }
-
     /// Its holes, container frame.
     #[must_use]
     pub fn holes(&self) -> &[Hole] {
@@ -927,63 +698,4 @@ impl Container {
 /// What `level` was solved for, bit for bit: the surface normal and the volume.
 fn level_key(normal: Vec3, volume: f64) -> ([u32; 3], u64) {
     (normal.to_array().map(f32::to_bits), volume.to_bits())
-}
-
-/// Liquid that left a container during one sub-step of a step.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct Poured {
-    pub position: Vec3,
-    pub velocity: Vec3,
-    pub direction: Vec3,
-    pub volume: f64,
-    pub rate: f64,
-    pub speed: f32,
-    pub composition: Composition,
-    /// Time from the end of its sub-step to the end of the step, s.
-    pub age: f32,
-    /// Length of its sub-step, s.
-    pub span: f32,
-    /// Which outlet it left by: 0 the opening, `i + 1` hole `i`.
-    pub outlet: usize,
-}
-
-/// The liquid that left a container during one step, in time order, without allocating.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct PouredPieces {
-    items: [Poured; pour_step::MAX_PIECES * (1 + MAX_HOLES)],
-    len: usize,
-}
-
-impl Default for PouredPieces {
-    fn default() -> Self {
-        Self {
-            items: [Poured::default(); pour_step::MAX_PIECES * (1 + MAX_HOLES)],
-            len: 0,
-        }
-    }
-}
-
-impl PouredPieces {
-    fn push(&mut self, poured: Poured) {
-        if self.len < self.items.len() && poured.volume > 0.0 {
-            self.items[self.len] = poured;
-            self.len += 1;
-        }
-    }
-
-    /// The pieces, in time order.
-    pub(crate) fn as_slice(&self) -> &[Poured] {
-        &self.items[..self.len]
-    }
-
-    /// Makes the pieces' volumes add up to `total` exactly (the shares of each sub-step's flow
-    /// leave a rounding), putting the difference on the largest piece.
-    fn settle(&mut self, total: f64) {
-        let sum = crate::ledger::sum(self.as_slice().iter().map(|p| p.volume));
-        let largest =
-            (0..self.len).max_by(|&a, &b| self.items[a].volume.total_cmp(&self.items[b].volume));
-        if let Some(i) = largest {
-            self.items[i].volume += total - sum;
-        }
-    }
 }
