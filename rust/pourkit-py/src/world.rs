@@ -19,6 +19,9 @@ use crate::ledger::PyLedger;
 use crate::mesh::PyMesh;
 use crate::stats::PyStepStats;
 
+/// A hole as Python gives it: `(centre, normal, radius)`, container frame (m, outward, m).
+type HoleArgs = ([f32; 3], [f32; 3], f32);
+
 /// Two small float32 vectors: (position, rotation) or (linear, angular) velocity.
 type VectorPair<'py> = (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>);
 
@@ -817,7 +820,7 @@ impl PyWorld {
         name: Option<String>,
         filter: Option<PyOneEuro>,
         max_extrapolation: Option<f64>,
-        holes: Option<Vec<([f32; 3], [f32; 3], f32)>>,
+        holes: Option<Vec<HoleArgs>>,
     ) -> Result<PyContainerId> {
         let defaults = TrackParams::default();
         let count = self.0.containers().count();
