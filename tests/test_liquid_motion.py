@@ -100,7 +100,7 @@ def test_a_spun_cup_swirls_and_its_surface_dips() -> None:
     assert still.swirl_rate(still_cup) == 0.0
 
 
-def test_an_empty_container_has_no_centre_of_mass() -> None:
+def test_an_empty_container_has_no_center_of_mass() -> None:
     world = pourkit.World()
     cup = world.add_container(pourkit.Cup(radius=R, height=H))
     world.step(1 / 60)

@@ -18,6 +18,7 @@ from typing import Final
 from pourkit._core import (
     Container,
     ContainerId,
+    ContainerState,
     Ledger,
     Mesh,
     OneEuroFilter,
@@ -42,6 +43,7 @@ __all__ = [
     "Cone",
     "Container",
     "ContainerId",
+    "ContainerState",
     "Cup",
     "Ledger",
     "Mesh",

@@ -9,6 +9,7 @@ from numpy.typing import NDArray
 __all__ = [
     "Container",
     "ContainerId",
+    "ContainerState",
     "Ledger",
     "Mesh",
     "OneEuroFilter",
@@ -139,6 +140,60 @@ class Ledger:
     def held_by(self) -> dict[ContainerId, float]:
         """Volume held by each container, m³."""
     def __eq__(self, value: object, /) -> bool: ...
+
+@final
+class ContainerState:
+    """One container now, as one frozen object: what it holds and how it moves. Every field is what
+    the flat getter of the same name on ``World`` returns, as plain floats and tuples."""
+
+    @property
+    def name(self) -> str:
+        """The name it was given."""
+    @property
+    def volume(self) -> float:
+        """Held volume, m³."""
+    @property
+    def level(self) -> float:
+        """World height of the free surface, m."""
+    @property
+    def capacity(self) -> float:
+        """What it can hold at its current tilt, m³."""
+    @property
+    def mass(self) -> float:
+        """Mass of the held liquid, kg."""
+    @property
+    def center_of_mass(self) -> tuple[float, float, float] | None:
+        """Centre of mass of the held liquid in the world, m (None when empty)."""
+    @property
+    def liquid_force(self) -> tuple[float, float, float]:
+        """Force the held liquid puts on it, N, world frame."""
+    @property
+    def surface_normal(self) -> tuple[float, float, float]:
+        """Unit normal of the (sloshing) free surface in the world."""
+    @property
+    def slosh_frequency(self) -> float:
+        """Natural frequency of the first sloshing mode, rad/s (0 when empty)."""
+    @property
+    def swirl_rate(self) -> float:
+        """The liquid's spin about its axis, rad/s."""
+    @property
+    def color(self) -> tuple[float, float, float, float]:
+        """Linear RGBA of the held liquid."""
+    @property
+    def position(self) -> tuple[float, float, float]:
+        """Where it is, m."""
+    @property
+    def rotation(self) -> tuple[float, float, float, float]:
+        """How it is turned, quaternion (x, y, z, w)."""
+    @property
+    def linear_velocity(self) -> tuple[float, float, float]:
+        """Velocity of its origin over the last step, m/s."""
+    @property
+    def angular_velocity(self) -> tuple[float, float, float]:
+        """Angular velocity over the last step, rad/s, world frame."""
+    @property
+    def fresh_volume(self) -> float:
+        """Volume that arrived and has not mixed in yet, m³."""
 
 @final
 class StepStats:
@@ -401,6 +456,10 @@ class World:
         """Feeds one timestamped tracker sample; the world interpolates to its step times."""
     def feed_track(self, container: ContainerId, track: NDArray[np.float64]) -> None:
         """Feeds a (T, 8) track: rows t, x, y, z, qx, qy, qz, qw (see pourkit.load_track_csv)."""
+    def container(self, container: ContainerId) -> ContainerState:
+        """``container`` now as one frozen ``ContainerState``: volume, level, capacity, mass, centre
+        of mass, liquid force, surface normal, slosh frequency, swirl rate, colour, pose and
+        velocity, fresh volume (each what the flat getter of that name returns)."""
     def container_name(self, container: ContainerId) -> str:
         """The name ``container`` was given (default ``container N``)."""
     def volume(self, container: ContainerId) -> float:

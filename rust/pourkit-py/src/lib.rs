@@ -7,6 +7,7 @@ mod errors;
 mod ledger;
 mod mesh;
 mod render;
+mod snapshot;
 mod stats;
 mod world;
 
@@ -25,6 +26,8 @@ mod _core {
     use crate::mesh::PyMesh;
     #[pymodule_export]
     use crate::render::{render_image, renderer_adapter};
+    #[pymodule_export]
+    use crate::snapshot::PyContainerState;
     #[pymodule_export]
     use crate::stats::PyStepStats;
     #[pymodule_export]

@@ -17,6 +17,7 @@ use crate::convert;
 use crate::errors::{Error, Result};
 use crate::ledger::PyLedger;
 use crate::mesh::PyMesh;
+use crate::snapshot::PyContainerState;
 use crate::stats::PyStepStats;
 
 /// A hole as Python gives it: `(centre, normal, radius)`, container frame (m, outward, m).
@@ -908,6 +909,13 @@ impl PyWorld {
         Ok(self.0.feed_container_track(container.0, &rows)?)
     }
 
+    /// ``container`` now as one frozen ``ContainerState``: volume, level, capacity, mass, centre
+    /// of mass, liquid force, surface normal, slosh frequency, swirl rate, colour, pose and
+    /// velocity, fresh volume (each what the flat getter of that name returns).
+    fn container(&self, container: PyContainerId) -> Result<PyContainerState> {
+        Ok(PyContainerState::of(&self.0, container.0)?)
+    }
+
     /// The name ``container`` was given (default ``container N``).
     fn container_name(&self, container: PyContainerId) -> Result<String> {
         Ok(self.0.container(container.0).map(|c| c.name().to_owned())?)
@@ -940,7 +948,7 @@ impl PyWorld {
         container: PyContainerId,
     ) -> Result<Option<Bound<'py, PyArray1<f32>>>> {
         let c = self.0.container(container.0)?;
-        Ok(c.centre_of_mass()
+        Ok(c.center_of_mass()
             .map(|p| convert::vector(py, p.to_array().to_vec())))
     }
 

@@ -104,7 +104,8 @@ pub fn liquid_body(
 /// bend, so the surface is then drawn flat.
 ///
 /// ```
-/// use pourkit::container::{Paraboloid, Surface, liquid_under};
+/// use pourkit::container::{Paraboloid, Surface};
+/// use pourkit::meshing::liquid_under;
 /// use pourkit::glam::{Vec3, Vec4};
 /// let cup = pourkit::Cavity::cup(0.04, 0.1, 64)?;
 /// let level = cup.solid().level_for_volume(Vec3::Y, 200e-6);

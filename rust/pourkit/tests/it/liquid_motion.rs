@@ -436,7 +436,7 @@ fn haptic_read_outs_weigh_the_liquid_and_feel_its_slosh() {
         (weight - gravity * m as f32).length() < 1e-6 * weight.length(),
         "{weight}"
     );
-    let centre = c.centre_of_mass().expect("full");
+    let centre = c.center_of_mass().expect("full");
     assert!((centre - (at + Vec3::new(0.0, 0.5 * h as f32, 0.0))).length() < 1e-5);
     // Accelerated steadily along x, the surface settles square to g − a, the liquid's centre
     // moves back by (R²/4h)(a/g), and the force is m (g − a).
@@ -459,7 +459,7 @@ fn haptic_read_outs_weigh_the_liquid_and_feel_its_slosh() {
         (force - want).length() < 0.01 * want.length(),
         "{force} vs {want}"
     );
-    let moved = c.centre_of_mass().expect("full") - c.pose().position;
+    let moved = c.center_of_mass().expect("full") - c.pose().position;
     let back = -f64::from(R).powi(2) / (4.0 * h) * (a / GRAVITY);
     assert!(
         (f64::from(moved.x) / back - 1.0).abs() < 0.02,
@@ -470,7 +470,7 @@ fn haptic_read_outs_weigh_the_liquid_and_feel_its_slosh() {
     let empty = add(&mut world, cup(16), Vec3::new(1.0, 0.5, 0.0), 0.0);
     let e = world.container(empty).expect("cup");
     assert_eq!(e.liquid_force(density, gravity), Vec3::ZERO);
-    assert!(e.centre_of_mass().is_none());
+    assert!(e.center_of_mass().is_none());
 }
 
 /// A change that spoils a parameter, and the argument the refusal names.

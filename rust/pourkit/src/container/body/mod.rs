@@ -488,7 +488,7 @@ impl Container {
     /// surface's plane (the swirl's bend, symmetric about the axis, is left out). `None` when
     /// empty.
     #[must_use]
-    pub fn centre_of_mass(&self) -> Option<Vec3> {
+    pub fn center_of_mass(&self) -> Option<Vec3> {
         if self.volume() <= 0.0 {
             return None;
         }
