@@ -175,9 +175,14 @@ def _measures(
     )
 
 
+# The particle radius (in 0.1 mm) each pour's reference was taken at: the finest run of the
+# resolution study, which README.md shows converged.
+REFERENCE_RADIUS = {"cup45": 30, "cup120": 20, "bowl45": 20}
+
+
 def reference_file(name: str) -> Path:
     """The committed reference of a pour: its converged resolution (README.md)."""
-    return RESULTS / f"{name}_reference.json"
+    return RESULTS / f"{name}_r{REFERENCE_RADIUS[name]}.json"
 
 
 def load_reference(name: str) -> Measures:

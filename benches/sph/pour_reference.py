@@ -11,10 +11,14 @@ looks for beside its executable::
     python3 -m venv --copies benches/sph/.venv
     benches/sph/.venv/bin/pip install -r benches/sph/requirements.txt
 
-How to run it (from the repository root; 2 cores take minutes to an hour a run, see README.md)::
+How to run it (from the repository root; on the 2-core development machine a run takes 10 s to
+15 min, plus 1 to 5 min the first time to build the vessel's volume map; see README.md)::
 
     benches/sph/.venv/bin/python benches/sph/pour_reference.py --scene cup45 --radius 0.002
-    benches/sph/.venv/bin/python benches/sph/pour_reference.py --scene gap --radius 0.002
+    benches/sph/.venv/bin/python benches/sph/pour_reference.py --scene gap --radius 0.002 --gap 0
+    benches/sph/run_study.sh        # every run behind benches/sph/results/
+
+It prints a progress line every ``--progress`` seconds and the summary at the end.
 
 Scenes (SI units, Y up, gravity -9.81, the floor plane at y = 0):
 
@@ -26,11 +30,12 @@ Scenes (SI units, Y up, gravity -9.81, the floor plane at y = 0):
 - ``gap``: the cup upright for 0.6 s; measures how far SPH water stays off the walls (see
   "wall gap" below) and prints it.
 
-The wall gap: SPH water keeps about a particle's size off a wall. The run measures that gap
-(``gap`` scene) and, for the pours, enlarges the simulated cavity by it (radius + gap, bottom
-- gap, rim top - gap), so that the liquid body SPH simulates has the nominal cup's shape and the
-lip, where the water leaves, sits where the nominal cup's lip is. ``--gap`` gives the gap in
-metres (default: the value measured at that radius, in ``GAPS`` below, else 0.5 radii).
+The wall gap: SPH water keeps about a particle's size off a wall (measured: 1.43 r off the side
+wall and 1.51 r off the bottom at r = 3 mm, ``--scene gap --gap 0``). Every run therefore grows
+the simulated cavity by ``--gap`` (default ``GAP_RADII`` = 1.45 particle radii): radius + gap,
+bottom - gap, rim top - gap, so that the liquid body SPH simulates has the nominal vessel's shape
+and the lip, where the water leaves, sits where the nominal lip is. The ``gap`` scene on the
+grown cavity measures what is left (a few tenths of a millimetre).
 
 Output (``--out``, default ``benches/sph/results``): ``<scene>_r<radius in 0.1 mm>.json`` with
 the per-run summary and the time series sampled every ``--sample`` seconds (time, tilt angle,
@@ -317,15 +322,17 @@ def scene_json(
 
 
 def load_splishsplash() -> Any:
-    """Import pysplishsplash after loading the system's libGLdispatch (the wheel's own copy can
-    crash on import next to it)."""
-    for cand in ("/lib/x86_64-linux-gnu/libGLdispatch.so.0", ctypes.util.find_library("GLdispatch")):
-        if cand and os.path.exists(cand) or (cand and not cand.startswith("/")):
-            try:
-                ctypes.CDLL(cand, ctypes.RTLD_GLOBAL)
-                break
-            except OSError:
-                continue
+    """Import pysplishsplash after loading the system's libGLdispatch globally: the wheel bundles
+    its own copy, which can crash on import next to the system's."""
+    found = ctypes.util.find_library("GLdispatch")
+    for cand in ("/lib/x86_64-linux-gnu/libGLdispatch.so.0", "/usr/lib/x86_64-linux-gnu/libGLdispatch.so.0", found):
+        if cand is None or (cand.startswith("/") and not os.path.exists(cand)):
+            continue
+        try:
+            ctypes.CDLL(cand, ctypes.RTLD_GLOBAL)
+            break
+        except OSError:
+            continue
     import pysplishsplash as sph  # noqa: PLC0415
 
     return sph
