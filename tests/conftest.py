@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+import importlib.util
+import sys
+from pathlib import Path
+from types import ModuleType
 from typing import Any
 
 import numpy as np
@@ -46,3 +50,13 @@ def all_finite(world: pourkit.World) -> bool:
         world.dense_particle_positions(),
     ]
     return all(bool(np.isfinite(a).all()) for a in arrays)
+
+
+def load_bench_module(name: str, path: Path) -> ModuleType:
+    """Imports a script of ``benches/`` (not a package) as module ``name``."""
+    spec = importlib.util.spec_from_file_location(name, path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    spec.loader.exec_module(module)
+    return module

@@ -2,29 +2,17 @@
 
 from __future__ import annotations
 
-import importlib.util
 import math
-import sys
 from pathlib import Path
-from types import ModuleType
 
 import numpy as np
 import pytest
+from conftest import load_bench_module
 
 import pourkit
 
 
-def _report() -> ModuleType:
-    path = Path(__file__).parent.parent / "benches" / "report.py"
-    spec = importlib.util.spec_from_file_location("report", path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["report"] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-report = _report()
+report = load_bench_module("report", Path(__file__).parent.parent / "benches" / "report.py")
 
 
 def test_exact_arrival_starts_after_the_free_fall_and_then_follows_the_flow() -> None:

@@ -15,29 +15,18 @@ stays green and turns red the day the model meets them (then drop the mark).
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
-import sys
 from functools import cache
 from pathlib import Path
-from types import ModuleType
 
 import pytest
+from conftest import load_bench_module
 
 SPH_DIR = Path(__file__).parent.parent / "benches" / "sph"
 
 
-def _compare() -> ModuleType:
-    spec = importlib.util.spec_from_file_location("sph_compare", SPH_DIR / "compare.py")
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["sph_compare"] = module
-    spec.loader.exec_module(module)
-    return module
-
-
-compare = _compare()
+compare = load_bench_module("sph_compare", SPH_DIR / "compare.py")
 
 SCENES = ("cup45", "cup120")
 HELD_REL = 0.15
