@@ -666,19 +666,20 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--viscosity", type=float, default=1e-6, help="kinematic viscosity (m^2/s)")
     p.add_argument("--segments", type=int, default=96, help="sides of the vessel's mesh")
     p.add_argument("--map-cell", type=float, default=None, help="volume map cell size (m)")
-    p.add_argument("--sample", type=float, default=0.02, help="time series sampling (s)")
+    p.add_argument("--sample", type=float, default=0.04, help="time series sampling (s)")
     p.add_argument("--window", type=float, default=0.05, help="outflow smoothing window (s)")
     p.add_argument("--bin", type=float, default=0.1, help="landing point time bins (s)")
     p.add_argument("--progress", type=float, default=20.0, help="seconds between progress lines")
     p.add_argument("--work", default=str(HERE / "work"), help="scratch folder (volume map caches)")
     p.add_argument("--out", default=str(HERE / "results"))
+    p.add_argument("--tag", default="", help="appended to the result's file name (e.g. _cfl05)")
     args = p.parse_args(argv)
     summary = run(args)
     out = Path(args.out)
     if args.scene == "gap" and args.gap is not None and args.gap == 0.0:
         args.scene = "gap_uncorrected"
     out.mkdir(parents=True, exist_ok=True)
-    name = out / f"{args.scene}_r{args.radius * 1e4:.0f}.json"
+    name = out / f"{args.scene}_r{args.radius * 1e4:.0f}{args.tag}.json"
     name.write_text(json.dumps(summary, separators=(",", ":")) + "\n")
     short = {k: v for k, v in summary.items() if k not in ("series", "landing_bins")}
     print(json.dumps(short, indent=1))
