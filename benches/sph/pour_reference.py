@@ -83,7 +83,7 @@ class Vessel:
     bottom_radius: float  # inner radius at the bottom (m)
     top_radius: float  # inner radius at the rim (m)
     height: float  # inner height (m)
-    wall: float = 0.005  # wall and bottom thickness (m)
+    wall: float = 0.005  # least wall and bottom thickness (m); simulated: max(this, 4 r)
 
     def radius_at(self, y: float) -> float:
         return self.bottom_radius + (self.top_radius - self.bottom_radius) * y / self.height
@@ -91,17 +91,6 @@ class Vessel:
     def slope(self) -> float:
         """Outward flare of the wall: d(radius)/dy."""
         return (self.top_radius - self.bottom_radius) / self.height
-
-    def volume_below(self, y: float) -> float:
-        r0, r1 = self.bottom_radius, self.radius_at(y)
-        return math.pi * y / 3.0 * (r0 * r0 + r0 * r1 + r1 * r1)
-
-    def fill_height(self, volume: float) -> float:
-        lo, hi = 0.0, self.height
-        for _ in range(80):
-            mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if self.volume_below(mid) < volume else (lo, mid)
-        return 0.5 * (lo + hi)
 
 
 CUP = Vessel("cup", 0.04, 0.04, 0.12)
@@ -219,7 +208,7 @@ def vessel_profile(vessel: Vessel, gap: float, wall: float) -> list[tuple[float,
     return [
         (0.0, yb_in - t),
         (r_bot + t / cos_a, yb_in - t),
-        (r_top + t / cos_a + vessel.slope() * 0.0, y_top - t),
+        (r_top + t / cos_a, y_top - t),
         (r_top, y_top),
         (r_bot, yb_in),
         (0.0, yb_in),
