@@ -177,7 +177,7 @@ def _measures(
 
 # The particle radius (in 0.1 mm) each pour's reference was taken at: the finest run of the
 # resolution study, which README.md shows converged.
-REFERENCE_RADIUS = {"cup45": 15, "cup120": 15, "bowl45": 20}
+REFERENCE_RADIUS = {"cup45": 15, "cup120": 15, "bowl45": 15}
 
 
 def reference_file(name: str) -> Path:
