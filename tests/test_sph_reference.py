@@ -59,11 +59,8 @@ def sph_measures(scene: str) -> dict[str, float]:
 # 240 Hz) when they were marked. When the lip/outflow model meets one, its xfail turns into a
 # failure (strict): delete the entry.
 KNOWN_MISSES: dict[tuple[str, str], str] = {
-    ("cup120", "held90"): "pourkit pours too early at 120 deg/s: 232 mL held at 90 deg, SPH 304 mL (-24 %)",
-    ("cup45", "peak"): "peak outflow at 45 deg/s: pourkit 527 mL/s at 94 deg, SPH 435 mL/s at 88 deg (+21 %)",
-    ("cup120", "peak"): "peak outflow at 120 deg/s: pourkit 1384 mL/s at 87 deg, SPH 981 mL/s at 105 deg (+41 %)",
-    ("cup45", "landing"): "the stream lands short at 45 deg/s: pourkit x = 147 mm, SPH x = 191 mm (44 mm)",
-    ("cup120", "landing"): "the stream lands short at 120 deg/s: pourkit x = 167 mm, SPH x = 219 mm (51 mm)",
+    ("cup45", "landing"): "the stream lands short at 45 deg/s: pourkit x = 157 mm, SPH x = 191 mm (34 mm)",
+    ("cup120", "landing"): "the stream lands short at 120 deg/s: pourkit x = 181 mm, SPH x = 219 mm (37 mm)",
 }
 
 
