@@ -59,8 +59,8 @@ def sph_measures(scene: str) -> dict[str, float]:
 # 240 Hz) when they were marked. When the lip/outflow model meets one, its xfail turns into a
 # failure (strict): delete the entry.
 KNOWN_MISSES: dict[tuple[str, str], str] = {
-    ("cup45", "landing"): "the stream lands short at 45 deg/s: pourkit x = 157 mm, SPH x = 191 mm (34 mm)",
-    ("cup120", "landing"): "the stream lands short at 120 deg/s: pourkit x = 181 mm, SPH x = 219 mm (37 mm)",
+    ("cup45", "landing"): "the stream lands short at 45 deg/s: pourkit x = 179 mm, SPH x = 191 mm (12 mm)",
+    ("cup120", "landing"): "the stream lands short at 120 deg/s: pourkit x = 205 mm, SPH x = 219 mm (13 mm)",
 }
 
 

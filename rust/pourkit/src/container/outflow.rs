@@ -153,19 +153,11 @@ fn riccati(u0: f64, alpha: f64, beta: f64, t: f64) -> f64 {
     }
 }
 
-/// `(∫ H^{3/2} ds, ∫ H ds)` along one straight rim edge of length `edge` m whose head varies
-/// linearly from `ha` to `hb` (m), over the part where the head is positive: the weir's
-/// discharge is `C_d (2/3) √(2g)` times the first summed over the rim, its mean speed that over
-/// `(2/3)` times the second summed.
-pub(crate) fn edge_flux(ha: f64, hb: f64, edge: f64) -> (f64, f64) {
-    let (flux, depth, _) = edge_integrals(ha, hb, edge);
-    (flux, depth)
-}
-
 /// `(∫ H^{3/2} ds, ∫ H ds, submerged length)` along one straight rim edge of length `edge`
-/// whose head varies linearly from `ha` to `hb`, over the part where the head is positive.
+/// whose head varies linearly from `ha` to `hb`, over the part where the head is positive: the
+/// weir's discharge is `C_d (2/3) √(2g)` times the first summed over the rim.
 /// Exact for the linear head (powers by `sqrt` only, so portable bit for bit).
-fn edge_integrals(ha: f64, hb: f64, edge: f64) -> (f64, f64, f64) {
+pub(crate) fn edge_integrals(ha: f64, hb: f64, edge: f64) -> (f64, f64, f64) {
     let p32 = |h: f64| h * h.sqrt();
     let p52 = |h: f64| h * h * h.sqrt();
     match (ha > 0.0, hb > 0.0) {
@@ -291,8 +283,8 @@ mod tests {
             .map(|i| f64::from(rim[i].distance(rim[(i + 1) % 4])))
             .collect();
         let (flux, depth) = (0..4)
-            .map(|i| edge_flux(heads[i], heads[(i + 1) % 4], edges[i]))
-            .fold((0.0, 0.0), |(f, d), (a, b)| (f + a, d + b));
+            .map(|i| edge_integrals(heads[i], heads[(i + 1) % 4], edges[i]))
+            .fold((0.0, 0.0), |(f, d), (a, b, _)| (f + a, d + b));
         let rate = WEIR_COEFFICIENT * (2.0 / 3.0) * (2.0 * 9.81_f64).sqrt() * flux;
         assert!((rate / w.rate - 1.0).abs() < 1e-12);
         assert!((rate / ((2.0 / 3.0) * depth) / w.speed - 1.0).abs() < 1e-12);

@@ -202,7 +202,7 @@ impl Step<'_> {
         let head = |i: usize| h0[i] + (h1[i] - h0[i]) * s + lift;
         let n = h0.len();
         let centre_head = lerp(a.centre_head, b.centre_head) + lift;
-        let (mut flux, mut depth) = (0.0_f64, 0.0_f64);
+        let (mut flux, mut depth, mut crest) = (0.0_f64, 0.0_f64, 0.0_f64);
         let (mut deepest, mut lip) = (0.0_f64, 0);
         let (mut wet, mut moment, mut flooded) = (0.0_f64, 0.0_f64, true);
         let (mut centroid, mut weights) = (Vec3::ZERO, 0.0_f64);
@@ -215,9 +215,10 @@ impl Step<'_> {
             }
             flooded &= head_a > 0.0;
             if weight < 1.0 && (head_a > 0.0 || head_b > 0.0) {
-                let (f, d) = outflow::edge_flux(head_a, head_b, self.rim.edges[i]);
+                let (f, d, l) = outflow::edge_integrals(head_a, head_b, self.rim.edges[i]);
                 flux += f;
                 depth += d;
+                crest += l;
             }
             if weight > 0.0 {
                 let (part, mean) = submerged([centre_head, head_a, head_b]);
@@ -235,18 +236,21 @@ impl Step<'_> {
         }
         let g = self.gravity;
         let weir_rate = outflow::WEIR_COEFFICIENT * (2.0 / 3.0) * (2.0 * g).sqrt() * flux;
+        let surface = lerp(a.area, b.area);
         let weir = if weir_rate > 0.0 && depth > 0.0 {
-            (
-                weir_rate * (1.0 - weight),
-                weir_rate / ((2.0 / 3.0) * depth),
-            )
+            // The sheet leaves at the crest's speed plus the speed at which the body of liquid
+            // comes to the crest: the discharge over the crest's length times the mean depth
+            // (never more than the crest's own).
+            let speed = weir_rate / ((2.0 / 3.0) * depth);
+            let approach = weir_rate / (crest * (volume / surface)).max(f64::MIN_POSITIVE);
+            (weir_rate * (1.0 - weight), speed + approach.min(speed))
         } else {
             (0.0, 0.0)
         };
         let window = Window {
             area: wet,
             head: if wet > 0.0 { moment / wet } else { 0.0 },
-            surface: lerp(a.area, b.area),
+            surface,
             opening: self.rim.area,
             flooded,
         };
