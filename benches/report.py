@@ -26,10 +26,12 @@ machine: medians over the measured frames.
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import json
 import math
 import platform
 import statistics
+import sys
 import time
 from collections.abc import Callable, Iterator
 from dataclasses import asdict, dataclass, field
@@ -47,6 +49,36 @@ from tqdm import tqdm  # noqa: E402
 import pourkit  # noqa: E402
 from pourkit import gltf, render  # noqa: E402
 from pourkit.scene import lab_scene  # noqa: E402
+
+
+def _sph_compare() -> Any:
+    """benches/sph/compare.py, loaded by path (benches/ is not a package)."""
+    path = Path(__file__).parent / "sph" / "compare.py"
+    spec = importlib.util.spec_from_file_location("sph_compare", path)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["sph_compare"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def sph_section() -> list[str]:
+    """Pouring from a cup tilted about its lip, and a bowl, against the committed SPlisHSPlasH
+    reference (benches/sph/): held volume, peak outflow, landing point."""
+    compare = _sph_compare()
+    parts = [
+        "## Pouring against SPH",
+        "",
+        "A cup (inner radius 40 mm, 120 mm high, 400 mL) tilted about its lip at 45 and 120 °/s "
+        "to 130°, and a flared bowl at 45 °/s, against SPlisHSPlasH (DFSPH, 1.5 mm particles, "
+        "converged; `benches/sph/README.md`); pourkit key particles at 240 Hz "
+        "(`benches/sph/compare.py`). The issue's bounds: held volume within 15 %, peak outflow "
+        "within 20 %, landing point within 10 mm.",
+        "",
+    ]
+    for name in [n for n in compare.POURS if compare.reference_file(n).exists()]:
+        parts += [compare.side_by_side(name, compare.run_pourkit(name), compare.load_reference(name)), ""]
+    return parts
 
 G = 9.81
 ML = pourkit.ML
@@ -819,6 +851,7 @@ def markdown(
             *feature_table(features),
             "",
         ]
+    parts += sph_section()
     return "\n".join(parts)
 
 
