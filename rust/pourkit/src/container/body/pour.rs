@@ -5,9 +5,10 @@ use glam::Vec3;
 
 use super::super::cavity::Widen;
 use super::super::hole::{Hole, MAX_HOLES};
+use super::super::level::Level;
 use super::super::pour_step::{self, Drains, End, Piece, Pieces, Step};
 use super::super::surface::Surface;
-use super::{Container, LIP_MARGIN};
+use super::{Container, LIP_MARGIN, level_key};
 use crate::ledger::Total;
 use crate::mix::{Composition, MAX_SPECIES};
 use crate::pose::Pose;
@@ -46,8 +47,13 @@ impl Container {
         let mut pieces = Pieces::default();
         let (mut left, drains) = step.integrate(dt, tolerance, max_piece, &mut pieces);
         self.drains = drains;
+        let mut solved = None;
         if left < volume && self.holes.is_empty() {
-            left = left.max(self.floor_after(volume, left));
+            let (floor, level) = self.floor_after(volume, left);
+            if left >= floor {
+                solved = Some(level);
+            }
+            left = left.max(floor);
         }
         let poured = volume - left;
         if poured.is_nan() || poured <= 0.0 {
@@ -63,6 +69,11 @@ impl Container {
             }
         }
         self.plume.drain(volume, self.volume());
+        if let Some(level) = solved {
+            // The level just solved for what is left: the re-level below keeps it.
+            self.level = level;
+            self.level_at = level_key(self.normal, self.volume());
+        }
         // The pieces' volumes, scaled to what was taken (to rounding, the same).
         let scale = if pieces.volume() > 0.0 {
             taken / pieces.volume()
@@ -99,14 +110,16 @@ impl Container {
     }
 
     /// The least volume a step that started with `volume` may leave when it would leave
-    /// `left`: the integration lifts every head linearly with the volume, which a cavity whose
-    /// section changes fast can carry past the rim. Where the surface holding `left` is under
-    /// no rim point now, the step has drained to a rim; it may not go below the capacity at
-    /// either end of the step (the pose moves between them along one path).
-    fn floor_after(&self, volume: f64, left: f64) -> f64 {
+    /// `left`, and the level holding `left` (solved to check it, kept for the next re-level):
+    /// the integration lifts every head linearly with the volume, which a cavity whose section
+    /// changes fast can carry past the rim. Where the surface holding `left` is under no rim
+    /// point now, the step has drained to a rim; it may not go below the capacity at either end
+    /// of the step (the pose moves between them along one path).
+    fn floor_after(&self, volume: f64, left: f64) -> (f64, Level) {
+        let level = self.surface_for(left);
         let surface = Surface {
             swirl: self.bend,
-            ..Surface::flat(self.normal, self.surface_for(left).offset, 0.0)
+            ..Surface::flat(self.normal, level.offset, 0.0)
         };
         let n = surface.normal.widen();
         let dry = self
@@ -115,14 +128,16 @@ impl Container {
             .iter()
             .all(|&p| surface.offset + surface.rise_at(p) - n.dot(p.widen()) <= 0.0);
         if !dry {
-            return 0.0;
+            return (0.0, level);
         }
-        let before = self
-            .cavity
-            .capacity(self.previous_pose.vector_in_local(Vec3::Y))
-            .0;
+        // Each capacity is a pass over the cavity: the second only where the first binds.
         let now = self.cavity.capacity(self.up).0;
-        volume.min(before).min(now)
+        if left >= now.min(volume) {
+            return (0.0, level);
+        }
+        let up_before = self.previous_pose.vector_in_local(Vec3::Y);
+        let before = self.cavity.capacity(up_before).0;
+        (volume.min(before).min(now), level)
     }
 
     /// The surface at the start of the step, holding today's volume: the level last solved
