@@ -622,7 +622,7 @@ impl PyWorld {
             cap_rings,
         };
         params.validate()?;
-        let meshes = pourkit::envelope::world_envelopes(&self.0, &params);
+        let meshes = pourkit::scene::world_envelopes(&self.0, &params);
         Ok(meshes
             .into_iter()
             .map(|(id, m)| (id.0, PyMesh(m)))
@@ -638,7 +638,7 @@ impl PyWorld {
             ..pourkit::EnvelopeParams::default()
         };
         params.validate()?;
-        Ok(PyMesh(pourkit::envelope::world_droplets(&self.0, &params)))
+        Ok(PyMesh(pourkit::scene::world_droplets(&self.0, &params)))
     }
 
     /// The liquid held by `container` as a closed mesh in world coordinates (empty when it is

@@ -270,7 +270,7 @@ fn world_meshes_draw_splash_droplets_as_liquid() {
         assert!(steps < 120, "a tap 35 cm up splashes on the ground");
     }
     let camera = camera(Vec3::new(0.0, 0.3, 0.6), Vec3::ZERO, 320, 240);
-    let drops = pourkit::envelope::world_droplets(&world, &pourkit::EnvelopeParams::default());
+    let drops = pourkit::scene::world_droplets(&world, &pourkit::EnvelopeParams::default());
     let meshes = world_meshes(&world, &camera, 0.004).expect("a valid particle size");
     assert!(
         meshes

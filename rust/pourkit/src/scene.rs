@@ -5,8 +5,9 @@
 
 use glam::{Vec2, Vec3, Vec4};
 
-use crate::envelope::{EnvelopeParams, spheres, world_droplets, world_envelopes};
+use crate::envelope::{EnvelopeParams, Outlet, droplet_envelopes, segment_envelopes, spheres};
 use crate::error::{self, PourError};
+use crate::handles::SegmentId;
 use crate::mesh::MeshBuffers;
 use crate::meshing::{container_liquid, glass};
 use crate::world::World;
@@ -188,4 +189,38 @@ pub fn ground_quad(centre: Vec3, size: f32, color: Vec4) -> MeshBuffers {
         // Counter-clockwise seen from above (+Y).
         indices: vec![[0, 3, 2], [0, 2, 1]],
     }
+}
+
+/// The envelope of every segment of `world`, in [`World::segments`] order, each with its
+/// segment's id ([`segment_envelopes`] with the world's velocities and flowing outlets).
+#[must_use]
+pub fn world_envelopes(world: &World, params: &EnvelopeParams) -> Vec<(SegmentId, MeshBuffers)> {
+    let outlets: Vec<(SegmentId, Outlet)> = world
+        .flowing_outlets()
+        .map(|(id, position, velocity, radius)| {
+            let outlet = Outlet {
+                position,
+                velocity,
+                radius,
+            };
+            (id, outlet)
+        })
+        .collect();
+    let velocity = |p: &crate::stream::KeyParticle| world.key_particle_velocity(p);
+    segment_envelopes(world.segments(), &outlets, velocity, params)
+}
+
+/// Every splash droplet of `world` ([`World::droplets`]) as one mesh ([`droplet_envelopes`]).
+///
+/// ```
+/// use pourkit::scene::world_droplets;
+/// use pourkit::{EnvelopeParams, World, WorldParams};
+/// let world = World::new(WorldParams::default())?;
+/// assert!(world_droplets(&world, &EnvelopeParams::default()).is_empty());
+/// # Ok::<(), pourkit::PourError>(())
+/// ```
+#[must_use]
+pub fn world_droplets(world: &World, params: &EnvelopeParams) -> MeshBuffers {
+    let velocity = |p: &crate::stream::KeyParticle| world.key_particle_velocity(p);
+    droplet_envelopes(world.droplets(), velocity, params)
 }

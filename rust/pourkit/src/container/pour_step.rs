@@ -263,24 +263,7 @@ impl Step<'_> {
         } else {
             self.rim.centre
         };
-        let mut holes = [(0.0, 0.0); MAX_HOLES];
-        let mut through_holes = 0.0;
-        for (i, hole) in self.holes.iter().enumerate().take(MAX_HOLES) {
-            let head = lerp(a.holes[i], b.holes[i]) + lift;
-            let (area, mean) = hole.submerged(head);
-            let window = Window {
-                area,
-                head: mean,
-                surface: window.surface,
-                opening: hole.area(),
-                flooded: false,
-            };
-            let speed = outflow::drain_speed(&window, drains.holes[i], time, g);
-            if let Some(jet) = outflow::orifice(&window, speed, g) {
-                holes[i] = (jet.rate, jet.speed);
-                through_holes += jet.rate;
-            }
-        }
+        let (holes, through_holes) = self.holes_flow(s, lift, window.surface, drains, time);
         Flow {
             rate: weir.0 + orifice.0 + through_holes,
             weir,
@@ -290,6 +273,38 @@ impl Step<'_> {
             drain: orifice.1,
             holes,
         }
+    }
+
+    /// Each hole's `(rate, speed)` at fraction `s` with every head lifted by `lift` under a
+    /// surface of area `surface`, `time` seconds after `drains`, and their total rate.
+    fn holes_flow(
+        &self,
+        s: f64,
+        lift: f64,
+        surface: f64,
+        drains: &Drains,
+        time: f64,
+    ) -> ([(f64, f64); MAX_HOLES], f64) {
+        let [a, b] = &self.ends;
+        let mut holes = [(0.0, 0.0); MAX_HOLES];
+        let mut total = 0.0;
+        for (i, hole) in self.holes.iter().enumerate().take(MAX_HOLES) {
+            let head = a.holes[i] + (b.holes[i] - a.holes[i]) * s + lift;
+            let (area, mean) = hole.submerged(head);
+            let window = Window {
+                area,
+                head: mean,
+                surface,
+                opening: hole.area(),
+                flooded: false,
+            };
+            let speed = outflow::drain_speed(&window, drains.holes[i], time, self.gravity);
+            if let Some(jet) = outflow::orifice(&window, speed, self.gravity) {
+                holes[i] = (jet.rate, jet.speed);
+                total += jet.rate;
+            }
+        }
+        (holes, total)
     }
 
     /// Integrates the held volume over the step of `dt` seconds; returns the volume left and the

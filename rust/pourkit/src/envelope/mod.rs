@@ -3,13 +3,14 @@
 //! Each segment of key particles is drawn as one closed surface ([`segment_envelope`]): a tube
 //! of `S` sides whose radius at each key particle follows the volume it stands for
 //! ([`key_radii`]), through a smooth curve, with rounded ends ahead of the head and behind the
-//! tail, or hanging from the outlet while it still flows (design.md §1, "Envelope"). The
+//! tail, or hanging from the outlet while it still flows. The
 //! envelope is built to hold the segment's volume, so what is drawn is what the ledger counts.
-//! Splash droplets, lone key particles, are closed round drops ([`world_droplets`]). The seed's
+//! Splash droplets, lone key particles, are closed round drops ([`droplet_envelopes`]). The
+//! mesher reads segments and outlets, not a world: [`crate::scene`] hands it a world's. The seed's
 //! old dense particles are drawn as [`billboards`] (its look) or small closed [`spheres`].
 //!
 //! ```
-//! use pourkit::envelope::world_envelopes;
+//! use pourkit::scene::world_envelopes;
 //! use pourkit::{EnvelopeParams, TapParams, World, WorldParams};
 //! let mut world = World::new(WorldParams::default())?;
 //! world.add_tap(TapParams::default())?;
@@ -38,7 +39,7 @@ pub use tube::{append_segment_envelope, segment_envelope};
 
 use crate::error::PourError;
 use crate::handles::SegmentId;
-use crate::world::World;
+use crate::stream::{KeyParticle, Segment};
 
 /// One key particle as the mesher sees it (head first in a slice).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -118,34 +119,25 @@ impl EnvelopeParams {
     }
 }
 
-/// The envelope of every segment of `world`, in [`World::segments`] order, each with its
-/// segment's id.
-///
-/// Velocities come from [`World::key_particle_velocity`]. A segment that a tap or a lip is still
-/// feeding hangs from that outlet (closed there by a disc of the stream's radius, design.md §1);
-/// every other end is rounded.
+/// The envelope of each of `segments`, in order, each with its segment's id: every key
+/// particle's velocity from `velocity`; a segment that an outlet of `outlets` is still feeding
+/// hangs from that outlet (closed there by a disc of the stream's radius), every other end is
+/// rounded. [`scene::world_envelopes`](crate::scene::world_envelopes) gives it a world's.
 #[must_use]
-pub fn world_envelopes(world: &World, params: &EnvelopeParams) -> Vec<(SegmentId, MeshBuffers)> {
+pub fn segment_envelopes(
+    segments: &[Segment],
+    outlets: &[(SegmentId, Outlet)],
+    velocity: impl Fn(&KeyParticle) -> Vec3,
+    params: &EnvelopeParams,
+) -> Vec<(SegmentId, MeshBuffers)> {
     let mut points = Vec::new();
-    let outlets: Vec<(SegmentId, Outlet)> = world
-        .flowing_outlets()
-        .map(|(id, position, velocity, radius)| {
-            let outlet = Outlet {
-                position,
-                velocity,
-                radius,
-            };
-            (id, outlet)
-        })
-        .collect();
-    world
-        .segments()
+    segments
         .iter()
         .map(|segment| {
             points.clear();
             points.extend(segment.particles().iter().map(|p| StreamPoint {
                 position: p.position(),
-                velocity: world.key_particle_velocity(p),
+                velocity: velocity(p),
                 volume: p.volume(),
                 color: p.color(),
             }));
@@ -158,24 +150,20 @@ pub fn world_envelopes(world: &World, params: &EnvelopeParams) -> Vec<(SegmentId
         .collect()
 }
 
-/// Every splash droplet of `world` ([`World::droplets`]) as one mesh: each droplet the
-/// envelope of a lone key particle, a closed round drop of its volume with its caps along its
-/// velocity (`params.rings_between` plays no part). Empty when none is in flight.
-///
-/// ```
-/// use pourkit::envelope::world_droplets;
-/// use pourkit::{EnvelopeParams, World, WorldParams};
-/// let world = World::new(WorldParams::default())?;
-/// assert!(world_droplets(&world, &EnvelopeParams::default()).is_empty());
-/// # Ok::<(), pourkit::PourError>(())
-/// ```
+/// Every one of `droplets` as one mesh: each the envelope of a lone key particle, a closed
+/// round drop of its volume with its caps along its velocity (from `velocity`;
+/// `params.rings_between` plays no part). Empty when there are none.
 #[must_use]
-pub fn world_droplets(world: &World, params: &EnvelopeParams) -> MeshBuffers {
+pub fn droplet_envelopes(
+    droplets: &[KeyParticle],
+    velocity: impl Fn(&KeyParticle) -> Vec3,
+    params: &EnvelopeParams,
+) -> MeshBuffers {
     let mut mesh = MeshBuffers::default();
-    for p in world.droplets() {
+    for p in droplets {
         let drop = StreamPoint {
             position: p.position(),
-            velocity: world.key_particle_velocity(p),
+            velocity: velocity(p),
             volume: p.volume(),
             color: p.color(),
         };
@@ -187,7 +175,8 @@ pub fn world_droplets(world: &World, params: &EnvelopeParams) -> MeshBuffers {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{TapParams, WorldParams};
+    use crate::scene::world_envelopes;
+    use crate::{TapParams, World, WorldParams};
 
     const G: f64 = 9.81;
     /// The steady stream's tap: height, m.

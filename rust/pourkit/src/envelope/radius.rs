@@ -1,5 +1,5 @@
 //! The radius of the envelope at each key particle: the volume it stands for, spread over the
-//! stretch of stream it covers (design.md §1: `r_i = sqrt(V_i / (π ℓ_i))`).
+//! stretch of stream it covers: `r_i = sqrt(V_i / (π ℓ_i))`.
 //!
 //! Each key particle owns half the gap to each neighbour. An end with no outlet also owns its
 //! rounded cap, whose mesh is built to hold `2/3 π r³` (a hemisphere's volume) whatever its

@@ -25,9 +25,9 @@ use proptest::test_runner::{Config, RngSeed};
 
 use super::hard_cases::sane;
 use super::*;
-use pourkit::envelope::world_envelopes;
 use pourkit::glam::{Quat, Vec4};
 use pourkit::meshing::container_liquid;
+use pourkit::scene::world_envelopes;
 use pourkit::{
     Cavity, ContainerId, ContainerParams, EnvelopeParams, LiquidParams, MeshBuffers, OneEuroParams,
     Pose, PourError, StepStats, TapId, TrackParams,

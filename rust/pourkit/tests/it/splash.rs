@@ -5,8 +5,8 @@ use std::sync::Arc;
 
 use super::*;
 use pourkit::container::Cavity;
-use pourkit::envelope::world_droplets;
 use pourkit::glam::Quat;
+use pourkit::scene::world_droplets;
 use pourkit::{BreakUpParams, EnvelopeParams, SplashParams, StepStats};
 
 /// A busy scene: two taps (one toggled), a cup under one of them that is tipped to pour into a
