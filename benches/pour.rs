@@ -1,6 +1,6 @@
 //! What pouring costs: N cups tilted 60° (and N turning, tilted from 50° to 70° and back at
 //! 0.5 Hz), each refilled by its own tap at 30 mL/s so that it pours all the time, key
-//! particles, slosh and swirl off so that only the outflow differs; the cost of one
+//! particles, slosh, swirl, splashes and break-up off so that the outflow is what differs; the cost of one
 //! `World::step(1/60)` for N = 1, 10, 100 after 3 s of pouring. Throughput is N, so criterion
 //! reports the cost per pouring container too. The same file runs on an older core (it uses
 //! only the public API of then and now), so the outflow step's cost is measured as a
@@ -13,7 +13,9 @@ use std::sync::Arc;
 use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use pourkit::container::{Cavity, ContainerParams};
 use pourkit::glam::{Quat, Vec3};
-use pourkit::{FallingModel, LiquidParams, Pose, TapParams, World, WorldParams};
+use pourkit::{
+    BreakUpParams, FallingModel, LiquidParams, Pose, SplashParams, TapParams, World, WorldParams,
+};
 
 const FRAME: f64 = 1.0 / 60.0;
 
@@ -35,6 +37,14 @@ fn pouring(n: usize, turning: bool) -> (World, Vec<pourkit::ContainerId>) {
             slosh: false,
             swirl: false,
             ..LiquidParams::default()
+        },
+        splash: SplashParams {
+            enabled: false,
+            ..SplashParams::default()
+        },
+        break_up: BreakUpParams {
+            enabled: false,
+            ..BreakUpParams::default()
         },
         ..WorldParams::default()
     };
