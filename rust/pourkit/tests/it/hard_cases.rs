@@ -12,14 +12,15 @@ use pourkit::glam::Quat;
 
 const R: f32 = 0.04;
 const H: f32 = 0.1;
-const MODELS: [FallingModel; 2] = [FallingModel::KeyParticles, FallingModel::DenseParticles];
+pub const MODELS: [FallingModel; 2] = [FallingModel::KeyParticles, FallingModel::DenseParticles];
 
 /// Sharp-crested weir: Q = C_d (2/3) √(2g) L H^{3/2}, with the core's documented C_d = 0.62.
 fn weir_factor() -> f64 {
     0.62 * (2.0 / 3.0) * (2.0 * 9.81_f64).sqrt()
 }
 
-fn world_with(model: FallingModel) -> World {
+/// A world of `model` with 20 dense particles per mL.
+pub fn world_with(model: FallingModel) -> World {
     World::new(WorldParams {
         model,
         particles_per_ml: 20.0,

@@ -3,22 +3,11 @@
 
 use std::sync::Arc;
 
-use super::hard_cases::sane;
+use super::hard_cases::{MODELS, sane, world_with};
 use super::*;
 use pourkit::container::Cavity;
 use pourkit::glam::Quat;
 use pourkit::{ContainerId, LiquidParams};
-
-const MODELS: [FallingModel; 2] = [FallingModel::KeyParticles, FallingModel::DenseParticles];
-
-fn world_with(model: FallingModel) -> World {
-    World::new(WorldParams {
-        model,
-        particles_per_ml: 20.0,
-        ..WorldParams::default()
-    })
-    .expect("world")
-}
 
 /// issue 11: a nearly full cup shaken by 2 mm under a tap threw liquid at 1e6 m/s (the heap
 /// over a full cavity stood over a section of area 0).
