@@ -385,7 +385,7 @@ def arrival_error(model: str, **params: float) -> float:
 @dataclass
 class LevelCase:
     name: str
-    container: Callable[[], pourkit.Container]
+    container: Callable[[], pourkit.Cavity]
     tilt_degrees: float
     #: Fill fractions of the cavity to test; each must keep the surface on the side walls.
     fills: tuple[float, ...]

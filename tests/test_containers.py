@@ -35,10 +35,10 @@ def test_container_meshes_read_back() -> None:
     assert rim.shape == (32, 3)
     assert np.allclose(rim[:, 1], 0.1)
     assert len(cup.opening_faces()) > 0
-    again = pourkit.Container.from_mesh(vertices, faces, opening=cup.opening_faces().tolist())
+    again = pourkit.Cavity.from_mesh(vertices, faces, opening=cup.opening_faces().tolist())
     assert again.volume == pytest.approx(cup.volume, rel=1e-12)
     # float64 vertices and int64 faces (what trimesh gives) are taken as well.
-    assert pourkit.Container.from_mesh(vertices.astype(np.float64), faces.astype(np.int64)).volume == pytest.approx(
+    assert pourkit.Cavity.from_mesh(vertices.astype(np.float64), faces.astype(np.int64)).volume == pytest.approx(
         cup.volume, rel=1e-6
     )
 
@@ -47,13 +47,13 @@ def test_bad_meshes_are_refused_clearly() -> None:
     cup = pourkit.Cup(radius=0.04, height=0.1, segments=16)
     vertices, faces = cup.vertices(), cup.faces()
     with pytest.raises(ValueError, match="watertight|edge"):
-        pourkit.Container.from_mesh(vertices, faces[1:])
+        pourkit.Cavity.from_mesh(vertices, faces[1:])
     with pytest.raises(ValueError, match="faces\\[0\\]|vertex"):
-        pourkit.Container.from_mesh(vertices, np.vstack([[0, 1, 10_000], faces[1:]]))
+        pourkit.Cavity.from_mesh(vertices, np.vstack([[0, 1, 10_000], faces[1:]]))
     with pytest.raises(ValueError, match="shape"):
-        pourkit.Container.from_mesh(vertices[:, :2], faces)
+        pourkit.Cavity.from_mesh(vertices[:, :2], faces)
     with pytest.raises(ValueError, match="opening"):
-        pourkit.Container.from_mesh(vertices, faces, opening=[len(faces) + 5])
+        pourkit.Cavity.from_mesh(vertices, faces, opening=[len(faces) + 5])
     with pytest.raises(ValueError, match="radius"):
         pourkit.Cup(radius=-0.04, height=0.1)
     with pytest.raises(ValueError, match="height"):
@@ -67,7 +67,7 @@ def test_trimesh_like_objects_are_accepted() -> None:
         vertices = cup.vertices().astype(np.float64)
         faces = cup.faces().astype(np.int64)
 
-    assert pourkit.Container.from_trimesh(MeshLike()).volume == pytest.approx(cup.volume, rel=1e-6)
+    assert pourkit.Cavity.from_trimesh(MeshLike()).volume == pytest.approx(cup.volume, rel=1e-6)
 
 
 def test_a_tap_fills_a_cup_and_the_ledger_holds_it() -> None:

@@ -72,7 +72,7 @@ def test_bad_flow_rate_change(busy_world: pourkit.World) -> None:
     before = snapshot(busy_world)
     for rate in (-1.0, NAN, INF):
         with pytest.raises(ValueError, match="flow_rate"):
-            busy_world.set_flow_rate(tap, rate)
+            busy_world.set_tap_flow_rate(tap, rate)
     assert snapshot(busy_world) == before
 
 
@@ -80,11 +80,14 @@ def test_unknown_tap_is_a_key_error(busy_world: pourkit.World) -> None:
     tap = busy_world.add_tap((0.0, 1.0, 0.0))
     busy_world.remove_tap(tap)
     before = snapshot(busy_world)
-    for call in (busy_world.open, busy_world.close, busy_world.is_open, busy_world.remove_tap):
+    for call in (busy_world.is_open, busy_world.remove_tap):
         with pytest.raises(KeyError, match="unknown tap"):
             call(tap)
+    for open_ in (True, False):
+        with pytest.raises(KeyError, match="unknown tap"):
+            busy_world.set_tap_open(tap, open_)
     with pytest.raises(KeyError):
-        busy_world.set_flow_rate(tap, 1e-6)
+        busy_world.set_tap_flow_rate(tap, 1e-6)
     assert snapshot(busy_world) == before
 
 
@@ -96,4 +99,4 @@ def test_wrong_types_are_type_errors(busy_world: pourkit.World) -> None:
     with pytest.raises(ValueError, match="position"):
         busy_world.add_tap((0.0, 1.0))  # type: ignore[arg-type]
     with pytest.raises(TypeError):
-        busy_world.open(3)  # type: ignore[arg-type]
+        busy_world.set_tap_open(3, True)  # type: ignore[arg-type]

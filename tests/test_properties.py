@@ -47,7 +47,7 @@ class Scene:
 
     world: dict[str, Any]
     taps: list[dict[str, Any]]
-    containers: list[tuple[pourkit.Container, dict[str, Any]]]
+    containers: list[tuple[pourkit.Cavity, dict[str, Any]]]
 
 
 @dataclass
@@ -97,7 +97,7 @@ def rotations(draw: st.DrawFn) -> Quat:
 
 
 @st.composite
-def shapes(draw: st.DrawFn) -> pourkit.Container:
+def shapes(draw: st.DrawFn) -> pourkit.Cavity:
     radius, height = draw(coordinate(0.02, 0.08)), draw(coordinate(0.05, 0.15))
     segments = draw(st.integers(8, 24))
     kind = draw(st.sampled_from(["cup", "beaker", "cone", "box"]))
@@ -219,9 +219,9 @@ def apply(world: pourkit.World, ids: Ids, call: Call) -> None:
         world.feed_track(target, np.array(rows, dtype=np.float64))
         ids.fed[target] = time
     elif name == "open":
-        (world.open if args[0] else world.close)(target)
+        world.set_tap_open(target, args[0])
     elif name == "set_flow_rate":
-        world.set_flow_rate(target, *args)
+        world.set_tap_flow_rate(target, *args)
     elif name == "remove_tap":
         world.remove_tap(target)
         pool.remove(target)
@@ -377,7 +377,7 @@ def bad_calls(draw: st.DrawFn) -> tuple[str, Callable[[pourkit.World, Ids], obje
         return kind, lambda w, ids: w.add_tap(**args), ValueError
     if kind == "flow_rate":
         rate = draw(st.one_of(negative, non_finite))
-        return kind, lambda w, ids: w.set_flow_rate(ids.taps[0], rate), ValueError
+        return kind, lambda w, ids: w.set_tap_flow_rate(ids.taps[0], rate), ValueError
     if kind == "set_pose":
         position, rotation = draw(st.one_of(st.tuples(bad_points(), rotations()), st.tuples(points(), bad_rotations)))
         return kind, lambda w, ids: w.set_pose(ids.containers[0], position, rotation), ValueError
@@ -425,12 +425,14 @@ def bad_calls(draw: st.DrawFn) -> tuple[str, Callable[[pourkit.World, Ids], obje
         }
         return kind, lambda w, ids: w.add_container(cup, **faults[fault]), ValueError
     if kind == "stale_tap":
-        method = draw(st.sampled_from(["open", "close", "is_open", "remove_tap", "set_flow_rate"]))
+        method = draw(st.sampled_from(["set_tap_open", "is_open", "remove_tap", "set_tap_flow_rate"]))
 
         def stale_tap(w: pourkit.World, ids: Ids) -> None:
             tap = ids.taps[-1]
-            if method == "set_flow_rate":
-                w.set_flow_rate(tap, 1e-6)
+            if method == "set_tap_flow_rate":
+                w.set_tap_flow_rate(tap, 1e-6)
+            elif method == "set_tap_open":
+                w.set_tap_open(tap, True)
             else:
                 getattr(w, method)(tap)
 
@@ -460,7 +462,7 @@ def _tap_at_a_number(w: pourkit.World, ids: Ids) -> None:
 
 
 def _open_an_int(w: pourkit.World, ids: Ids) -> None:
-    w.open(3)  # type: ignore[arg-type]
+    w.set_tap_open(3, True)  # type: ignore[arg-type]
 
 
 def _pose_of_a_string(w: pourkit.World, ids: Ids) -> None:

@@ -72,7 +72,7 @@ def test_a_stream_cut_from_its_tap_breaks_into_drops() -> None:
         tap = world.add_tap((0.0, 2.0, 0.0))
         for _ in range(25):
             world.step(1 / 60)
-        world.close(tap)
+        world.set_tap_open(tap, False)
         world.step(1 / 60)
         counts[break_up] = (world.segment_count, world.key_particle_volumes().sum())
     assert counts[False][0] == 1

@@ -43,7 +43,7 @@ def test_key_particle_follows_the_closed_form_parabola() -> None:
     direction = np.array([1.0, 1.0, 0.0]) / np.sqrt(2.0)
     tap = world.add_tap(tuple(p0), direction=tuple(direction), speed=2.0, flow_rate=1e-6)
     world.step(1 / 90)
-    world.close(tap)
+    world.set_tap_open(tap, False)
     born = world.time
     for _ in range(90):
         world.step(1 / 90)
@@ -59,11 +59,11 @@ def test_closing_and_reopening_makes_two_segments() -> None:
     tap = world.add_tap((0.0, 1.0, 0.0))
     for _ in range(10):
         world.step(1 / 60)
-    world.close(tap)
+    world.set_tap_open(tap, False)
     assert not world.is_open(tap)
     for _ in range(5):
         world.step(1 / 60)
-    world.open(tap)
+    world.set_tap_open(tap, True)
     for _ in range(5):
         world.step(1 / 60)
     assert world.segment_count == 2
@@ -83,9 +83,9 @@ def test_ledger_balances_at_every_step(model: str) -> None:
     rng = np.random.default_rng(4)
     for i in range(3600):
         if i % 90 == 0:
-            world.close(a) if world.is_open(a) else world.open(a)
+            world.set_tap_open(a, False) if world.is_open(a) else world.set_tap_open(a, True)
         if i % 200 == 0:
-            world.set_flow_rate(b, float(rng.uniform(0.0, 50 * pourkit.ML)))
+            world.set_tap_flow_rate(b, float(rng.uniform(0.0, 50 * pourkit.ML)))
         world.step(float(rng.uniform(1 / 144, 1 / 30)))
         ledger = world.ledger()
         assert ledger.relative_imbalance < 1e-12, (i, ledger)
@@ -115,9 +115,9 @@ def scripted(seed: int) -> pourkit.World:
     tap = world.add_tap((0.0, 0.5, 0.0), direction=(0.2, -1.0, 0.0))
     for i in range(170):
         if i == 100:
-            world.close(tap)
+            world.set_tap_open(tap, False)
         if i == 150:
-            world.open(tap)
+            world.set_tap_open(tap, True)
         world.step(1 / 60 if i % 3 else 1 / 25)
     assert world.dense_particle_count > 0
     return world
@@ -135,7 +135,7 @@ def test_removed_tap_stops_and_its_id_is_refused() -> None:
     world.remove_tap(tap)
     assert world.taps() == []
     with pytest.raises(KeyError, match="unknown tap"):
-        world.open(tap)
+        world.set_tap_open(tap, True)
     emitted = world.ledger().emitted
     world.step(1 / 60)
     assert world.ledger().emitted == emitted
@@ -167,3 +167,19 @@ def test_step_returns_what_it_did() -> None:
     assert stats.emitted == world.ledger().emitted
     assert stats.key_particles == world.key_particle_count and stats.segments == world.segment_count
     assert stats.spilled == stats.caught == stats.poured == 0.0
+
+
+def test_old_names_still_work_and_say_what_replaces_them() -> None:
+    world = pourkit.World()
+    tap = world.add_tap((0.0, 0.3, 0.0))
+    with pytest.warns(DeprecationWarning, match="set_tap_open"):
+        world.close(tap)
+    assert not world.is_open(tap)
+    with pytest.warns(DeprecationWarning, match="set_tap_open"):
+        world.open(tap)
+    assert world.is_open(tap)
+    with pytest.warns(DeprecationWarning, match="set_tap_flow_rate"):
+        world.set_flow_rate(tap, 1e-6)
+    with pytest.warns(DeprecationWarning, match="pourkit.Cavity"):
+        shape = pourkit.Container
+    assert shape is pourkit.Cavity

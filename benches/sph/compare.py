@@ -61,7 +61,7 @@ class Pour:
     def end_time(self) -> float:
         return self.max_deg / self.rate_deg_s + self.hold_s
 
-    def shape(self) -> pourkit.Container:
+    def shape(self) -> pourkit.Cavity:
         if self.bottom_radius == self.top_radius:
             return pourkit.Cup(radius=self.top_radius, height=self.height)
         return pourkit.Cone(bottom_radius=self.bottom_radius, top_radius=self.top_radius, height=self.height)

@@ -16,7 +16,7 @@ True
 from typing import Final
 
 from pourkit._core import (
-    Container,
+    Cavity,
     ContainerId,
     ContainerState,
     Ledger,
@@ -40,8 +40,8 @@ __all__ = [
     "Beaker",
     "Box",
     "Camera",
+    "Cavity",
     "Cone",
-    "Container",
     "ContainerId",
     "ContainerState",
     "Cup",
@@ -61,3 +61,18 @@ __all__ = [
     "render_png",
     "save_track_csv",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """Old names that still work, with a ``DeprecationWarning`` saying what replaces them."""
+    if name == "Container":
+        import warnings
+
+        warnings.warn(
+            "pourkit.Container is deprecated: the shape is pourkit.Cavity (as in the core); "
+            "a placed container is a pourkit.ContainerId",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return Cavity
+    raise AttributeError(f"module 'pourkit' has no attribute {name!r}")

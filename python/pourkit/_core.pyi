@@ -7,7 +7,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
-    "Container",
+    "Cavity",
     "ContainerId",
     "ContainerState",
     "Ledger",
@@ -51,24 +51,24 @@ class ContainerId:
     def __hash__(self) -> int: ...
 
 @final
-class Container:
+class Cavity:
     """The shape of a container's cavity: a closed, watertight mesh (container frame, Y up
     when upright, bottom at y = 0) whose top faces are the opening."""
 
     @staticmethod
-    def cup(radius: float, height: float, segments: int = 64) -> Container: ...
+    def cup(radius: float, height: float, segments: int = 64) -> Cavity: ...
     @staticmethod
-    def beaker(radius: float, height: float, spout_depth: float = 0.005, segments: int = 64) -> Container: ...
+    def beaker(radius: float, height: float, spout_depth: float = 0.005, segments: int = 64) -> Cavity: ...
     @staticmethod
-    def cone(bottom_radius: float, top_radius: float, height: float, segments: int = 64) -> Container: ...
+    def cone(bottom_radius: float, top_radius: float, height: float, segments: int = 64) -> Cavity: ...
     @staticmethod
-    def box(size: _Vec3) -> Container: ...
+    def box(size: _Vec3) -> Cavity: ...
     @staticmethod
-    def from_mesh(vertices: _Array, faces: _Array, opening: list[int] | None = None) -> Container:
+    def from_mesh(vertices: _Array, faces: _Array, opening: list[int] | None = None) -> Cavity:
         """Any closed, watertight, consistently oriented mesh; ``opening`` lists the faces of
         the opening (None: the faces at the top that face up). A bad mesh raises ValueError."""
     @staticmethod
-    def from_trimesh(mesh: object, opening: list[int] | None = None) -> Container:
+    def from_trimesh(mesh: object, opening: list[int] | None = None) -> Cavity:
         """The same from a ``trimesh.Trimesh``."""
     @property
     def volume(self) -> float:
@@ -377,14 +377,19 @@ class World:
         """Removes a tap; its falling liquid falls on, dense volume still in its outlet is released. An unknown tap raises KeyError."""
     def taps(self) -> list[TapId]:
         """The taps of the world, in the order they were added."""
-    def open(self, tap: TapId) -> None:
-        """Opens ``tap``: it emits ``flow_rate`` m³/s from the next step, starting a new segment."""
-    def close(self, tap: TapId) -> None:
-        """Closes ``tap``: it stops emitting; what it emitted falls on. Reopened, it starts a new segment."""
+    def set_tap_open(self, tap: TapId, open: bool) -> None:
+        """Opens (``open=True``) or closes ``tap``: open, it emits ``flow_rate`` m³/s from the next
+        step, starting a new segment; closed, what it emitted falls on."""
     def is_open(self, tap: TapId) -> bool:
         """Whether ``tap`` is open."""
-    def set_flow_rate(self, tap: TapId, flow_rate: float) -> None:
+    def set_tap_flow_rate(self, tap: TapId, flow_rate: float) -> None:
         """Sets what ``tap`` emits, m³/s (finite, >= 0; 0 emits nothing)."""
+    def open(self, tap: TapId) -> None:
+        """Deprecated: ``set_tap_open(tap, True)``."""
+    def close(self, tap: TapId) -> None:
+        """Deprecated: ``set_tap_open(tap, False)``."""
+    def set_flow_rate(self, tap: TapId, flow_rate: float) -> None:
+        """Deprecated: ``set_tap_flow_rate(tap, flow_rate)``."""
     def step(self, dt: float) -> StepStats:
         """Advances by ``dt`` seconds (any positive, finite length); returns what the step did."""
     @property
@@ -429,7 +434,7 @@ class World:
         """Where the world's liquid is, m³: initial + emitted = held + falling + spilled."""
     def add_container(
         self,
-        container: Container,
+        cavity: Cavity,
         *,
         position: _Vec3 = ...,
         rotation: _Quat = ...,
@@ -441,8 +446,9 @@ class World:
         max_extrapolation: float | None = None,
         holes: Sequence[tuple[_Vec3, _Vec3, float]] | None = None,
     ) -> ContainerId:
-        """Adds a container at ``position`` (m) and ``rotation`` (quaternion x, y, z, w; default
-        identity) holding ``volume`` m³ of liquid of ``color``. ``filter`` smooths fed poses;
+        """Adds a container of ``cavity`` (a shape: ``pourkit.Cup(...)`` and the like) at
+        ``position`` (m) and ``rotation`` (quaternion x, y, z, w; default identity) holding
+        ``volume`` m³ of liquid of ``color``. ``filter`` smooths fed poses;
         ``max_extrapolation`` (s, default 0.05) is how long a late track is extrapolated.
         ``holes``: up to 4 round holes in its wall, each ``(centre, normal, radius)`` in the
         container's frame (m, outward, m), draining by the orifice law as their own streams."""

@@ -14,20 +14,15 @@ use crate::errors::Result;
 /// The shape of a container's cavity: a closed, watertight mesh in the container's frame
 /// (Y up when upright) whose top faces are the opening. Make one with a constructor, then give
 /// it to `World.add_container` (one shape can serve many containers).
-#[pyclass(
-    name = "Container",
-    module = "pourkit._core",
-    frozen,
-    skip_from_py_object
-)]
-pub(crate) struct PyContainer(pub Arc<Cavity>);
+#[pyclass(name = "Cavity", module = "pourkit._core", frozen, skip_from_py_object)]
+pub(crate) struct PyCavity(pub Arc<Cavity>);
 
-fn wrap(cavity: std::result::Result<Cavity, pourkit::PourError>) -> Result<PyContainer> {
-    Ok(cavity.map(|c| PyContainer(Arc::new(c)))?)
+fn wrap(cavity: std::result::Result<Cavity, pourkit::PourError>) -> Result<PyCavity> {
+    Ok(cavity.map(|c| PyCavity(Arc::new(c)))?)
 }
 
 #[pymethods]
-impl PyContainer {
+impl PyCavity {
     /// A cylinder cup of `radius` and `height` (m), bottom at y = 0.
     #[staticmethod]
     #[pyo3(signature = (radius, height, segments = 64))]

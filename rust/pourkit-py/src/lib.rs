@@ -19,7 +19,7 @@ mod _core {
     use pyo3::prelude::*;
 
     #[pymodule_export]
-    use crate::container::{PyContainer, PyOneEuro};
+    use crate::container::{PyCavity, PyOneEuro};
     #[pymodule_export]
     use crate::ledger::PyLedger;
     #[pymodule_export]

@@ -12,13 +12,21 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::collections::HashMap;
 
-use crate::container::{PyContainer, PyOneEuro};
+use crate::container::{PyCavity, PyOneEuro};
 use crate::convert;
 use crate::errors::{Error, Result};
 use crate::ledger::PyLedger;
 use crate::mesh::PyMesh;
 use crate::snapshot::PyContainerState;
 use crate::stats::PyStepStats;
+
+/// Warns with `message` (a ``DeprecationWarning`` at the caller's line): an old name that
+/// still works says what replaces it.
+fn deprecated(py: Python<'_>, message: &std::ffi::CStr) -> Result<()> {
+    let category = py.get_type::<pyo3::exceptions::PyDeprecationWarning>();
+    PyErr::warn(py, category.as_any(), message, 1)?;
+    Ok(())
+}
 
 /// A hole as Python gives it: `(centre, normal, radius)`, container frame (m, outward, m).
 type HoleArgs = ([f32; 3], [f32; 3], f32);
@@ -482,15 +490,10 @@ impl PyWorld {
         self.0.taps().map(|(id, _)| PyTapId(id)).collect()
     }
 
-    /// Opens ``tap``: it emits ``flow_rate`` m³/s from the next step, starting a new segment.
-    fn open(&mut self, tap: PyTapId) -> Result<()> {
-        Ok(self.0.set_tap_open(tap.0, true)?)
-    }
-
-    /// Closes ``tap``: it stops emitting; what it emitted falls on. Reopened, it starts a new
-    /// segment.
-    fn close(&mut self, tap: PyTapId) -> Result<()> {
-        Ok(self.0.set_tap_open(tap.0, false)?)
+    /// Opens (``open=True``) or closes ``tap``: open, it emits ``flow_rate`` m³/s from the next
+    /// step, starting a new segment; closed, what it emitted falls on.
+    fn set_tap_open(&mut self, tap: PyTapId, open: bool) -> Result<()> {
+        Ok(self.0.set_tap_open(tap.0, open)?)
     }
 
     /// Whether ``tap`` is open.
@@ -499,8 +502,35 @@ impl PyWorld {
     }
 
     /// Sets what ``tap`` emits, m³/s (finite, >= 0; 0 emits nothing).
-    fn set_flow_rate(&mut self, tap: PyTapId, flow_rate: f64) -> Result<()> {
+    fn set_tap_flow_rate(&mut self, tap: PyTapId, flow_rate: f64) -> Result<()> {
         Ok(self.0.set_tap_flow_rate(tap.0, flow_rate)?)
+    }
+
+    /// Deprecated: ``set_tap_open(tap, True)``.
+    fn open(&mut self, py: Python<'_>, tap: PyTapId) -> Result<()> {
+        deprecated(
+            py,
+            c"World.open(tap) is deprecated: use World.set_tap_open(tap, True)",
+        )?;
+        self.set_tap_open(tap, true)
+    }
+
+    /// Deprecated: ``set_tap_open(tap, False)``.
+    fn close(&mut self, py: Python<'_>, tap: PyTapId) -> Result<()> {
+        deprecated(
+            py,
+            c"World.close(tap) is deprecated: use World.set_tap_open(tap, False)",
+        )?;
+        self.set_tap_open(tap, false)
+    }
+
+    /// Deprecated: ``set_tap_flow_rate(tap, flow_rate)``.
+    fn set_flow_rate(&mut self, py: Python<'_>, tap: PyTapId, flow_rate: f64) -> Result<()> {
+        deprecated(
+            py,
+            c"World.set_flow_rate(tap, q) is deprecated: use World.set_tap_flow_rate(tap, q)",
+        )?;
+        self.set_tap_flow_rate(tap, flow_rate)
     }
 
     /// Advances by ``dt`` seconds (any positive, finite length).
@@ -786,14 +816,15 @@ impl PyWorld {
         }
     }
 
-    /// Adds a container at ``position`` (m) and ``rotation`` (quaternion x, y, z, w; default
-    /// identity) holding ``volume`` m³ of liquid of ``color``. ``filter`` smooths fed poses;
+    /// Adds a container of ``cavity`` (a shape: ``pourkit.Cup(...)`` and the like) at
+    /// ``position`` (m) and ``rotation`` (quaternion x, y, z, w; default identity) holding
+    /// ``volume`` m³ of liquid of ``color``. ``filter`` smooths fed poses;
     /// ``max_extrapolation`` (s, default 0.05) is how long a late track is extrapolated.
     /// ``holes``: up to 4 round holes in its wall, each ``(centre, normal, radius)`` in the
     /// container's frame (m, outward, m), draining by the orifice law as their own streams.
     #[pyo3(
         signature = (
-            container,
+            cavity,
             *,
             position = [0.0, 0.0, 0.0],
             rotation = [0.0, 0.0, 0.0, 1.0],
@@ -805,14 +836,14 @@ impl PyWorld {
             max_extrapolation = None,
             holes = None,
         ),
-        text_signature = "($self, container, *, position=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0, 1.0), \
+        text_signature = "($self, cavity, *, position=(0.0, 0.0, 0.0), rotation=(0.0, 0.0, 0.0, 1.0), \
             volume=0.0, color=(0.55, 0.75, 0.95, 0.5), species=None, name=None, filter=None, \
             max_extrapolation=None, holes=None)"
     )]
     #[allow(clippy::too_many_arguments)]
     fn add_container(
         &mut self,
-        container: &PyContainer,
+        cavity: &PyCavity,
         position: [f32; 3],
         rotation: [f32; 4],
         volume: f64,
@@ -827,7 +858,7 @@ impl PyWorld {
         let count = self.0.containers().count();
         let params = ContainerParams {
             name: name.unwrap_or_else(|| format!("container {count}")),
-            cavity: container.0.clone(),
+            cavity: cavity.0.clone(),
             pose: pourkit::Pose::try_new(Vec3::from_array(position), Quat::from_array(rotation))?,
             volume,
             color: Vec4::from_array(color),
