@@ -14,7 +14,8 @@
 //!   the orifice law through the submerged part of the opening where it faces sideways or down
 //!   (blended over ±6° about a vertical opening); see [`outflow`](super::outflow).
 //! - **The integration** is Bogacki–Shampine's embedded 3(2) pair (*Appl. Math. Lett.* 2(4),
-//!   1989) with error control on the volume, so the volume poured between two times is the
+//!   1989) with error control on the volume (1e-8 of the cavity plus 1e-3 of what a sub-step
+//!   pours), so the volume poured between two times is the
 //!   same at any frame size to the tolerance; a fixed pose gives the exact drain of the model
 //!   (e.g. Torricelli's `√h` falling linearly in time).
 //! - **Where it leaves.** Each accepted sub-step is one emission, at the lip's place at the
@@ -42,7 +43,7 @@ const TURN_PER_PIECE: f32 = 0.052;
 /// ... and this many metres of travel of the opening's centre.
 const TRAVEL_PER_PIECE: f32 = 0.005;
 /// ... plus this fraction of the volume the sub-step pours.
-const RELATIVE_TOLERANCE: f64 = 1e-5;
+const RELATIVE_TOLERANCE: f64 = 1e-3;
 /// The integration gives up refining after this many tries and finishes the step at the last
 /// rate it measured.
 const MAX_TRIES: usize = 200;
