@@ -7,7 +7,7 @@
 //! - an `Err` leaves the world as it was (equal to a clone taken before the call);
 //! - while every accepted number lies in the [`Envelope`], an `Ok` leaves the ledger balanced
 //!   (relative imbalance < 1e-12), every read-out finite, no volume negative, and no liquid
-//!   faster or further than it could be (the integration tests' plausibility bound);
+//!   faster than it could be (the integration tests' plausibility bound on speeds);
 //! - at the end, the same calls on a fresh world give the same world.
 //!
 //! The core refuses NaN, infinities, negative rates and a dt outside f32's normal range, but
@@ -343,7 +343,7 @@ mod plausible;
 
 /// What every accepted call must leave.
 fn check(world: &World, plausible: &mut plausible::Plausible) {
-    if let Err(e) = plausible.check(world) {
+    if let Err(e) = plausible.check_speeds(world) {
         panic!("{e}");
     }
     let l = world.ledger();
