@@ -105,6 +105,11 @@ impl Rim {
     pub(crate) fn area(&self) -> f64 {
         self.area
     }
+
+    /// The rim's centre (the mean of its points), cavity frame.
+    pub(crate) fn centre(&self) -> Vec3 {
+        self.centre
+    }
 }
 
 /// One end of a step: the free surface that holds the step's starting volume, seen from the
@@ -132,15 +137,14 @@ pub(crate) struct Flow {
     pub rate: f64,
     /// The weir's part, m³/s, and its mean speed, m/s.
     pub weir: (f64, f64),
-    /// The orifice's part, m³/s, and its jet speed, m/s.
+    /// The orifice's part, m³/s, and the speed through the opening, m/s (the draining
+    /// column's state, carried to the next sub-step).
     pub orifice: (f64, f64),
     /// The rim point under the deepest head.
     pub lip: usize,
     /// The middle of the submerged part of the opening, cavity frame, m.
     pub window: Vec3,
-    /// The speed of the liquid through the opening (the column's state), m/s.
-    pub drain: f64,
-    /// Each hole's discharge (m³/s) and speed through it (m/s, the state as `drain`).
+    /// Each hole's discharge (m³/s) and speed through it (m/s, the state as the opening's).
     pub holes: [(f64, f64); MAX_HOLES],
 }
 
@@ -271,7 +275,6 @@ impl Step<'_> {
             orifice,
             lip,
             window: middle,
-            drain: orifice.1,
             holes,
         }
     }
@@ -369,7 +372,7 @@ impl Step<'_> {
                 k1 = k4;
                 start = Drains {
                     from: s,
-                    opening: end.drain,
+                    opening: end.orifice.1,
                     holes: end.holes.map(|(_, speed)| speed),
                 };
             }
@@ -459,11 +462,6 @@ pub(crate) fn max_piece(from: &Pose, to: &Pose, centre: Vec3) -> f64 {
 /// The tolerance of one sub-step for a cavity of `volume` m³.
 pub(crate) fn tolerance(volume: f64) -> f64 {
     TOLERANCE * volume
-}
-
-/// The rim's centre, cavity frame.
-pub(crate) fn rim_centre(rim: &Rim) -> Vec3 {
-    rim.centre
 }
 
 /// How much of the flow the orifice law gives at `facing` (the opening's normal against up):

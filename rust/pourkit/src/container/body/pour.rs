@@ -41,7 +41,7 @@ impl Container {
             volume,
             gravity,
         };
-        let centre = pour_step::rim_centre(&self.rim);
+        let centre = self.rim.centre();
         let max_piece = pour_step::max_piece(&self.previous_pose, &self.pose, centre);
         let tolerance = pour_step::tolerance(self.cavity.volume());
         let mut pieces = Pieces::default();
@@ -183,7 +183,7 @@ impl Container {
             *h = head(hole.centre);
         }
         End {
-            centre_head: head(pour_step::rim_centre(&self.rim)),
+            centre_head: head(self.rim.centre()),
             lift: 1.0 / (area * vertical),
             area,
             facing: f64::from(self.rim.normal().dot(up)),
