@@ -45,7 +45,14 @@ def _container(world: pourkit.World, c: pourkit.ContainerId) -> tuple[object, ..
         world.pose(c),
         world.velocity(c),
     )
-    return (c, *(_bytes(v) for v in values))
+    return (repr(c), *(_bytes(v) for v in values))
+
+
+def _ledger(ledger: pourkit.Ledger) -> tuple[object, ...]:
+    """A ledger as plain values: handles are their world's, so another world's compare unequal;
+    their ``repr`` (the slot) is what two worlds made alike share."""
+    totals = (ledger.initial, ledger.emitted, ledger.held, ledger.falling, ledger.spilled)
+    return (*totals, tuple(sorted((repr(c), v) for c, v in ledger.held_by.items())))
 
 
 def snapshot(world: pourkit.World) -> tuple[object, ...]:
@@ -69,10 +76,9 @@ def snapshot(world: pourkit.World) -> tuple[object, ...]:
     )
     return (
         world.time,
-        world.ledger(),
-        world.ledger().held_by,
-        tuple(world.species_ledger(name) for name in world.species),
-        tuple((t, world.is_open(t)) for t in world.taps()),
+        _ledger(world.ledger()),
+        tuple(_ledger(world.species_ledger(name)) for name in world.species),
+        tuple((repr(t), world.is_open(t)) for t in world.taps()),
         tuple(_container(world, c) for c in world.containers()),
         *(_bytes(a) for a in arrays),
     )

@@ -27,7 +27,7 @@ def test_delivery_is_a_world_keyword_with_a_clear_error() -> None:
     assert pourkit.World().delivery == "continuous"
     assert pourkit.World(delivery="lumped").delivery == "lumped"
     assert pourkit.World.defaults()["delivery"] == "continuous"
-    with pytest.raises(ValueError, match="delivery must be 'continuous' or 'lumped'"):
+    with pytest.raises(ValueError, match="delivery must be one of 'continuous', 'lumped'"):
         pourkit.World(delivery="lumps")  # type: ignore[arg-type]
 
 

@@ -2,14 +2,15 @@
 
 use std::sync::Arc;
 
-use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike2};
+use numpy::{PyArray1, PyArray2};
 use pourkit::OneEuroParams;
 use pourkit::container::{Cavity, Opening};
 use pourkit::glam::Vec3;
 use pyo3::prelude::*;
 
+use crate::args::{self, Opt};
 use crate::convert;
-use crate::errors::Result;
+use crate::errors::{Error, Result};
 
 /// The shape of a container's cavity: a closed, watertight mesh in the container's frame
 /// (Y up when upright) whose top faces are the opening. Make one with a constructor, then give
@@ -21,51 +22,119 @@ fn wrap(cavity: std::result::Result<Cavity, pourkit::PourError>) -> Result<PyCav
     Ok(cavity.map(|c| PyCavity(Arc::new(c)))?)
 }
 
+/// The name of `value`'s type, for messages.
+fn type_name(value: &Bound<'_, PyAny>) -> String {
+    value
+        .get_type()
+        .name()
+        .map_or_else(|_| "object".to_owned(), |n| n.to_string())
+}
+
+impl PyCavity {
+    /// The shape `value` holds (a `Cavity`, as `pourkit.Cup(...)` and the like return).
+    pub(crate) fn of(value: &Bound<'_, PyAny>, argument: &str) -> Result<Arc<Cavity>> {
+        let cavity = value.cast::<PyCavity>().map_err(|_| {
+            Error::Type(format!(
+                "{argument} must be a Cavity (pourkit.Cup(...), Beaker, Cone, Box or \
+                 Cavity.from_mesh), got {}",
+                type_name(value)
+            ))
+        })?;
+        Ok(Arc::clone(&cavity.get().0))
+    }
+}
+
+/// The segment count of a round primitive (the core checks its range).
+fn segments_of(segments: Opt<'_, '_>) -> Result<u32> {
+    Ok(args::opt_count(segments, "segments")?.unwrap_or(64))
+}
+
 #[pymethods]
 impl PyCavity {
     /// A cylinder cup of `radius` and `height` (m), bottom at y = 0.
     #[staticmethod]
-    #[pyo3(signature = (radius, height, segments = 64))]
-    fn cup(radius: f32, height: f32, segments: u32) -> Result<Self> {
-        wrap(Cavity::cup(radius, height, segments))
+    #[pyo3(signature = (radius, height, segments = None), text_signature = "(radius, height, segments=64)")]
+    fn cup(
+        radius: &Bound<'_, PyAny>,
+        height: &Bound<'_, PyAny>,
+        segments: Opt<'_, '_>,
+    ) -> Result<Self> {
+        let (radius, height) = (
+            args::real32(radius, "radius")?,
+            args::real32(height, "height")?,
+        );
+        wrap(Cavity::cup(radius, height, segments_of(segments)?))
     }
 
     /// A beaker: a cup whose rim dips by `spout_depth` (m) toward +x, where it pours first.
     #[staticmethod]
-    #[pyo3(signature = (radius, height, spout_depth = 0.005, segments = 64))]
-    fn beaker(radius: f32, height: f32, spout_depth: f32, segments: u32) -> Result<Self> {
-        wrap(Cavity::beaker(radius, height, spout_depth, segments))
+    #[pyo3(
+        signature = (radius, height, spout_depth = None, segments = None),
+        text_signature = "(radius, height, spout_depth=0.005, segments=64)"
+    )]
+    fn beaker(
+        radius: &Bound<'_, PyAny>,
+        height: &Bound<'_, PyAny>,
+        spout_depth: Opt<'_, '_>,
+        segments: Opt<'_, '_>,
+    ) -> Result<Self> {
+        let (radius, height) = (
+            args::real32(radius, "radius")?,
+            args::real32(height, "height")?,
+        );
+        let spout_depth = args::opt_real32(spout_depth, "spout_depth")?.unwrap_or(0.005);
+        wrap(Cavity::beaker(
+            radius,
+            height,
+            spout_depth,
+            segments_of(segments)?,
+        ))
     }
 
     /// A truncated cone (a flask when `top_radius < bottom_radius`).
     #[staticmethod]
-    #[pyo3(signature = (bottom_radius, top_radius, height, segments = 64))]
-    fn cone(bottom_radius: f32, top_radius: f32, height: f32, segments: u32) -> Result<Self> {
-        wrap(Cavity::cone(bottom_radius, top_radius, height, segments))
+    #[pyo3(
+        signature = (bottom_radius, top_radius, height, segments = None),
+        text_signature = "(bottom_radius, top_radius, height, segments=64)"
+    )]
+    fn cone(
+        bottom_radius: &Bound<'_, PyAny>,
+        top_radius: &Bound<'_, PyAny>,
+        height: &Bound<'_, PyAny>,
+        segments: Opt<'_, '_>,
+    ) -> Result<Self> {
+        let bottom = args::real32(bottom_radius, "bottom_radius")?;
+        let top = args::real32(top_radius, "top_radius")?;
+        let height = args::real32(height, "height")?;
+        wrap(Cavity::cone(bottom, top, height, segments_of(segments)?))
     }
 
     /// An open box of `size` (m), x and z centred, y from 0.
     #[staticmethod]
     #[pyo3(name = "box")]
-    fn cuboid(size: [f32; 3]) -> Result<Self> {
+    fn cuboid(size: &Bound<'_, PyAny>) -> Result<Self> {
+        let size = args::reals32::<3>(size, "size", "x, y, z")?;
         wrap(Cavity::cuboid(Vec3::from_array(size)))
     }
 
-    /// Any closed, watertight, consistently oriented mesh: `vertices` (N, 3), `faces` (F, 3)
-    /// vertex indices; `opening` the indices of the faces that form the opening, or None for
-    /// the faces at the top that face up.
+    /// Any closed, watertight, consistently oriented mesh: `vertices` (N, 3) m (any real
+    /// dtype), `faces` (F, 3) integer vertex indices; `opening` the indices of the faces that
+    /// form the opening, or None for the faces at the top that face up.
     #[staticmethod]
     #[pyo3(signature = (vertices, faces, opening = None))]
     fn from_mesh(
-        vertices: PyArrayLike2<'_, f32, AllowTypeChange>,
-        faces: PyArrayLike2<'_, i64, AllowTypeChange>,
-        opening: Option<Vec<i64>>,
+        vertices: &Bound<'_, PyAny>,
+        faces: &Bound<'_, PyAny>,
+        opening: Opt<'_, '_>,
     ) -> Result<Self> {
-        let vertices = convert::rows3_f32(&vertices, "vertices")?;
-        let faces = convert::rows3_index(&faces, "faces", vertices.len())?;
+        let vertices: Vec<Vec3> = args::points(vertices, "vertices")?
+            .into_iter()
+            .map(Vec3::from_array)
+            .collect();
+        let faces = args::triangles(faces, "faces", vertices.len())?;
         let opening = match opening {
             None => Opening::Top,
-            Some(ids) => Opening::Faces(convert::indices(&ids, "opening", faces.len())?),
+            Some(ids) => Opening::Faces(args::face_indices(ids, "opening", faces.len())?),
         };
         wrap(Cavity::from_mesh(vertices, faces, opening))
     }
@@ -73,10 +142,16 @@ impl PyCavity {
     /// The same from a `trimesh.Trimesh` (its `vertices` and `faces`).
     #[staticmethod]
     #[pyo3(signature = (mesh, opening = None))]
-    fn from_trimesh(mesh: &Bound<'_, PyAny>, opening: Option<Vec<i64>>) -> Result<Self> {
-        let vertices = mesh.getattr("vertices")?.extract()?;
-        let faces = mesh.getattr("faces")?.extract()?;
-        Self::from_mesh(vertices, faces, opening)
+    fn from_trimesh(mesh: &Bound<'_, PyAny>, opening: Opt<'_, '_>) -> Result<Self> {
+        let attribute = |name: &str| {
+            mesh.getattr(name).map_err(|_| {
+                Error::Type(format!(
+                    "mesh must be a trimesh.Trimesh (with vertices and faces), got {}",
+                    type_name(mesh)
+                ))
+            })
+        };
+        Self::from_mesh(&attribute("vertices")?, &attribute("faces")?, opening)
     }
 
     /// Volume of the cavity, m³.
@@ -123,25 +198,39 @@ impl PyCavity {
     name = "OneEuroFilter",
     module = "pourkit._core",
     frozen,
-    from_py_object
+    skip_from_py_object
 )]
 #[derive(Clone)]
 pub(crate) struct PyOneEuro(pub OneEuroParams);
+
+impl PyOneEuro {
+    /// The filter `value` holds (a `pourkit.OneEuroFilter`).
+    pub(crate) fn of(value: &Bound<'_, PyAny>, argument: &str) -> Result<OneEuroParams> {
+        let filter = value.cast::<PyOneEuro>().map_err(|_| {
+            Error::Type(format!(
+                "{argument} must be a pourkit.OneEuroFilter or None, got {}",
+                type_name(value)
+            ))
+        })?;
+        Ok(filter.get().0)
+    }
+}
 
 #[pymethods]
 impl PyOneEuro {
     #[new]
     #[pyo3(signature = (min_cutoff = None, beta = None, derivative_cutoff = None))]
     fn new(
-        min_cutoff: Option<f32>,
-        beta: Option<f32>,
-        derivative_cutoff: Option<f32>,
+        min_cutoff: Opt<'_, '_>,
+        beta: Opt<'_, '_>,
+        derivative_cutoff: Opt<'_, '_>,
     ) -> Result<Self> {
         let d = OneEuroParams::default();
         let params = OneEuroParams {
-            min_cutoff: min_cutoff.unwrap_or(d.min_cutoff),
-            beta: beta.unwrap_or(d.beta),
-            derivative_cutoff: derivative_cutoff.unwrap_or(d.derivative_cutoff),
+            min_cutoff: args::opt_real32(min_cutoff, "min_cutoff")?.unwrap_or(d.min_cutoff),
+            beta: args::opt_real32(beta, "beta")?.unwrap_or(d.beta),
+            derivative_cutoff: args::opt_real32(derivative_cutoff, "derivative_cutoff")?
+                .unwrap_or(d.derivative_cutoff),
         };
         params.validate()?;
         Ok(Self(params))

@@ -1,12 +1,10 @@
-//! numpy <-> glam at the edge: read-outs are fresh Vecs moved into numpy without a copy, never
+//! glam -> numpy at the edge (what comes in is converted in `args`): read-outs are fresh Vecs moved into numpy without a copy, never
 //! views into state that the next step changes.
 
 use numpy::ndarray::{Array1, Array2};
-use numpy::{IntoPyArray, PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pourkit::glam::{Vec3, Vec4};
 use pyo3::prelude::*;
-
-use crate::errors::{Error, Result};
 
 /// An (N, 3) float32 array of `points`.
 pub(crate) fn vec3_array<'py>(
@@ -48,80 +46,4 @@ pub(crate) fn triangles<'py>(py: Python<'py>, triangles: &[[u32; 3]]) -> Bound<'
     Array2::from_shape_vec((triangles.len(), 3), flat)
         .expect("three indices a triangle")
         .into_pyarray(py)
-}
-
-fn expect_three_columns(shape: &[usize], argument: &str) -> Result<()> {
-    if shape.len() == 2 && shape[1] == 3 {
-        Ok(())
-    } else {
-        Err(Error::value(format!(
-            "{argument} must have shape (N, 3), got {shape:?}"
-        )))
-    }
-}
-
-/// Rows of an (N, 3) array as points; any float dtype was converted by numpy on the way in.
-pub(crate) fn rows3_f32(array: &PyReadonlyArray2<'_, f32>, argument: &str) -> Result<Vec<Vec3>> {
-    expect_three_columns(array.shape(), argument)?;
-    Ok(array
-        .as_array()
-        .rows()
-        .into_iter()
-        .map(|r| Vec3::new(r[0], r[1], r[2]))
-        .collect())
-}
-
-/// Rows of an (F, 3) integer array as triangles, each index checked against `vertices`.
-pub(crate) fn rows3_index(
-    array: &PyReadonlyArray2<'_, i64>,
-    argument: &str,
-    vertices: usize,
-) -> Result<Vec<[u32; 3]>> {
-    expect_three_columns(array.shape(), argument)?;
-    array
-        .as_array()
-        .rows()
-        .into_iter()
-        .enumerate()
-        .map(|(row, r)| {
-            let mut t = [0_u32; 3];
-            for (k, &i) in r.iter().enumerate() {
-                t[k] = u32::try_from(i)
-                    .ok()
-                    .filter(|&i| (i as usize) < vertices)
-                    .ok_or_else(|| {
-                        Error::value(format!(
-                            "{argument}[{row}] names vertex {i}, but there are {vertices} vertices"
-                        ))
-                    })?;
-            }
-            Ok(t)
-        })
-        .collect()
-}
-
-/// Face indices, each checked against `count`.
-pub(crate) fn indices(ids: &[i64], argument: &str, count: usize) -> Result<Vec<u32>> {
-    ids.iter()
-        .map(|&i| {
-            u32::try_from(i)
-                .ok()
-                .filter(|&i| (i as usize) < count)
-                .ok_or_else(|| {
-                    Error::value(format!(
-                        "{argument} names face {i}, but there are {count} faces"
-                    ))
-                })
-        })
-        .collect()
-}
-
-/// Rows of a (T, 8) float64 track, copied out of numpy (the core validates them).
-pub(crate) fn rows8(track: &PyReadonlyArray2<'_, f64>) -> Result<Vec<[f64; 8]>> {
-    Ok(track
-        .as_array()
-        .rows()
-        .into_iter()
-        .map(|r| core::array::from_fn(|k| r[k]))
-        .collect())
 }

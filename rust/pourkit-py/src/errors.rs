@@ -5,7 +5,7 @@
 use pourkit::PourError;
 use pourkit_render::RenderError;
 use pyo3::PyErr;
-use pyo3::exceptions::{PyKeyError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyError, PyRuntimeError, PyTypeError, PyValueError};
 
 /// What a binding can fail with.
 #[derive(Debug)]
@@ -17,6 +17,10 @@ pub(crate) enum Error {
     /// An argument the binding checks itself before the core sees it (`ValueError`); the
     /// message names the argument.
     Value(String),
+    /// An argument of the wrong type (`TypeError`); the message names the argument.
+    Type(String),
+    /// A handle that names nothing here (`KeyError`), e.g. one from another world.
+    Key(String),
     /// The renderer's lock was poisoned by an earlier panic (`RuntimeError`).
     Poisoned,
     /// An exception raised in Python (a user's function, a failed extraction): passed on.
@@ -64,10 +68,12 @@ impl From<Error> for PyErr {
             ) => PyKeyError::new_err(e.to_string()),
             Error::Core(e) => PyValueError::new_err(e.to_string()),
             Error::Value(message) => PyValueError::new_err(message),
+            Error::Type(message) => PyTypeError::new_err(message),
+            Error::Key(message) => PyKeyError::new_err(message),
             Error::Render(e) => PyRuntimeError::new_err(e.to_string()),
-            Error::Poisoned => {
-                PyRuntimeError::new_err("an earlier render panicked; restart Python")
-            }
+            Error::Poisoned => PyRuntimeError::new_err(
+                "an earlier call panicked while it held this object; restart Python",
+            ),
             Error::Python(e) => e,
         }
     }

@@ -2,7 +2,7 @@
 
 use pyo3::prelude::*;
 
-use crate::world::PyContainerId;
+use crate::handles::PyContainerId;
 
 /// Where a world's liquid is, m³: initial + emitted = held + falling + spilled.
 #[pyclass(

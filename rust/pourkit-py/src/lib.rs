@@ -1,9 +1,12 @@
 //! Python bindings of pourkit: the module `pourkit._core`. Bindings only convert; all state
 //! and rules live in the core crate.
 
+mod args;
+mod color;
 mod container;
 mod convert;
 mod errors;
+mod handles;
 mod ledger;
 mod mesh;
 mod render;
@@ -21,6 +24,8 @@ mod _core {
     #[pymodule_export]
     use crate::container::{PyCavity, PyOneEuro};
     #[pymodule_export]
+    use crate::handles::{PyContainerId, PyTapId};
+    #[pymodule_export]
     use crate::ledger::PyLedger;
     #[pymodule_export]
     use crate::mesh::PyMesh;
@@ -31,7 +36,7 @@ mod _core {
     #[pymodule_export]
     use crate::stats::PyStepStats;
     #[pymodule_export]
-    use crate::world::{PyContainerId, PyTapId, PyWorld};
+    use crate::world::PyWorld;
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {

@@ -10,6 +10,7 @@ use pourkit::glam::Vec3;
 use pourkit_render::{Camera, Material, RenderError, Renderer};
 use pyo3::prelude::*;
 
+use crate::args;
 use crate::errors::{Error, Result};
 use crate::world::PyWorld;
 
@@ -40,18 +41,34 @@ pub(crate) fn renderer_adapter(py: Python<'_>) -> Result<String> {
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn render_image<'py>(
     py: Python<'py>,
-    world: &PyWorld,
-    position: [f32; 3],
-    target: [f32; 3],
-    fov_y_degrees: f32,
-    width: u32,
-    height: u32,
-    particle_size: f32,
-    background: [f32; 4],
+    world: &Bound<'py, PyAny>,
+    position: &Bound<'py, PyAny>,
+    target: &Bound<'py, PyAny>,
+    fov_y_degrees: &Bound<'py, PyAny>,
+    width: &Bound<'py, PyAny>,
+    height: &Bound<'py, PyAny>,
+    particle_size: &Bound<'py, PyAny>,
+    background: &Bound<'py, PyAny>,
 ) -> Result<Bound<'py, PyArray3<u8>>> {
+    let world = world
+        .cast::<PyWorld>()
+        .map_err(|_| Error::Type("world must be a pourkit.World".to_owned()))?;
+    let position = args::vec3(position, "position")?;
+    let target = args::vec3(target, "target")?;
+    let fov_y_degrees = args::real32(fov_y_degrees, "fov_y_degrees")?;
+    let width = args::count(width, "width")?;
+    let height = args::count(height, "height")?;
+    let particle_size = args::real32(particle_size, "particle_size")?;
+    if !(particle_size > 0.0 && particle_size.is_finite()) {
+        return Err(Error::value(format!(
+            "particle_size must be finite and greater than 0, got {particle_size}"
+        )));
+    }
+    let background = args::rgba(background, "background")?;
+    pourkit::unit_interval("background", &background)?;
     if !(1..=8192).contains(&width) || !(1..=8192).contains(&height) {
         return Err(Error::value(format!(
-            "size must be between 1 and 8192 pixels each way, got {width}×{height}"
+            "size (width, height) must each lie in [1, 8192] pixels, got {width}×{height}"
         )));
     }
     if !(fov_y_degrees > 0.0 && fov_y_degrees < 180.0) {
@@ -61,9 +78,9 @@ pub(crate) fn render_image<'py>(
     }
     let (position, target) = (Vec3::from_array(position), Vec3::from_array(target));
     if !position.is_finite() || !target.is_finite() || position == target {
-        return Err(Error::value(
-            "camera position and target must be finite and different",
-        ));
+        return Err(Error::value(format!(
+            "position and target (the camera) must be finite and different, got {position} and {target}"
+        )));
     }
     let camera = Camera {
         position,
@@ -73,7 +90,10 @@ pub(crate) fn render_image<'py>(
         width,
         height,
     };
-    let meshes = pourkit_render::world_meshes(&world.0, &camera, particle_size)?;
+    let meshes = {
+        let state = world.get().lock(py)?;
+        pourkit_render::world_meshes(&state.world, &camera, particle_size)?
+    };
     let image = py.detach(|| {
         let refs: Vec<(&MeshBuffers, Material)> = meshes.iter().map(|(m, k)| (m, *k)).collect();
         with_renderer(|r| r.render(&camera, &refs, background))

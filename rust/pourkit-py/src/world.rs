@@ -1,7 +1,14 @@
-//! `pourkit.World`: wraps the core `World`; each method extracts, calls one core method and
-//! converts back.
+//! `pourkit.World`: wraps the core `World`; each method converts its arguments (`args`), calls
+//! one core method and converts back.
+//!
+//! The core world sits behind a mutex, locked without the GIL held (PyO3's `lock_py_attached`),
+//! so `step` runs with the GIL released: separate worlds step side by side in separate threads,
+//! and one world stepped from several threads takes turns. Python code (the colour function,
+//! argument conversion) never runs while the world is locked.
 
-use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
+use std::sync::{Mutex, MutexGuard};
+
+use numpy::{PyArray1, PyArray2};
 use pourkit::container::ContainerParams;
 use pourkit::glam::{Quat, Vec2, Vec3, Vec4};
 use pourkit::{
@@ -9,12 +16,16 @@ use pourkit::{
     MAX_SPECIES, SceneParams, SplashParams, TapId, TapParams, TrackParams, World, WorldParams,
 };
 use pyo3::prelude::*;
+use pyo3::sync::MutexExt;
 use pyo3::types::PyDict;
 use std::collections::HashMap;
 
+use crate::args::{self, Opt};
+use crate::color::{self, ColorFunction};
 use crate::container::{PyCavity, PyOneEuro};
 use crate::convert;
 use crate::errors::{Error, Result};
+use crate::handles::{PyContainerId, PyTapId, new_world_tag};
 use crate::ledger::PyLedger;
 use crate::mesh::PyMesh;
 use crate::snapshot::PyContainerState;
@@ -28,41 +39,8 @@ fn deprecated(py: Python<'_>, message: &std::ffi::CStr) -> Result<()> {
     Ok(())
 }
 
-/// A hole as Python gives it: `(centre, normal, radius)`, container frame (m, outward, m).
-type HoleArgs = ([f32; 3], [f32; 3], f32);
-
 /// Two small float32 vectors: (position, rotation) or (linear, angular) velocity.
 type VectorPair<'py> = (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>);
-
-/// A Python class wrapping a core handle: frozen, compared and hashed by value.
-macro_rules! py_handle {
-    ($py:ident, $core:ty, $name:literal, $doc:literal) => {
-        #[doc = $doc]
-        #[pyclass(name = $name, module = "pourkit._core", frozen, eq, hash, from_py_object)]
-        #[derive(Clone, Copy, PartialEq, Eq, Hash)]
-        pub(crate) struct $py(pub $core);
-
-        #[pymethods]
-        impl $py {
-            fn __repr__(&self) -> String {
-                self.0.to_string()
-            }
-        }
-    };
-}
-
-py_handle!(
-    PyTapId,
-    TapId,
-    "TapId",
-    "A handle to a tap of a world; valid until the tap is removed."
-);
-py_handle!(
-    PyContainerId,
-    ContainerId,
-    "ContainerId",
-    "A handle to a container of a world; valid until the container is removed."
-);
 
 /// An `f32` as the `f64` of its shortest decimal form (0.02_f32 as 0.02, not 0.0199999995…),
 /// as Python writes the same default.
@@ -81,64 +59,140 @@ fn positive(argument: &str, value: f32) -> Result<()> {
     }
 }
 
-fn parse_model(model: &str) -> Result<FallingModel> {
-    match model {
-        "key_particles" => Ok(FallingModel::KeyParticles),
-        "dense_particles" => Ok(FallingModel::DenseParticles),
-        other => Err(Error::value(format!(
-            "model must be 'key_particles' or 'dense_particles', got {other:?}"
-        ))),
-    }
+const MODELS: [&str; 2] = ["key_particles", "dense_particles"];
+const DELIVERIES: [&str; 2] = ["continuous", "lumped"];
+
+fn parse_model(model: &Bound<'_, PyAny>) -> Result<FallingModel> {
+    Ok(match args::choice(model, "model", &MODELS)? {
+        0 => FallingModel::KeyParticles,
+        _ => FallingModel::DenseParticles,
+    })
 }
 
-fn parse_delivery(delivery: &str) -> Result<Delivery> {
-    match delivery {
-        "continuous" => Ok(Delivery::Continuous),
-        "lumped" => Ok(Delivery::Lumped),
-        other => Err(Error::value(format!(
-            "delivery must be 'continuous' or 'lumped', got {other:?}"
-        ))),
-    }
+fn parse_delivery(delivery: &Bound<'_, PyAny>) -> Result<Delivery> {
+    Ok(match args::choice(delivery, "delivery", &DELIVERIES)? {
+        0 => Delivery::Continuous,
+        _ => Delivery::Lumped,
+    })
 }
 
 fn delivery_name(delivery: Delivery) -> &'static str {
     match delivery {
-        Delivery::Continuous => "continuous",
-        Delivery::Lumped => "lumped",
+        Delivery::Continuous => DELIVERIES[0],
+        Delivery::Lumped => DELIVERIES[1],
     }
 }
 
 fn model_name(model: FallingModel) -> &'static str {
     match model {
-        FallingModel::KeyParticles => "key_particles",
-        FallingModel::DenseParticles => "dense_particles",
+        FallingModel::KeyParticles => MODELS[0],
+        FallingModel::DenseParticles => MODELS[1],
     }
 }
 
-/// A user function from species concentrations to a shown colour, and the concentrations it
-/// was last called with for each container (so it is called again only when they change).
-#[derive(Default)]
-pub(crate) struct ColorFunction {
-    function: Option<Py<PyAny>>,
-    called_with: HashMap<ContainerId, Concentrations>,
+/// What the mutex guards: the core world and the colour function's bookkeeping.
+pub(crate) struct State {
+    pub(crate) world: World,
+    pub(crate) color: ColorFunction,
 }
 
 /// A scene of liquid: taps, falling liquid and the ground. See the package docs.
-#[pyclass(name = "World", module = "pourkit._core")]
-pub(crate) struct PyWorld(pub(crate) World, ColorFunction);
+#[pyclass(name = "World", module = "pourkit._core", frozen)]
+pub(crate) struct PyWorld {
+    state: Mutex<State>,
+    /// Which world this is: handles carry it, so one from another world is refused.
+    tag: u64,
+}
 
-/// `{name: concentration}` as the core's array, by the world's species indices.
-fn concentrations(world: &World, species: Option<HashMap<String, f64>>) -> Result<Concentrations> {
-    let mut out = [0.0; MAX_SPECIES];
-    for (name, value) in species.into_iter().flatten() {
-        out[world.species_index(&name)?] = value;
+impl PyWorld {
+    /// The world, locked: waits with the GIL released, so a thread stepping it can finish.
+    pub(crate) fn lock(&self, py: Python<'_>) -> Result<MutexGuard<'_, State>> {
+        self.state.lock_py_attached(py).map_err(|_| Error::Poisoned)
     }
-    Ok(out)
+
+    /// `f` of the locked core world.
+    fn read<T>(&self, py: Python<'_>, f: impl FnOnce(&World) -> T) -> Result<T> {
+        Ok(f(&self.lock(py)?.world))
+    }
+
+    /// `f` of the locked core world, which it may change.
+    fn write<T>(&self, py: Python<'_>, f: impl FnOnce(&mut World) -> T) -> Result<T> {
+        Ok(f(&mut self.lock(py)?.world))
+    }
+
+    fn tap(&self, tap: &Bound<'_, PyAny>) -> Result<TapId> {
+        PyTapId::of(tap, "tap", self.tag)
+    }
+
+    fn container_id(&self, container: &Bound<'_, PyAny>) -> Result<ContainerId> {
+        PyContainerId::of(container, "container", self.tag)
+    }
+
+    /// A core container id as the Python handle of this world.
+    pub(crate) fn handle(&self, id: ContainerId) -> PyContainerId {
+        PyContainerId {
+            id,
+            world: self.tag,
+        }
+    }
+
+    fn tap_handle(&self, id: TapId) -> PyTapId {
+        PyTapId {
+            id,
+            world: self.tag,
+        }
+    }
+
+    /// `{name: concentration}` as the core's array, by the world's species indices.
+    fn concentrations(
+        &self,
+        py: Python<'_>,
+        species: &HashMap<String, f64>,
+    ) -> Result<Concentrations> {
+        let state = self.lock(py)?;
+        let mut out = [0.0; MAX_SPECIES];
+        for (name, value) in species {
+            out[state.world.species_index(name)?] = *value;
+        }
+        Ok(out)
+    }
 }
 
 /// The core's array as `{name: value}` over the registered species.
 fn by_name(world: &World, values: Concentrations) -> HashMap<String, f64> {
     world.species_names().iter().cloned().zip(values).collect()
+}
+
+/// A container's pose arguments as the core's.
+fn pose_of(position: Opt<'_, '_>, rotation: Opt<'_, '_>) -> Result<(Vec3, Quat)> {
+    let position = match position {
+        Some(p) => Vec3::from_array(args::vec3(p, "position")?),
+        None => Vec3::ZERO,
+    };
+    let rotation = match rotation {
+        Some(r) => Quat::from_array(args::quat(r, "rotation")?),
+        None => Quat::IDENTITY,
+    };
+    Ok((position, rotation))
+}
+
+/// `holes` as Python gives them: up to 4 of `(centre, normal, radius)`, container frame.
+fn holes_of(holes: Opt<'_, '_>) -> Result<Vec<pourkit::Hole>> {
+    let Some(holes) = holes else {
+        return Ok(Vec::new());
+    };
+    let expected = "a list of (centre, normal, radius) holes";
+    args::each(holes, "holes", expected, |hole, name| {
+        let [centre, normal, radius] =
+            args::each(hole, name, "(centre, normal, radius)", |v, _| Ok(v.clone()))?
+                .try_into()
+                .map_err(|_| Error::value(format!("{name} must be (centre, normal, radius)")))?;
+        Ok(pourkit::Hole {
+            centre: Vec3::from_array(args::vec3(&centre, &format!("{name}.centre"))?),
+            normal: Vec3::from_array(args::vec3(&normal, &format!("{name}.normal"))?),
+            radius: args::real32(&radius, &format!("{name}.radius"))?,
+        })
+    })
 }
 
 #[pymethods]
@@ -190,68 +244,96 @@ impl PyWorld {
     )]
     #[allow(clippy::too_many_arguments)]
     fn new(
-        model: Option<&str>,
-        gravity: Option<[f32; 3]>,
-        ground_height: Option<f32>,
-        join_distance: Option<f32>,
-        delivery: Option<&str>,
-        particles_per_ml: Option<f64>,
-        spread: Option<f32>,
-        seed: Option<u64>,
-        slosh: Option<bool>,
-        slosh_damping: Option<f64>,
-        swirl: Option<bool>,
-        spin_up_time: Option<f64>,
-        density: Option<f64>,
-        color_spread: Option<bool>,
-        mixing_speed: Option<f64>,
-        splash: Option<bool>,
-        splash_threshold_speed: Option<f32>,
-        splash_volume_fraction: Option<f64>,
-        splash_droplet_volume: Option<f64>,
-        splash_max_droplets: Option<u32>,
-        splash_speed_fraction: Option<f32>,
-        splash_cone_slope: Option<f32>,
-        break_up: Option<bool>,
-        break_up_length: Option<f32>,
+        model: Opt<'_, '_>,
+        gravity: Opt<'_, '_>,
+        ground_height: Opt<'_, '_>,
+        join_distance: Opt<'_, '_>,
+        delivery: Opt<'_, '_>,
+        particles_per_ml: Opt<'_, '_>,
+        spread: Opt<'_, '_>,
+        seed: Opt<'_, '_>,
+        slosh: Opt<'_, '_>,
+        slosh_damping: Opt<'_, '_>,
+        swirl: Opt<'_, '_>,
+        spin_up_time: Opt<'_, '_>,
+        density: Opt<'_, '_>,
+        color_spread: Opt<'_, '_>,
+        mixing_speed: Opt<'_, '_>,
+        splash: Opt<'_, '_>,
+        splash_threshold_speed: Opt<'_, '_>,
+        splash_volume_fraction: Opt<'_, '_>,
+        splash_droplet_volume: Opt<'_, '_>,
+        splash_max_droplets: Opt<'_, '_>,
+        splash_speed_fraction: Opt<'_, '_>,
+        splash_cone_slope: Opt<'_, '_>,
+        break_up: Opt<'_, '_>,
+        break_up_length: Opt<'_, '_>,
     ) -> Result<Self> {
         // Every keyword left out is the core's default: the defaults are written once, there.
         let d = WorldParams::default();
         let (dl, ds, db) = (d.liquid, d.splash, d.break_up);
         let params = WorldParams {
-            gravity: gravity.map_or(d.gravity, Vec3::from_array),
-            ground_height: ground_height.unwrap_or(d.ground_height),
+            gravity: match gravity {
+                Some(g) => Vec3::from_array(args::vec3(g, "gravity")?),
+                None => d.gravity,
+            },
+            ground_height: args::opt_real32(ground_height, "ground_height")?
+                .unwrap_or(d.ground_height),
             model: model.map_or(Ok(d.model), parse_model)?,
-            join_distance: join_distance.unwrap_or(d.join_distance),
+            join_distance: args::opt_real32(join_distance, "join_distance")?
+                .unwrap_or(d.join_distance),
             delivery: delivery.map_or(Ok(d.delivery), parse_delivery)?,
-            particles_per_ml: particles_per_ml.unwrap_or(d.particles_per_ml),
-            spread: spread.unwrap_or(d.spread),
-            seed: seed.unwrap_or(d.seed),
+            particles_per_ml: args::opt_real(particles_per_ml, "particles_per_ml")?
+                .unwrap_or(d.particles_per_ml),
+            spread: args::opt_real32(spread, "spread")?.unwrap_or(d.spread),
+            seed: match seed {
+                Some(s) => args::whole(s, "seed", u64::MAX)?,
+                None => d.seed,
+            },
             liquid: LiquidParams {
-                slosh: slosh.unwrap_or(dl.slosh),
-                slosh_damping: slosh_damping.unwrap_or(dl.slosh_damping),
-                swirl: swirl.unwrap_or(dl.swirl),
-                spin_up_time: spin_up_time.unwrap_or(dl.spin_up_time),
-                density: density.unwrap_or(dl.density),
-                color_spread: color_spread.unwrap_or(dl.color_spread),
-                mixing_speed: mixing_speed.unwrap_or(dl.mixing_speed),
+                slosh: args::opt_flag(slosh, "slosh")?.unwrap_or(dl.slosh),
+                slosh_damping: args::opt_real(slosh_damping, "slosh_damping")?
+                    .unwrap_or(dl.slosh_damping),
+                swirl: args::opt_flag(swirl, "swirl")?.unwrap_or(dl.swirl),
+                spin_up_time: args::opt_real(spin_up_time, "spin_up_time")?
+                    .unwrap_or(dl.spin_up_time),
+                density: args::opt_real(density, "density")?.unwrap_or(dl.density),
+                color_spread: args::opt_flag(color_spread, "color_spread")?
+                    .unwrap_or(dl.color_spread),
+                mixing_speed: args::opt_real(mixing_speed, "mixing_speed")?
+                    .unwrap_or(dl.mixing_speed),
             },
             splash: SplashParams {
-                enabled: splash.unwrap_or(ds.enabled),
-                threshold_speed: splash_threshold_speed.unwrap_or(ds.threshold_speed),
-                volume_fraction: splash_volume_fraction.unwrap_or(ds.volume_fraction),
-                droplet_volume: splash_droplet_volume.unwrap_or(ds.droplet_volume),
-                max_droplets: splash_max_droplets.unwrap_or(ds.max_droplets),
-                speed_fraction: splash_speed_fraction.unwrap_or(ds.speed_fraction),
-                cone_slope: splash_cone_slope.unwrap_or(ds.cone_slope),
+                enabled: args::opt_flag(splash, "splash")?.unwrap_or(ds.enabled),
+                threshold_speed: args::opt_real32(
+                    splash_threshold_speed,
+                    "splash_threshold_speed",
+                )?
+                .unwrap_or(ds.threshold_speed),
+                volume_fraction: args::opt_real(splash_volume_fraction, "splash_volume_fraction")?
+                    .unwrap_or(ds.volume_fraction),
+                droplet_volume: args::opt_real(splash_droplet_volume, "splash_droplet_volume")?
+                    .unwrap_or(ds.droplet_volume),
+                max_droplets: args::opt_count(splash_max_droplets, "splash_max_droplets")?
+                    .unwrap_or(ds.max_droplets),
+                speed_fraction: args::opt_real32(splash_speed_fraction, "splash_speed_fraction")?
+                    .unwrap_or(ds.speed_fraction),
+                cone_slope: args::opt_real32(splash_cone_slope, "splash_cone_slope")?
+                    .unwrap_or(ds.cone_slope),
             },
             break_up: BreakUpParams {
-                enabled: break_up.unwrap_or(db.enabled),
-                length: break_up_length.unwrap_or(db.length),
+                enabled: args::opt_flag(break_up, "break_up")?.unwrap_or(db.enabled),
+                length: args::opt_real32(break_up_length, "break_up_length")?.unwrap_or(db.length),
             },
         };
         let world = World::new(params)?;
-        Ok(Self(world, ColorFunction::default()))
+        Ok(Self {
+            state: Mutex::new(State {
+                world,
+                color: ColorFunction::default(),
+            }),
+            tag: new_world_tag(),
+        })
     }
 
     /// The core's defaults of every ``World()`` keyword (``WorldParams::default()``), by
@@ -290,47 +372,62 @@ impl PyWorld {
 
     /// Whether arriving liquid shows where it came in before it mixes.
     #[getter]
-    fn color_spread(&self) -> bool {
-        self.0.params().liquid.color_spread
+    fn color_spread(&self, py: Python<'_>) -> Result<bool> {
+        self.read(py, |w| w.params().liquid.color_spread)
     }
 
     /// Speed of the mixing, m/s.
     #[getter]
-    fn mixing_speed(&self) -> f64 {
-        self.0.params().liquid.mixing_speed
+    fn mixing_speed(&self, py: Python<'_>) -> Result<f64> {
+        self.read(py, |w| w.params().liquid.mixing_speed)
     }
 
     /// Registers a species; returns its index.
-    fn add_species(&mut self, name: &str) -> Result<usize> {
-        Ok(self.0.add_species(name)?)
+    fn add_species(&self, py: Python<'_>, name: &Bound<'_, PyAny>) -> Result<usize> {
+        let name = args::text(name, "name")?;
+        Ok(self.write(py, |w| w.add_species(&name))??)
     }
 
     /// The registered species, in index order.
     #[getter]
-    fn species(&self) -> Vec<String> {
-        self.0.species_names().to_vec()
+    fn species(&self, py: Python<'_>) -> Result<Vec<String>> {
+        self.read(py, |w| w.species_names().to_vec())
     }
 
     /// Concentration of each species held, amount per m³.
-    fn species_concentrations(&self, container: PyContainerId) -> Result<HashMap<String, f64>> {
-        let c = self.0.container(container.0)?;
-        Ok(by_name(&self.0, c.composition().species))
+    fn species_concentrations(
+        &self,
+        py: Python<'_>,
+        container: &Bound<'_, PyAny>,
+    ) -> Result<HashMap<String, f64>> {
+        let id = self.container_id(container)?;
+        let state = self.lock(py)?;
+        let c = state.world.container(id)?;
+        Ok(by_name(&state.world, c.composition().species))
     }
 
     /// Amount of each species held (concentration × volume).
-    fn species_amounts(&self, container: PyContainerId) -> Result<HashMap<String, f64>> {
-        let c = self.0.container(container.0)?;
-        Ok(by_name(&self.0, c.species_amounts()))
+    fn species_amounts(
+        &self,
+        py: Python<'_>,
+        container: &Bound<'_, PyAny>,
+    ) -> Result<HashMap<String, f64>> {
+        let id = self.container_id(container)?;
+        let state = self.lock(py)?;
+        let c = state.world.container(id)?;
+        Ok(by_name(&state.world, c.species_amounts()))
     }
 
     /// Where the world's amount of species ``name`` is (a Ledger of amounts).
-    fn species_ledger(&self, name: &str) -> Result<PyLedger> {
-        let index = self.0.species_index(name)?;
-        let totals = self.0.species_ledger(index)?;
-        let held_by = self
-            .0
+    fn species_ledger(&self, py: Python<'_>, name: &Bound<'_, PyAny>) -> Result<PyLedger> {
+        let name = args::text(name, "name")?;
+        let state = self.lock(py)?;
+        let index = state.world.species_index(&name)?;
+        let totals = state.world.species_ledger(index)?;
+        let held_by = state
+            .world
             .containers()
-            .map(|(id, c)| (PyContainerId(id), c.species_amounts()[index]))
+            .map(|(id, c)| (self.handle(id), c.species_amounts()[index]))
             .collect();
         Ok(PyLedger { totals, held_by })
     }
@@ -338,27 +435,35 @@ impl PyWorld {
     /// Puts ``volume`` m³ of liquid straight into ``container`` at its surface's middle (counted as
     /// the ledgers' ``initial``).
     #[pyo3(
-        signature = (container, volume, color = [0.55, 0.75, 0.95, 0.5], species = None),
+        signature = (container, volume, color = None, species = None),
         text_signature = "($self, container, volume, color=(0.55, 0.75, 0.95, 0.5), species=None)"
     )]
     fn add_liquid(
-        &mut self,
-        container: PyContainerId,
-        volume: f64,
-        color: [f32; 4],
-        species: Option<HashMap<String, f64>>,
+        &self,
+        py: Python<'_>,
+        container: &Bound<'_, PyAny>,
+        volume: &Bound<'_, PyAny>,
+        color: Opt<'_, '_>,
+        species: Opt<'_, '_>,
     ) -> Result<()> {
-        let liquid = Composition {
-            color: Vec4::from_array(color),
-            species: concentrations(&self.0, species)?,
+        let id = self.container_id(container)?;
+        let volume = args::real(volume, "volume")?;
+        let color = match color {
+            Some(c) => Vec4::from_array(args::rgba(c, "color")?),
+            None => TapParams::default().color,
         };
-        Ok(self.0.add_liquid(container.0, volume, &liquid)?)
+        let species = args::species(species, "species")?;
+        let liquid = Composition {
+            color,
+            species: self.concentrations(py, &species)?,
+        };
+        Ok(self.write(py, |w| w.add_liquid(id, volume, &liquid))??)
     }
 
     /// Volume of recently arrived liquid not yet mixed in, m³ (display only).
-    fn fresh_volume(&self, container: PyContainerId) -> Result<f64> {
-        let c = self.0.container(container.0)?;
-        Ok(c.plume().volume)
+    fn fresh_volume(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<f64> {
+        let id = self.container_id(container)?;
+        Ok(self.read(py, |w| w.container(id).map(|c| c.plume().volume))??)
     }
 
     /// (4,) the colour the mixed body shows: the colour function's, else the mix less the fresh
@@ -366,105 +471,110 @@ impl PyWorld {
     fn shown_color<'py>(
         &self,
         py: Python<'py>,
-        container: PyContainerId,
+        container: &Bound<'py, PyAny>,
     ) -> Result<Bound<'py, PyArray1<f32>>> {
-        let c = self.0.container(container.0)?;
-        Ok(convert::vector(py, c.body_color().to_array().to_vec()))
+        let id = self.container_id(container)?;
+        let rgba = self.read(py, |w| w.container(id).map(|c| c.body_color()))??;
+        Ok(convert::vector(py, rgba.to_array().to_vec()))
     }
 
     /// Shows each container's liquid in ``function(concentrations)`` (r, g, b, a in [0, 1]) instead
     /// of its RGB mix; called now and after each step for each container holding liquid whose
-    /// concentrations changed. Display only. If it raises (or returns a bad colour), ``step``
-    /// raises that after the physics step completed, with no shown colour changed; the next step
-    /// asks again. ``None`` shows the RGB mix again.
+    /// concentrations changed, with the world free to read (``world.volume(c)`` inside works).
+    /// Display only. ``function`` must be callable, or ``None`` to show the RGB mix again; else
+    /// ``TypeError`` and the old function stays. If it raises (or returns a bad colour),
+    /// ``step`` raises that after the physics step completed, with no shown colour changed; the
+    /// next step asks again.
     #[pyo3(signature = (function))]
-    fn set_color_function(&mut self, py: Python<'_>, function: Option<Py<PyAny>>) -> Result<()> {
-        self.1 = ColorFunction {
-            function,
-            called_with: HashMap::new(),
-        };
-        if self.1.function.is_none() {
-            let ids: Vec<ContainerId> = self.0.containers().map(|(id, _)| id).collect();
-            for id in ids {
-                self.0.set_shown_color(id, None)?;
+    fn set_color_function(&self, py: Python<'_>, function: &Bound<'_, PyAny>) -> Result<()> {
+        let function = color::checked(function)?;
+        let set = function.is_set();
+        {
+            let mut state = self.lock(py)?;
+            state.color = function;
+            if !set {
+                let ids: Vec<ContainerId> = state.world.containers().map(|(id, _)| id).collect();
+                for id in ids {
+                    state.world.set_shown_color(id, None)?;
+                }
+                return Ok(());
             }
-            return Ok(());
         }
-        self.apply_color_function(py)
+        color::apply(self, py)
     }
 
     /// Whether held liquid sloshes.
     #[getter]
-    fn slosh(&self) -> bool {
-        self.0.params().liquid.slosh
+    fn slosh(&self, py: Python<'_>) -> Result<bool> {
+        self.read(py, |w| w.params().liquid.slosh)
     }
 
     /// Damping ratio of the first sloshing mode.
     #[getter]
-    fn slosh_damping(&self) -> f64 {
-        self.0.params().liquid.slosh_damping
+    fn slosh_damping(&self, py: Python<'_>) -> Result<f64> {
+        self.read(py, |w| w.params().liquid.slosh_damping)
     }
 
     /// Whether spun liquid swirls.
     #[getter]
-    fn swirl(&self) -> bool {
-        self.0.params().liquid.swirl
+    fn swirl(&self, py: Python<'_>) -> Result<bool> {
+        self.read(py, |w| w.params().liquid.swirl)
     }
 
     /// Time constant of the liquid's spin-up, s.
     #[getter]
-    fn spin_up_time(&self) -> f64 {
-        self.0.params().liquid.spin_up_time
+    fn spin_up_time(&self, py: Python<'_>) -> Result<f64> {
+        self.read(py, |w| w.params().liquid.spin_up_time)
     }
 
     /// Density of held liquid, kg/m³.
     #[getter]
-    fn density(&self) -> f64 {
-        self.0.params().liquid.density
+    fn density(&self, py: Python<'_>) -> Result<f64> {
+        self.read(py, |w| w.params().liquid.density)
     }
 
     /// "key_particles" or "dense_particles".
     #[getter]
-    fn model(&self) -> &'static str {
-        model_name(self.0.params().model)
+    fn model(&self, py: Python<'_>) -> Result<&'static str> {
+        self.read(py, |w| model_name(w.params().model))
     }
 
     /// Simulated time, s.
     #[getter]
-    fn time(&self) -> f64 {
-        self.0.time()
+    fn time(&self, py: Python<'_>) -> Result<f64> {
+        self.read(py, World::time)
     }
 
     /// Distance D of the generation rule, m.
     #[getter]
-    fn join_distance(&self) -> f32 {
-        self.0.params().join_distance
+    fn join_distance(&self, py: Python<'_>) -> Result<f64> {
+        self.read(py, |w| widen(w.params().join_distance))
     }
 
     /// How a landing stream of key particles hands its volume over: ``'continuous'`` (what
     /// crosses a surface in a step is the part of the stream that crossed it) or ``'lumped'``
     /// (the seed paper's: a key particle's whole volume when it lands).
     #[getter]
-    fn delivery(&self) -> &'static str {
-        delivery_name(self.0.params().delivery)
+    fn delivery(&self, py: Python<'_>) -> Result<&'static str> {
+        self.read(py, |w| delivery_name(w.params().delivery))
     }
 
     /// Volume of one dense particle, m³.
     #[getter]
-    fn dense_particle_volume(&self) -> f64 {
-        self.0.params().dense_particle_volume()
+    fn dense_particle_volume(&self, py: Python<'_>) -> Result<f64> {
+        self.read(py, |w| w.params().dense_particle_volume())
     }
 
     /// Whether landing liquid splashes.
     #[getter]
-    fn splash(&self) -> bool {
-        self.0.params().splash.enabled
+    fn splash(&self, py: Python<'_>) -> Result<bool> {
+        self.read(py, |w| w.params().splash.enabled)
     }
 
     /// Whether unfed segments break into drops.
     #[getter]
-    fn break_up(&self) -> bool {
-        self.0.params().break_up.enabled
+    fn break_up(&self, py: Python<'_>) -> Result<bool> {
+        self.read(py, |w| w.params().break_up.enabled)
     }
 
     /// Adds a tap at ``position`` (m) emitting ``flow_rate`` (m³/s) at ``speed`` (m/s).
@@ -475,11 +585,11 @@ impl PyWorld {
     #[pyo3(
         signature = (
             position,
-            direction = [0.0, -1.0, 0.0],
-            speed = 0.5,
-            flow_rate = 30e-6,
-            color = [0.55, 0.75, 0.95, 0.5],
-            open = true,
+            direction = None,
+            speed = None,
+            flow_rate = None,
+            color = None,
+            open = None,
             species = None,
         ),
         text_signature = "($self, position, direction=(0.0, -1.0, 0.0), speed=0.5, flow_rate=3e-05, \
@@ -487,201 +597,274 @@ impl PyWorld {
     )]
     #[allow(clippy::too_many_arguments)]
     fn add_tap(
-        &mut self,
-        position: [f32; 3],
-        direction: [f32; 3],
-        speed: f32,
-        flow_rate: f64,
-        color: [f32; 4],
-        open: bool,
-        species: Option<HashMap<String, f64>>,
+        &self,
+        py: Python<'_>,
+        position: &Bound<'_, PyAny>,
+        direction: Opt<'_, '_>,
+        speed: Opt<'_, '_>,
+        flow_rate: Opt<'_, '_>,
+        color: Opt<'_, '_>,
+        open: Opt<'_, '_>,
+        species: Opt<'_, '_>,
     ) -> Result<PyTapId> {
+        let d = TapParams::default();
+        let species = args::species(species, "species")?;
         let params = TapParams {
-            position: Vec3::from_array(position),
-            direction: Vec3::from_array(direction),
-            speed,
-            flow_rate,
-            color: Vec4::from_array(color),
-            species: concentrations(&self.0, species)?,
-            open,
+            position: Vec3::from_array(args::vec3(position, "position")?),
+            direction: match direction {
+                Some(v) => Vec3::from_array(args::vec3(v, "direction")?),
+                None => d.direction,
+            },
+            speed: args::opt_real32(speed, "speed")?.unwrap_or(d.speed),
+            flow_rate: args::opt_real(flow_rate, "flow_rate")?.unwrap_or(d.flow_rate),
+            color: match color {
+                Some(c) => Vec4::from_array(args::rgba(c, "color")?),
+                None => d.color,
+            },
+            species: self.concentrations(py, &species)?,
+            open: args::opt_flag(open, "open")?.unwrap_or(d.open),
         };
-        Ok(self.0.add_tap(params).map(PyTapId)?)
+        let id = self.write(py, |w| w.add_tap(params))??;
+        Ok(self.tap_handle(id))
     }
 
     /// Removes a tap; its falling liquid falls on, dense volume still in its outlet is released. An
     /// unknown tap raises KeyError.
-    fn remove_tap(&mut self, tap: PyTapId) -> Result<()> {
-        Ok(self.0.remove_tap(tap.0).map(drop)?)
+    fn remove_tap(&self, py: Python<'_>, tap: &Bound<'_, PyAny>) -> Result<()> {
+        let id = self.tap(tap)?;
+        Ok(self.write(py, |w| w.remove_tap(id).map(drop))??)
     }
 
     /// The taps of the world, in the order they were added.
-    fn taps(&self) -> Vec<PyTapId> {
-        self.0.taps().map(|(id, _)| PyTapId(id)).collect()
+    fn taps(&self, py: Python<'_>) -> Result<Vec<PyTapId>> {
+        let ids: Vec<TapId> = self.read(py, |w| w.taps().map(|(id, _)| id).collect())?;
+        Ok(ids.into_iter().map(|id| self.tap_handle(id)).collect())
     }
 
     /// Opens (``open=True``) or closes ``tap``: open, it emits ``flow_rate`` m³/s from the next
     /// step, starting a new segment; closed, what it emitted falls on.
-    fn set_tap_open(&mut self, tap: PyTapId, open: bool) -> Result<()> {
-        Ok(self.0.set_tap_open(tap.0, open)?)
+    fn set_tap_open(
+        &self,
+        py: Python<'_>,
+        tap: &Bound<'_, PyAny>,
+        open: &Bound<'_, PyAny>,
+    ) -> Result<()> {
+        let id = self.tap(tap)?;
+        let open = args::flag(open, "open")?;
+        Ok(self.write(py, |w| w.set_tap_open(id, open))??)
     }
 
     /// Whether ``tap`` is open.
-    fn is_open(&self, tap: PyTapId) -> Result<bool> {
-        Ok(self.0.tap(tap.0).map(|t| t.params().open)?)
+    fn is_open(&self, py: Python<'_>, tap: &Bound<'_, PyAny>) -> Result<bool> {
+        let id = self.tap(tap)?;
+        Ok(self.read(py, |w| w.tap(id).map(|t| t.params().open))??)
     }
 
     /// Sets what ``tap`` emits, m³/s (finite, >= 0; 0 emits nothing).
-    fn set_tap_flow_rate(&mut self, tap: PyTapId, flow_rate: f64) -> Result<()> {
-        Ok(self.0.set_tap_flow_rate(tap.0, flow_rate)?)
+    fn set_tap_flow_rate(
+        &self,
+        py: Python<'_>,
+        tap: &Bound<'_, PyAny>,
+        flow_rate: &Bound<'_, PyAny>,
+    ) -> Result<()> {
+        let id = self.tap(tap)?;
+        let flow_rate = args::real(flow_rate, "flow_rate")?;
+        Ok(self.write(py, |w| w.set_tap_flow_rate(id, flow_rate))??)
     }
 
     /// Deprecated: ``set_tap_open(tap, True)``.
-    fn open(&mut self, py: Python<'_>, tap: PyTapId) -> Result<()> {
+    fn open(&self, py: Python<'_>, tap: &Bound<'_, PyAny>) -> Result<()> {
         deprecated(
             py,
             c"World.open(tap) is deprecated: use World.set_tap_open(tap, True)",
         )?;
-        self.set_tap_open(tap, true)
+        let id = self.tap(tap)?;
+        Ok(self.write(py, |w| w.set_tap_open(id, true))??)
     }
 
     /// Deprecated: ``set_tap_open(tap, False)``.
-    fn close(&mut self, py: Python<'_>, tap: PyTapId) -> Result<()> {
+    fn close(&self, py: Python<'_>, tap: &Bound<'_, PyAny>) -> Result<()> {
         deprecated(
             py,
             c"World.close(tap) is deprecated: use World.set_tap_open(tap, False)",
         )?;
-        self.set_tap_open(tap, false)
+        let id = self.tap(tap)?;
+        Ok(self.write(py, |w| w.set_tap_open(id, false))??)
     }
 
     /// Deprecated: ``set_tap_flow_rate(tap, flow_rate)``.
-    fn set_flow_rate(&mut self, py: Python<'_>, tap: PyTapId, flow_rate: f64) -> Result<()> {
+    fn set_flow_rate(
+        &self,
+        py: Python<'_>,
+        tap: &Bound<'_, PyAny>,
+        flow_rate: &Bound<'_, PyAny>,
+    ) -> Result<()> {
         deprecated(
             py,
             c"World.set_flow_rate(tap, q) is deprecated: use World.set_tap_flow_rate(tap, q)",
         )?;
-        self.set_tap_flow_rate(tap, flow_rate)
+        self.set_tap_flow_rate(py, tap, flow_rate)
     }
 
-    /// Advances by ``dt`` seconds (any positive, finite length).
-    fn step(&mut self, py: Python<'_>, dt: f64) -> Result<PyStepStats> {
-        let stats = self.0.step(dt)?;
-        self.apply_color_function(py)?;
+    /// Advances by ``dt`` seconds (any positive, finite length). Runs with the GIL released, so
+    /// other Python threads (and other worlds) run meanwhile; the colour function, if set, is
+    /// called after, with the GIL.
+    fn step(&self, py: Python<'_>, dt: &Bound<'_, PyAny>) -> Result<PyStepStats> {
+        let dt = args::real(dt, "dt")?;
+        let stats = py.detach(|| -> Result<_> {
+            let mut state = self.state.lock().map_err(|_| Error::Poisoned)?;
+            Ok(state.world.step(dt)?)
+        })?;
+        color::apply(self, py)?;
         Ok(PyStepStats(stats))
     }
 
     /// Key particles in flight in segments (splash droplets not counted).
     #[getter]
-    fn key_particle_count(&self) -> usize {
-        self.0.key_particle_count()
+    fn key_particle_count(&self, py: Python<'_>) -> Result<usize> {
+        self.read(py, World::key_particle_count)
     }
 
     /// Segments of falling liquid (unbroken pieces of stream).
     #[getter]
-    fn segment_count(&self) -> usize {
-        self.0.segments().len()
+    fn segment_count(&self, py: Python<'_>) -> Result<usize> {
+        self.read(py, |w| w.segments().len())
     }
 
     /// Dense particles in flight (the dense-particle model; 0 in the key-particle one).
     #[getter]
-    fn dense_particle_count(&self) -> usize {
-        self.0.dense_particle_count()
+    fn dense_particle_count(&self, py: Python<'_>) -> Result<usize> {
+        self.read(py, World::dense_particle_count)
     }
 
     /// Splash droplets in flight (not counted in ``key_particle_count``).
     #[getter]
-    fn droplet_count(&self) -> usize {
-        self.0.droplets().len()
+    fn droplet_count(&self, py: Python<'_>) -> Result<usize> {
+        self.read(py, |w| w.droplets().len())
     }
 
     /// (K, 3) positions, m, segment by segment, head first.
-    fn key_particle_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        convert::vec3_array(py, self.key_particles().map(|p| p.position()))
+    fn key_particle_positions<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray2<f32>>> {
+        let state = self.lock(py)?;
+        Ok(convert::vec3_array(
+            py,
+            key_particles(&state.world).map(|p| p.position()),
+        ))
     }
 
     /// (K, 3) velocities, m/s.
-    fn key_particle_velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        let velocities = self
-            .key_particles()
-            .map(|p| self.0.key_particle_velocity(p));
-        convert::vec3_array(py, velocities)
+    fn key_particle_velocities<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray2<f32>>> {
+        let state = self.lock(py)?;
+        let w = &state.world;
+        Ok(convert::vec3_array(
+            py,
+            key_particles(w).map(|p| w.key_particle_velocity(p)),
+        ))
     }
 
     /// (K,) volumes, m³.
-    fn key_particle_volumes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        convert::vector(py, self.key_particles().map(|p| p.volume()).collect())
+    fn key_particle_volumes<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray1<f64>>> {
+        let state = self.lock(py)?;
+        let volumes = key_particles(&state.world).map(|p| p.volume()).collect();
+        Ok(convert::vector(py, volumes))
     }
 
     /// (K, 4) linear RGBA.
-    fn key_particle_colors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        convert::vec4_array(py, self.key_particles().map(|p| p.color()))
+    fn key_particle_colors<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray2<f32>>> {
+        let state = self.lock(py)?;
+        Ok(convert::vec4_array(
+            py,
+            key_particles(&state.world).map(|p| p.color()),
+        ))
     }
 
     /// (K,) id of the segment of each key particle.
-    fn key_particle_segments<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
-        let ids = self
-            .0
-            .segments()
-            .iter()
-            .flat_map(|s| s.particles().iter().map(|_| s.id().0));
-        convert::vector(py, ids.collect())
+    fn key_particle_segments<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray1<u64>>> {
+        let ids = self.read(py, |w| {
+            w.segments()
+                .iter()
+                .flat_map(|s| s.particles().iter().map(|_| s.id().0))
+                .collect()
+        })?;
+        Ok(convert::vector(py, ids))
     }
 
     /// (S,) ids of the segments, in the order their key particles are listed.
-    fn segment_ids<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<u64>> {
-        convert::vector(py, self.0.segments().iter().map(|s| s.id().0).collect())
+    fn segment_ids<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray1<u64>>> {
+        let ids = self.read(py, |w| w.segments().iter().map(|s| s.id().0).collect())?;
+        Ok(convert::vector(py, ids))
     }
 
     /// (M, 3) positions of the splash droplets, m, oldest first.
-    fn droplet_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        convert::vec3_array(py, self.0.droplets().iter().map(|p| p.position()))
+    fn droplet_positions<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray2<f32>>> {
+        let state = self.lock(py)?;
+        Ok(convert::vec3_array(
+            py,
+            state.world.droplets().iter().map(|p| p.position()),
+        ))
     }
 
     /// (M, 3) velocities, m/s.
-    fn droplet_velocities<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        let droplets = self.0.droplets().iter();
-        convert::vec3_array(py, droplets.map(|p| self.0.key_particle_velocity(p)))
+    fn droplet_velocities<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray2<f32>>> {
+        let state = self.lock(py)?;
+        let w = &state.world;
+        Ok(convert::vec3_array(
+            py,
+            w.droplets().iter().map(|p| w.key_particle_velocity(p)),
+        ))
     }
 
     /// (M,) volumes, m³ (counted as falling on the ledger).
-    fn droplet_volumes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        convert::vector(py, self.0.droplets().iter().map(|p| p.volume()).collect())
+    fn droplet_volumes<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray1<f64>>> {
+        let volumes = self.read(py, |w| w.droplets().iter().map(|p| p.volume()).collect())?;
+        Ok(convert::vector(py, volumes))
     }
 
     /// (M, 4) linear RGBA.
-    fn droplet_colors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        convert::vec4_array(py, self.0.droplets().iter().map(|p| p.color()))
+    fn droplet_colors<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray2<f32>>> {
+        let state = self.lock(py)?;
+        Ok(convert::vec4_array(
+            py,
+            state.world.droplets().iter().map(|p| p.color()),
+        ))
     }
 
     /// (N, 3) positions, m.
-    fn dense_particle_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        convert::vec3_array(py, self.0.dense_particle_positions())
+    fn dense_particle_positions<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray2<f32>>> {
+        let state = self.lock(py)?;
+        Ok(convert::vec3_array(
+            py,
+            state.world.dense_particle_positions(),
+        ))
     }
 
     /// (N,) volumes, m³.
-    fn dense_particle_volumes<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        convert::vector(py, self.0.dense_particle_volumes().collect())
+    fn dense_particle_volumes<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray1<f64>>> {
+        let volumes = self.read(py, |w| w.dense_particle_volumes().collect())?;
+        Ok(convert::vector(py, volumes))
     }
 
     /// (N, 4) linear RGBA.
-    fn dense_particle_colors<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
-        convert::vec4_array(py, self.0.dense_particle_colors())
+    fn dense_particle_colors<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray2<f32>>> {
+        let state = self.lock(py)?;
+        Ok(convert::vec4_array(py, state.world.dense_particle_colors()))
     }
 
     /// The envelope mesh of every segment of falling liquid: (segment id, mesh) pairs.
-    #[pyo3(signature = (sides = 12, rings_between = 4, cap_rings = 3))]
+    #[pyo3(
+        signature = (sides = None, rings_between = None, cap_rings = None),
+        text_signature = "($self, sides=12, rings_between=4, cap_rings=3)"
+    )]
     fn stream_meshes(
         &self,
-        sides: u32,
-        rings_between: u32,
-        cap_rings: u32,
+        py: Python<'_>,
+        sides: Opt<'_, '_>,
+        rings_between: Opt<'_, '_>,
+        cap_rings: Opt<'_, '_>,
     ) -> Result<Vec<(u64, PyMesh)>> {
-        let params = pourkit::EnvelopeParams {
-            sides,
-            rings_between,
-            cap_rings,
-        };
+        let params = envelope_params(sides, rings_between, cap_rings)?;
         params.validate()?;
-        let meshes = pourkit::scene::world_envelopes(&self.0, &params);
+        let meshes = self.read(py, |w| pourkit::scene::world_envelopes(w, &params))?;
         Ok(meshes
             .into_iter()
             .map(|(id, m)| (id.0, PyMesh(m)))
@@ -689,44 +872,71 @@ impl PyWorld {
     }
 
     /// Every splash droplet as one mesh: each a closed round drop of its volume.
-    #[pyo3(signature = (sides = 12, cap_rings = 3))]
-    fn droplet_mesh(&self, sides: u32, cap_rings: u32) -> Result<PyMesh> {
-        let params = pourkit::EnvelopeParams {
-            sides,
-            cap_rings,
-            ..pourkit::EnvelopeParams::default()
-        };
+    #[pyo3(
+        signature = (sides = None, cap_rings = None),
+        text_signature = "($self, sides=12, cap_rings=3)"
+    )]
+    fn droplet_mesh(
+        &self,
+        py: Python<'_>,
+        sides: Opt<'_, '_>,
+        cap_rings: Opt<'_, '_>,
+    ) -> Result<PyMesh> {
+        let params = envelope_params(sides, None, cap_rings)?;
         params.validate()?;
-        Ok(PyMesh(pourkit::scene::world_droplets(&self.0, &params)))
+        Ok(PyMesh(self.read(py, |w| {
+            pourkit::scene::world_droplets(w, &params)
+        })?))
     }
 
     /// The liquid held by `container` as a closed mesh in world coordinates (empty when it is
     /// empty); its free surface is triangulated with edges about `surface_spacing` m.
-    #[pyo3(signature = (container, surface_spacing = 0.005))]
-    fn liquid_mesh(&self, container: PyContainerId, surface_spacing: f32) -> Result<PyMesh> {
-        positive("surface_spacing", surface_spacing)?;
-        let c = self.0.container(container.0)?;
-        Ok(PyMesh(pourkit::meshing::container_liquid(
-            c,
-            surface_spacing,
-        )))
+    #[pyo3(
+        signature = (container, surface_spacing = None),
+        text_signature = "($self, container, surface_spacing=0.005)"
+    )]
+    fn liquid_mesh(
+        &self,
+        py: Python<'_>,
+        container: &Bound<'_, PyAny>,
+        surface_spacing: Opt<'_, '_>,
+    ) -> Result<PyMesh> {
+        let id = self.container_id(container)?;
+        let spacing = args::opt_real32(surface_spacing, "surface_spacing")?
+            .unwrap_or(SceneParams::default().surface_spacing);
+        positive("surface_spacing", spacing)?;
+        let state = self.lock(py)?;
+        let c = state.world.container(id)?;
+        Ok(PyMesh(pourkit::meshing::container_liquid(c, spacing)))
     }
 
     /// The glass of `container`: a closed wall `thickness` m thick around its cavity, in world
-    /// coordinates (or the container's own frame with `local=True`).
+    /// coordinates (or the container's own frame with `local=True`); `color` is linear RGBA in
+    /// [0, 1].
     #[pyo3(
-        signature = (container, thickness = 0.002, color = [0.85, 0.92, 1.0, 0.18], local = false),
+        signature = (container, thickness = None, color = None, local = None),
         text_signature = "($self, container, thickness=0.002, color=(0.85, 0.92, 1.0, 0.18), local=False)"
     )]
     fn glass_mesh(
         &self,
-        container: PyContainerId,
-        thickness: f32,
-        color: [f32; 4],
-        local: bool,
+        py: Python<'_>,
+        container: &Bound<'_, PyAny>,
+        thickness: Opt<'_, '_>,
+        color: Opt<'_, '_>,
+        local: Opt<'_, '_>,
     ) -> Result<PyMesh> {
+        let id = self.container_id(container)?;
+        let d = SceneParams::default();
+        let thickness = args::opt_real32(thickness, "thickness")?.unwrap_or(d.glass_thickness);
         positive("thickness", thickness)?;
-        let c = self.0.container(container.0)?;
+        let color = match color {
+            Some(c) => args::rgba(c, "color")?,
+            None => d.glass_color.to_array(),
+        };
+        pourkit::unit_interval("color", &color)?;
+        let local = args::opt_flag(local, "local")?.unwrap_or(false);
+        let state = self.lock(py)?;
+        let c = state.world.container(id)?;
         let wall = pourkit::meshing::glass(c.cavity(), thickness, Vec4::from_array(color));
         Ok(PyMesh(if local {
             wall
@@ -767,39 +977,44 @@ impl PyWorld {
     #[allow(clippy::too_many_arguments)]
     fn scene_meshes(
         &self,
-        ground: Option<bool>,
-        glass: Option<bool>,
-        liquid: Option<bool>,
-        ground_centre: Option<[f32; 2]>,
-        ground_size: Option<f32>,
-        glass_thickness: Option<f32>,
-        glass_color: Option<[f32; 4]>,
-        surface_spacing: Option<f32>,
-        sides: Option<u32>,
-        rings_between: Option<u32>,
-        cap_rings: Option<u32>,
-        particle_radius: Option<f32>,
+        py: Python<'_>,
+        ground: Opt<'_, '_>,
+        glass: Opt<'_, '_>,
+        liquid: Opt<'_, '_>,
+        ground_centre: Opt<'_, '_>,
+        ground_size: Opt<'_, '_>,
+        glass_thickness: Opt<'_, '_>,
+        glass_color: Opt<'_, '_>,
+        surface_spacing: Opt<'_, '_>,
+        sides: Opt<'_, '_>,
+        rings_between: Opt<'_, '_>,
+        cap_rings: Opt<'_, '_>,
+        particle_radius: Opt<'_, '_>,
     ) -> Result<Vec<(String, &'static str, PyMesh)>> {
         let d = SceneParams::default();
-        let e = d.envelope;
         let params = SceneParams {
-            ground: ground.unwrap_or(d.ground),
-            ground_centre: ground_centre.map_or(d.ground_centre, Vec2::from_array),
-            ground_size: ground_size.unwrap_or(d.ground_size),
-            ground_color: d.ground_color,
-            glass: glass.unwrap_or(d.glass),
-            glass_thickness: glass_thickness.unwrap_or(d.glass_thickness),
-            glass_color: glass_color.map_or(d.glass_color, Vec4::from_array),
-            liquid: liquid.unwrap_or(d.liquid),
-            surface_spacing: surface_spacing.unwrap_or(d.surface_spacing),
-            envelope: pourkit::EnvelopeParams {
-                sides: sides.unwrap_or(e.sides),
-                rings_between: rings_between.unwrap_or(e.rings_between),
-                cap_rings: cap_rings.unwrap_or(e.cap_rings),
+            ground: args::opt_flag(ground, "ground")?.unwrap_or(d.ground),
+            ground_centre: match ground_centre {
+                Some(c) => Vec2::from_array(args::reals32::<2>(c, "ground_centre", "x, z")?),
+                None => d.ground_centre,
             },
-            particle_radius: particle_radius.unwrap_or(d.particle_radius),
+            ground_size: args::opt_real32(ground_size, "ground_size")?.unwrap_or(d.ground_size),
+            ground_color: d.ground_color,
+            glass: args::opt_flag(glass, "glass")?.unwrap_or(d.glass),
+            glass_thickness: args::opt_real32(glass_thickness, "glass_thickness")?
+                .unwrap_or(d.glass_thickness),
+            glass_color: match glass_color {
+                Some(c) => Vec4::from_array(args::rgba(c, "glass_color")?),
+                None => d.glass_color,
+            },
+            liquid: args::opt_flag(liquid, "liquid")?.unwrap_or(d.liquid),
+            surface_spacing: args::opt_real32(surface_spacing, "surface_spacing")?
+                .unwrap_or(d.surface_spacing),
+            envelope: envelope_params(sides, rings_between, cap_rings)?,
+            particle_radius: args::opt_real32(particle_radius, "particle_radius")?
+                .unwrap_or(d.particle_radius),
         };
-        let scene = pourkit::scene::assemble(&self.0, &params)?;
+        let scene = self.read(py, |w| pourkit::scene::assemble(w, &params))??;
         Ok(scene
             .into_iter()
             .map(|m| (m.name, m.role.name(), PyMesh(m.mesh)))
@@ -807,11 +1022,26 @@ impl PyWorld {
     }
 
     /// Dense particles as small closed spheres of `radius` (m).
-    #[pyo3(signature = (radius = 0.00125, subdivisions = 1))]
-    fn dense_particle_spheres(&self, radius: f32, subdivisions: u32) -> Result<PyMesh> {
+    #[pyo3(
+        signature = (radius = None, subdivisions = None),
+        text_signature = "($self, radius=0.00125, subdivisions=1)"
+    )]
+    fn dense_particle_spheres(
+        &self,
+        py: Python<'_>,
+        radius: Opt<'_, '_>,
+        subdivisions: Opt<'_, '_>,
+    ) -> Result<PyMesh> {
+        let radius =
+            args::opt_real32(radius, "radius")?.unwrap_or(SceneParams::default().particle_radius);
         positive("radius", radius)?;
-        let positions: Vec<Vec3> = self.0.dense_particle_positions().collect();
-        let colors: Vec<Vec4> = self.0.dense_particle_colors().collect();
+        let subdivisions = args::opt_count(subdivisions, "subdivisions")?.unwrap_or(1);
+        let (positions, colors): (Vec<Vec3>, Vec<Vec4>) = self.read(py, |w| {
+            (
+                w.dense_particle_positions().collect(),
+                w.dense_particle_colors().collect(),
+            )
+        })?;
         Ok(PyMesh(pourkit::envelope::spheres(
             &positions,
             &colors,
@@ -820,29 +1050,46 @@ impl PyWorld {
         )))
     }
 
-    /// Dense particles as the seed's camera-facing squares of side `size` (m).
-    #[pyo3(signature = (camera, size = 0.0025))]
-    fn dense_particle_billboards(&self, camera: [f32; 3], size: f32) -> Result<PyMesh> {
+    /// Dense particles as the seed's camera-facing squares of side `size` (m), facing
+    /// `camera` (x, y, z, m).
+    #[pyo3(
+        signature = (camera, size = None),
+        text_signature = "($self, camera, size=0.0025)"
+    )]
+    fn dense_particle_billboards(
+        &self,
+        py: Python<'_>,
+        camera: &Bound<'_, PyAny>,
+        size: Opt<'_, '_>,
+    ) -> Result<PyMesh> {
+        let size = args::opt_real32(size, "size")?.unwrap_or(0.0025);
         positive("size", size)?;
+        let camera = args::vec3(camera, "camera")?;
+        pourkit::finite_vec("camera", &camera)?;
         let camera = Vec3::from_array(camera);
-        let positions: Vec<Vec3> = self.0.dense_particle_positions().collect();
-        let colors: Vec<Vec4> = self.0.dense_particle_colors().collect();
+        let (positions, colors): (Vec<Vec3>, Vec<Vec4>) = self.read(py, |w| {
+            (
+                w.dense_particle_positions().collect(),
+                w.dense_particle_colors().collect(),
+            )
+        })?;
         Ok(PyMesh(pourkit::envelope::billboards(
             &positions, &colors, camera, size,
         )))
     }
 
     /// Where the world's liquid is, m³: initial + emitted = held + falling + spilled.
-    fn ledger(&self) -> PyLedger {
-        let held_by = self
-            .0
+    fn ledger(&self, py: Python<'_>) -> Result<PyLedger> {
+        let state = self.lock(py)?;
+        let held_by = state
+            .world
             .containers()
-            .map(|(id, c)| (PyContainerId(id), c.volume()))
+            .map(|(id, c)| (self.handle(id), c.volume()))
             .collect();
-        PyLedger {
-            totals: self.0.ledger(),
+        Ok(PyLedger {
+            totals: state.world.ledger(),
             held_by,
-        }
+        })
     }
 
     /// Adds a container of ``cavity`` (a shape: ``pourkit.Cup(...)`` and the like) at
@@ -855,10 +1102,10 @@ impl PyWorld {
         signature = (
             cavity,
             *,
-            position = [0.0, 0.0, 0.0],
-            rotation = [0.0, 0.0, 0.0, 1.0],
-            volume = 0.0,
-            color = [0.55, 0.75, 0.95, 0.5],
+            position = None,
+            rotation = None,
+            volume = None,
+            color = None,
             species = None,
             name = None,
             filter = None,
@@ -871,145 +1118,161 @@ impl PyWorld {
     )]
     #[allow(clippy::too_many_arguments)]
     fn add_container(
-        &mut self,
-        cavity: &PyCavity,
-        position: [f32; 3],
-        rotation: [f32; 4],
-        volume: f64,
-        color: [f32; 4],
-        species: Option<HashMap<String, f64>>,
-        name: Option<String>,
-        filter: Option<PyOneEuro>,
-        max_extrapolation: Option<f64>,
-        holes: Option<Vec<HoleArgs>>,
+        &self,
+        py: Python<'_>,
+        cavity: &Bound<'_, PyAny>,
+        position: Opt<'_, '_>,
+        rotation: Opt<'_, '_>,
+        volume: Opt<'_, '_>,
+        color: Opt<'_, '_>,
+        species: Opt<'_, '_>,
+        name: Opt<'_, '_>,
+        filter: Opt<'_, '_>,
+        max_extrapolation: Opt<'_, '_>,
+        holes: Opt<'_, '_>,
     ) -> Result<PyContainerId> {
+        let cavity = PyCavity::of(cavity, "cavity")?;
+        let (position, rotation) = pose_of(position, rotation)?;
         let defaults = TrackParams::default();
-        let count = self.0.containers().count();
-        let params = ContainerParams {
-            name: name.unwrap_or_else(|| format!("container {count}")),
-            cavity: cavity.0.clone(),
-            pose: pourkit::Pose::try_new(Vec3::from_array(position), Quat::from_array(rotation))?,
-            volume,
-            color: Vec4::from_array(color),
-            species: concentrations(&self.0, species)?,
-            track: TrackParams {
-                filter: filter.map(|f| f.0),
-                max_extrapolation: max_extrapolation.unwrap_or(defaults.max_extrapolation),
+        let species = args::species(species, "species")?;
+        let name = name.map(|n| args::text(n, "name")).transpose()?;
+        let filter = filter.map(|f| PyOneEuro::of(f, "filter")).transpose()?;
+        let max_extrapolation = args::opt_real(max_extrapolation, "max_extrapolation")?
+            .unwrap_or(defaults.max_extrapolation);
+        let mut params = ContainerParams {
+            name: String::new(),
+            cavity,
+            pose: pourkit::Pose::try_new(position, rotation)?,
+            volume: args::opt_real(volume, "volume")?.unwrap_or(0.0),
+            color: match color {
+                Some(c) => Vec4::from_array(args::rgba(c, "color")?),
+                None => TapParams::default().color,
             },
-            holes: holes
-                .unwrap_or_default()
-                .into_iter()
-                .map(|(centre, normal, radius)| pourkit::Hole {
-                    centre: Vec3::from_array(centre),
-                    normal: Vec3::from_array(normal),
-                    radius,
-                })
-                .collect(),
+            species: self.concentrations(py, &species)?,
+            track: TrackParams {
+                filter,
+                max_extrapolation,
+            },
+            holes: holes_of(holes)?,
         };
-        Ok(self.0.add_container(params).map(PyContainerId)?)
+        let mut world = self.lock(py)?;
+        params.name =
+            name.unwrap_or_else(|| format!("container {}", world.world.containers().count()));
+        let id = world.world.add_container(params)?;
+        Ok(self.handle(id))
     }
 
     /// Removes a container; the liquid it held counts as spilled.
-    fn remove_container(&mut self, container: PyContainerId) -> Result<()> {
-        Ok(self.0.remove_container(container.0)?)
+    fn remove_container(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<()> {
+        let id = self.container_id(container)?;
+        Ok(self.write(py, |w| w.remove_container(id))??)
     }
 
     /// The containers of the world, in the order they were added.
-    fn containers(&self) -> Vec<PyContainerId> {
-        self.0
-            .containers()
-            .map(|(id, _)| PyContainerId(id))
-            .collect()
+    fn containers(&self, py: Python<'_>) -> Result<Vec<PyContainerId>> {
+        let ids: Vec<ContainerId> =
+            self.read(py, |w| w.containers().map(|(id, _)| id).collect())?;
+        Ok(ids.into_iter().map(|id| self.handle(id)).collect())
     }
 
-    /// Moves the container there during the next step (fed samples are dropped).
+    /// Moves the container to ``position`` (m) and ``rotation`` (quaternion x, y, z, w) during
+    /// the next step (fed samples are dropped); ``pose()`` reads the new pose after that step.
     #[pyo3(
-        signature = (container, position, rotation = [0.0, 0.0, 0.0, 1.0]),
+        signature = (container, position, rotation = None),
         text_signature = "($self, container, position, rotation=(0.0, 0.0, 0.0, 1.0))"
     )]
     fn set_pose(
-        &mut self,
-        container: PyContainerId,
-        position: [f32; 3],
-        rotation: [f32; 4],
+        &self,
+        py: Python<'_>,
+        container: &Bound<'_, PyAny>,
+        position: &Bound<'_, PyAny>,
+        rotation: Opt<'_, '_>,
     ) -> Result<()> {
-        let (p, q) = (Vec3::from_array(position), Quat::from_array(rotation));
-        Ok(self.0.set_container_pose(container.0, p, q)?)
+        let id = self.container_id(container)?;
+        let (p, q) = pose_of(Some(position), rotation)?;
+        Ok(self.write(py, |w| w.set_container_pose(id, p, q))??)
     }
 
-    /// Feeds one timestamped tracker sample; the world interpolates to its step times.
+    /// Feeds one timestamped tracker sample (``time`` s, ``position`` m, ``rotation``
+    /// quaternion x, y, z, w); the world interpolates to its step times.
     #[pyo3(
-        signature = (container, time, position, rotation = [0.0, 0.0, 0.0, 1.0]),
+        signature = (container, time, position, rotation = None),
         text_signature = "($self, container, time, position, rotation=(0.0, 0.0, 0.0, 1.0))"
     )]
     fn feed_pose(
-        &mut self,
-        container: PyContainerId,
-        time: f64,
-        position: [f32; 3],
-        rotation: [f32; 4],
+        &self,
+        py: Python<'_>,
+        container: &Bound<'_, PyAny>,
+        time: &Bound<'_, PyAny>,
+        position: &Bound<'_, PyAny>,
+        rotation: Opt<'_, '_>,
     ) -> Result<()> {
-        let (p, q) = (Vec3::from_array(position), Quat::from_array(rotation));
-        Ok(self.0.feed_container_pose(container.0, time, p, q)?)
+        let id = self.container_id(container)?;
+        let time = args::real(time, "time")?;
+        let (p, q) = pose_of(Some(position), rotation)?;
+        Ok(self.write(py, |w| w.feed_container_pose(id, time, p, q))??)
     }
 
-    /// Feeds a (T, 8) track: rows t, x, y, z, qx, qy, qz, qw (see pourkit.load_track_csv).
+    /// Feeds a (T, 8) track: rows t, x, y, z, qx, qy, qz, qw (see pourkit.load_track_csv); any
+    /// real dtype, a list of rows or a non-contiguous array.
     fn feed_track(
-        &mut self,
-        container: PyContainerId,
-        track: PyReadonlyArray2<'_, f64>,
+        &self,
+        py: Python<'_>,
+        container: &Bound<'_, PyAny>,
+        track: &Bound<'_, PyAny>,
     ) -> Result<()> {
-        let shape = track.shape();
-        if shape.len() != 2 || shape[1] != 8 {
-            return Err(Error::value(format!(
-                "track must have shape (T, 8) with columns t, x, y, z, qx, qy, qz, qw; got {shape:?}"
-            )));
-        }
-        let rows = convert::rows8(&track)?;
-        Ok(self.0.feed_container_track(container.0, &rows)?)
+        let id = self.container_id(container)?;
+        let rows = args::real_rows::<8>(track, "track", "t, x, y, z, qx, qy, qz, qw")?;
+        Ok(self.write(py, |w| w.feed_container_track(id, &rows))??)
     }
 
     /// ``container`` now as one frozen ``ContainerState``: volume, level, capacity, mass, centre
     /// of mass, liquid force, surface normal, slosh frequency, swirl rate, colour, pose and
     /// velocity, fresh volume (each what the flat getter of that name returns).
-    fn container(&self, container: PyContainerId) -> Result<PyContainerState> {
-        Ok(PyContainerState::of(&self.0, container.0)?)
+    fn container(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<PyContainerState> {
+        let id = self.container_id(container)?;
+        Ok(self.read(py, |w| PyContainerState::of(w, id))??)
     }
 
     /// The name ``container`` was given (default ``container N``).
-    fn container_name(&self, container: PyContainerId) -> Result<String> {
-        Ok(self.0.container(container.0).map(|c| c.name().to_owned())?)
+    fn container_name(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<String> {
+        let id = self.container_id(container)?;
+        Ok(self.read(py, |w| w.container(id).map(|c| c.name().to_owned()))??)
     }
 
     /// Held volume, m³.
-    fn volume(&self, container: PyContainerId) -> Result<f64> {
-        Ok(self.0.container(container.0).map(|c| c.volume())?)
+    fn volume(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<f64> {
+        let id = self.container_id(container)?;
+        Ok(self.read(py, |w| w.container(id).map(|c| c.volume()))??)
     }
 
     /// World height of the free surface, m.
-    fn level(&self, container: PyContainerId) -> Result<f64> {
-        Ok(self.0.container(container.0).map(|c| c.level_height())?)
+    fn level(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<f64> {
+        let id = self.container_id(container)?;
+        Ok(self.read(py, |w| w.container(id).map(|c| c.level_height()))??)
     }
 
     /// What it can hold at its current tilt, m³.
-    fn capacity(&self, container: PyContainerId) -> Result<f64> {
-        Ok(self.0.container(container.0).map(|c| c.capacity())?)
+    fn capacity(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<f64> {
+        let id = self.container_id(container)?;
+        Ok(self.read(py, |w| w.container(id).map(|c| c.capacity()))??)
     }
 
     /// Mass of the held liquid, kg.
-    fn mass(&self, container: PyContainerId) -> Result<f64> {
-        Ok(self.0.liquid_mass(container.0)?)
+    fn mass(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<f64> {
+        let id = self.container_id(container)?;
+        Ok(self.read(py, |w| w.liquid_mass(id))??)
     }
 
     /// (3,) centre of mass of the held liquid in the world, m (None when empty).
     fn center_of_mass<'py>(
         &self,
         py: Python<'py>,
-        container: PyContainerId,
+        container: &Bound<'py, PyAny>,
     ) -> Result<Option<Bound<'py, PyArray1<f32>>>> {
-        let c = self.0.container(container.0)?;
-        Ok(c.center_of_mass()
-            .map(|p| convert::vector(py, p.to_array().to_vec())))
+        let id = self.container_id(container)?;
+        let centre = self.read(py, |w| w.container(id).map(|c| c.center_of_mass()))??;
+        Ok(centre.map(|p| convert::vector(py, p.to_array().to_vec())))
     }
 
     /// (3,) force the held liquid puts on its container, N, world frame: its weight less its mass
@@ -1017,9 +1280,10 @@ impl PyWorld {
     fn liquid_force<'py>(
         &self,
         py: Python<'py>,
-        container: PyContainerId,
+        container: &Bound<'py, PyAny>,
     ) -> Result<Bound<'py, PyArray1<f32>>> {
-        let force = self.0.liquid_force(container.0)?;
+        let id = self.container_id(container)?;
+        let force = self.read(py, |w| w.liquid_force(id))??;
         Ok(convert::vector(py, force.to_array().to_vec()))
     }
 
@@ -1027,38 +1291,41 @@ impl PyWorld {
     fn surface_normal<'py>(
         &self,
         py: Python<'py>,
-        container: PyContainerId,
+        container: &Bound<'py, PyAny>,
     ) -> Result<Bound<'py, PyArray1<f32>>> {
-        let c = self.0.container(container.0)?;
-        Ok(convert::vector(
-            py,
-            c.surface_normal_in_world().to_array().to_vec(),
-        ))
+        let id = self.container_id(container)?;
+        let normal = self.read(py, |w| w.container(id).map(|c| c.surface_normal_in_world()))??;
+        Ok(convert::vector(py, normal.to_array().to_vec()))
     }
 
     /// Natural frequency of the first sloshing mode now, rad/s (0 when empty).
-    fn slosh_frequency(&self, container: PyContainerId) -> Result<f64> {
-        Ok(self.0.slosh_frequency(container.0)?)
+    fn slosh_frequency(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<f64> {
+        let id = self.container_id(container)?;
+        Ok(self.read(py, |w| w.slosh_frequency(id))??)
     }
 
     /// The liquid's spin about the container's axis, rad/s.
-    fn swirl_rate(&self, container: PyContainerId) -> Result<f64> {
-        Ok(self.0.container(container.0).map(|c| c.swirl_rate())?)
+    fn swirl_rate(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<f64> {
+        let id = self.container_id(container)?;
+        Ok(self.read(py, |w| w.container(id).map(|c| c.swirl_rate()))??)
     }
 
     /// (4,) linear RGBA of the held liquid.
     fn color<'py>(
         &self,
         py: Python<'py>,
-        container: PyContainerId,
+        container: &Bound<'py, PyAny>,
     ) -> Result<Bound<'py, PyArray1<f32>>> {
-        let c = self.0.container(container.0)?;
-        Ok(convert::vector(py, c.color().to_array().to_vec()))
+        let id = self.container_id(container)?;
+        let rgba = self.read(py, |w| w.container(id).map(|c| c.color()))??;
+        Ok(convert::vector(py, rgba.to_array().to_vec()))
     }
 
-    /// (position (3,), rotation (4,) x, y, z, w).
-    fn pose<'py>(&self, py: Python<'py>, container: PyContainerId) -> Result<VectorPair<'py>> {
-        let pose = self.0.container(container.0)?.pose();
+    /// (position (3,), rotation (4,) x, y, z, w) as of the last step: a pose set or fed since
+    /// takes effect during the next step.
+    fn pose<'py>(&self, py: Python<'py>, container: &Bound<'py, PyAny>) -> Result<VectorPair<'py>> {
+        let id = self.container_id(container)?;
+        let pose = self.read(py, |w| w.container(id).map(|c| c.pose()))??;
         Ok((
             convert::vector(py, pose.position.to_array().to_vec()),
             convert::vector(py, pose.rotation.to_array().to_vec()),
@@ -1066,67 +1333,57 @@ impl PyWorld {
     }
 
     /// (linear m/s, angular rad/s) over the last step.
-    fn velocity<'py>(&self, py: Python<'py>, container: PyContainerId) -> Result<VectorPair<'py>> {
-        let c = self.0.container(container.0)?;
+    fn velocity<'py>(
+        &self,
+        py: Python<'py>,
+        container: &Bound<'py, PyAny>,
+    ) -> Result<VectorPair<'py>> {
+        let id = self.container_id(container)?;
+        let (linear, angular) = self.read(py, |w| {
+            w.container(id)
+                .map(|c| (c.linear_velocity(), c.angular_velocity()))
+        })??;
         Ok((
-            convert::vector(py, c.linear_velocity().to_array().to_vec()),
-            convert::vector(py, c.angular_velocity().to_array().to_vec()),
+            convert::vector(py, linear.to_array().to_vec()),
+            convert::vector(py, angular.to_array().to_vec()),
         ))
     }
 
-    fn __repr__(&self) -> String {
-        format!(
-            "World(model={:?}, time={}, taps={}, containers={}, key_particles={}, segments={}, dense_particles={}, droplets={})",
-            model_name(self.0.params().model),
-            self.0.time(),
-            self.0.taps().count(),
-            self.0.containers().count(),
-            self.0.key_particle_count(),
-            self.0.segments().len(),
-            self.0.dense_particle_count(),
-            self.0.droplets().len(),
-        )
+    fn __repr__(&self, py: Python<'_>) -> Result<String> {
+        self.read(py, |w| {
+            format!(
+                "World(model={:?}, time={}, taps={}, containers={}, key_particles={}, segments={}, dense_particles={}, droplets={})",
+                model_name(w.params().model),
+                w.time(),
+                w.taps().count(),
+                w.containers().count(),
+                w.key_particle_count(),
+                w.segments().len(),
+                w.dense_particle_count(),
+                w.droplets().len(),
+            )
+        })
     }
 }
 
-impl PyWorld {
-    /// Calls the colour function for each container holding liquid whose concentrations have
-    /// changed since it was last called for it, then sets every colour it returned. A raised
-    /// exception or a bad colour propagates before any colour is set, and those containers are
-    /// asked again next time.
-    fn apply_color_function(&mut self, py: Python<'_>) -> Result<()> {
-        let Some(function) = &self.1.function else {
-            return Ok(());
-        };
-        let mut shown = Vec::new();
-        for (id, c) in self.0.containers() {
-            let species = c.composition().species;
-            if c.volume() <= 0.0 || self.1.called_with.get(&id) == Some(&species) {
-                continue;
-            }
-            let argument = PyDict::new(py);
-            for (name, value) in self.0.species_names().iter().zip(species) {
-                argument.set_item(name, value)?;
-            }
-            let rgba: [f32; 4] = function.call1(py, (argument,))?.extract(py)?;
-            if !rgba.iter().all(|x| (0.0..=1.0).contains(x)) {
-                return Err(Error::value(format!(
-                    "the colour function must return (r, g, b, a) in [0, 1], got {rgba:?}"
-                )));
-            }
-            shown.push((id, species, Vec4::from_array(rgba)));
-        }
-        for (id, species, rgba) in shown {
-            self.0.set_shown_color(id, Some(rgba))?;
-            self.1.called_with.insert(id, species);
-        }
-        Ok(())
-    }
+/// The envelope's keywords as the core's parameters (each left out is the core's default).
+fn envelope_params(
+    sides: Opt<'_, '_>,
+    rings_between: Opt<'_, '_>,
+    cap_rings: Opt<'_, '_>,
+) -> Result<pourkit::EnvelopeParams> {
+    let d = pourkit::EnvelopeParams::default();
+    Ok(pourkit::EnvelopeParams {
+        sides: args::opt_count(sides, "sides")?.unwrap_or(d.sides),
+        rings_between: args::opt_count(rings_between, "rings_between")?.unwrap_or(d.rings_between),
+        cap_rings: args::opt_count(cap_rings, "cap_rings")?.unwrap_or(d.cap_rings),
+    })
+}
 
-    fn key_particles(&self) -> impl ExactSizeIterator<Item = &pourkit::KeyParticle> {
-        let n = self.0.key_particle_count();
-        ExactLen(self.0.segments().iter().flat_map(|s| s.particles()), n)
-    }
+/// The key particles of every segment, in order.
+fn key_particles(world: &World) -> impl ExactSizeIterator<Item = &pourkit::KeyParticle> {
+    let n = world.key_particle_count();
+    ExactLen(world.segments().iter().flat_map(|s| s.particles()), n)
 }
 
 /// An iterator of known length (the core counts key particles; `flat_map` cannot).

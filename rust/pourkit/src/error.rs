@@ -131,8 +131,11 @@ pub(crate) fn non_negative(argument: &'static str, value: f64) -> Result<f64, Po
     }
 }
 
-/// Checks every component of a vector is finite.
-pub(crate) fn finite_vec(argument: &'static str, value: &[f32]) -> Result<(), PourError> {
+/// Checks every component of a vector is finite; used by the bindings too.
+///
+/// # Errors
+/// [`PourError::NotFinite`] naming `argument` and the first non-finite component.
+pub fn finite_vec(argument: &'static str, value: &[f32]) -> Result<(), PourError> {
     match value.iter().find(|c| !c.is_finite()) {
         Some(&bad) => Err(PourError::NotFinite {
             argument,
@@ -142,8 +145,13 @@ pub(crate) fn finite_vec(argument: &'static str, value: &[f32]) -> Result<(), Po
     }
 }
 
-/// Checks every component lies in `[0, 1]` (colours).
-pub(crate) fn unit_interval(argument: &'static str, value: &[f32]) -> Result<(), PourError> {
+/// Checks every component is finite and lies in `[0, 1]` (colours); the one home of that rule,
+/// used by the bindings for colours that only they see.
+///
+/// # Errors
+/// [`PourError::NotFinite`] or [`PourError::OutOfRange`] naming `argument` and the first bad
+/// component.
+pub fn unit_interval(argument: &'static str, value: &[f32]) -> Result<(), PourError> {
     finite_vec(argument, value)?;
     match value.iter().find(|c| !(0.0..=1.0).contains(*c)) {
         Some(&bad) => Err(PourError::OutOfRange {

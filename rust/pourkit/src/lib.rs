@@ -55,7 +55,7 @@ mod world;
 
 pub use container::{Cavity, Container, ContainerParams, Hole, Opening, Solid};
 pub use envelope::{EnvelopeParams, Outlet, StreamPoint};
-pub use error::PourError;
+pub use error::{PourError, finite_vec, unit_interval};
 pub use glam;
 pub use handles::{ContainerId, SegmentId, TapId};
 pub use ledger::Ledger;
