@@ -4,13 +4,16 @@ handle from another world is refused by name."""
 
 from __future__ import annotations
 
+import math
 import threading
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import pourkit
 from conftest import snapshot
+from pourkit.gltf import MeshOptions
 
 
 def tap_into_cup() -> tuple[pourkit.World, pourkit.ContainerId]:
@@ -172,3 +175,27 @@ def test_wrong_types_name_the_argument() -> None:
     with pytest.raises(ValueError, match="model must be one of 'key_particles', 'dense_particles'"):
         pourkit.World(model="sph")  # type: ignore[arg-type]
     assert world.taps() == []
+
+
+def test_track_files_that_are_not_text_or_carry_a_bom(tmp_path: Path) -> None:
+    binary = tmp_path / "track.csv"
+    binary.write_bytes(b"\x89PNG\r\n\x1a\n\xff\xfe\x00")
+    with pytest.raises(ValueError, match=f"{binary}: not a UTF-8 text CSV file"):
+        pourkit.load_track_csv(binary)
+    bom = tmp_path / "bom.csv"
+    bom.write_text("t,x,y,z,qx,qy,qz,qw\n0,0,0.05,0,0,0,0,1\n", encoding="utf-8-sig")
+    assert pourkit.load_track_csv(bom).tolist() == [[0, 0, 0.05, 0, 0, 0, 0, 1]]
+
+
+def test_mesh_options_name_their_fields() -> None:
+    with pytest.raises(ValueError, match="MeshOptions.glass_thickness must be finite"):
+        MeshOptions(glass_thickness=math.nan)
+    with pytest.raises(ValueError, match="MeshOptions.particle_size must be finite and greater than 0"):
+        MeshOptions(particle_size=-1.0)
+    with pytest.raises(TypeError, match="MeshOptions.sides must be an integer"):
+        MeshOptions(sides=12.5)  # type: ignore[arg-type]
+
+
+def test_messages_show_values_as_written() -> None:
+    with pytest.raises(ValueError, match=r"got -0\.04$"):
+        pourkit.World(join_distance=-0.04)

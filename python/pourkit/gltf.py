@@ -15,6 +15,8 @@ instead.
 
 from __future__ import annotations
 
+import math
+
 from collections.abc import Sequence
 from dataclasses import dataclass
 from os import PathLike
@@ -56,6 +58,20 @@ class MeshOptions:
     glass_thickness: float = 0.002
     #: Diameter of a dense particle's sphere, m.
     particle_size: float = 0.0025
+
+    def __post_init__(self) -> None:
+        """Refuses a field of the wrong type or a size that is not finite and positive, naming
+        the field (the core checks the ranges of the counts)."""
+        for name in ("sides", "rings_between", "cap_rings"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+                raise TypeError(f"MeshOptions.{name} must be an integer, got {type(value).__name__} {value!r}")
+        for name in ("surface_spacing", "glass_thickness", "particle_size"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+                raise TypeError(f"MeshOptions.{name} must be a real number, m, got {type(value).__name__} {value!r}")
+            if not (math.isfinite(value) and value > 0):
+                raise ValueError(f"MeshOptions.{name} must be finite and greater than 0 (m), got {value}")
 
 
 def to_trimesh(mesh: Mesh) -> trimesh.Trimesh:

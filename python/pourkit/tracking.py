@@ -21,13 +21,21 @@ COLUMNS = ("t", "x", "y", "z", "qx", "qy", "qz", "qw")
 def load_track_csv(path: str | PathLike[str]) -> NDArray[np.float64]:
     """Reads a track from a CSV file with a header naming the columns ``t,x,y,z,qx,qy,qz,qw``.
 
-    The columns may come in any order and extra columns are ignored. Raises ``ValueError``
-    naming the file and line for a missing column or a cell that is not a number; the values
+    The columns may come in any order and extra columns are ignored; a UTF-8 byte-order mark
+    (as spreadsheet programs write) is skipped. Raises ``ValueError`` naming the file (and the
+    line) for a file that is not text, a missing column or a cell that is not a number; the values
     themselves (NaN, time going backwards, a zero quaternion) are checked by the world when the
     track is fed.
     """
     path = Path(path)
-    with path.open(newline="") as f:
+    try:
+        return _read_track(path)
+    except UnicodeDecodeError as e:
+        raise ValueError(f"{path}: not a UTF-8 text CSV file ({e.reason} at byte {e.start})") from None
+
+
+def _read_track(path: Path) -> NDArray[np.float64]:
+    with path.open(newline="", encoding="utf-8-sig") as f:
         reader = csv.reader(f)
         try:
             header = [h.strip() for h in next(reader)]

@@ -9,6 +9,39 @@ use parry3d::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d::query::{PointQueryWithLocation, Ray, RayCast};
 use parry3d::shape::{FeatureId, HalfSpace, TriMesh, TriMeshFlags};
 
+/// The first pair of triangles (by index) that touch or cross without sharing a vertex: a
+/// surface that passes through itself. Only pairs whose boxes overlap (found by the mesh's own
+/// tree) are tested, so this is about `F log F` for `F` triangles.
+fn crossing(mesh: &TriMesh) -> Option<(u32, u32)> {
+    let corners = mesh.indices();
+    let identity = parry3d::math::Pose::IDENTITY;
+    for (i, triangle) in mesh.triangles().enumerate() {
+        let i = i as u32;
+        let aabb = triangle.local_aabb();
+        let mut candidates: Vec<u32> = mesh
+            .bvh()
+            .intersect_aabb(&aabb)
+            .filter(|&j| j > i)
+            .collect();
+        candidates.sort_unstable();
+        for j in candidates {
+            let shares = corners[j as usize]
+                .iter()
+                .any(|v| corners[i as usize].contains(v));
+            if shares {
+                continue;
+            }
+            let other = mesh.triangle(j);
+            if parry3d::query::intersection_test(&identity, &triangle, &identity, &other)
+                .unwrap_or(false)
+            {
+                return Some((i, j));
+            }
+        }
+    }
+    None
+}
+
 /// The ground: everything at or below `height` is spilled liquid.
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Ground {
@@ -161,6 +194,14 @@ impl CavityCollider {
                     reason: format!("parry refused the mesh: {e:?}"),
                 }
             })?;
+        if let Some((a, b)) = crossing(&mesh) {
+            return Err(crate::PourError::BadMesh {
+                reason: format!(
+                    "triangles {a} and {b} intersect: a cavity's surface must not cross itself \
+                     (its volume would be wrong)"
+                ),
+            });
+        }
         Ok(Self {
             mesh,
             opening,

@@ -8,7 +8,7 @@ use crate::handles::{ContainerId, TapId};
 #[non_exhaustive]
 pub enum PourError {
     /// A number was NaN or infinite.
-    #[error("{argument} must be finite, got {value}")]
+    #[error("{argument} must be finite, got {}", Shown(*value))]
     NotFinite {
         /// The argument's name, as the Python keyword spells it.
         argument: &'static str,
@@ -16,7 +16,7 @@ pub enum PourError {
         value: f64,
     },
     /// A number had to be strictly positive.
-    #[error("{argument} must be greater than 0, got {value}")]
+    #[error("{argument} must be greater than 0, got {}", Shown(*value))]
     NotPositive {
         /// The argument's name.
         argument: &'static str,
@@ -24,7 +24,7 @@ pub enum PourError {
         value: f64,
     },
     /// A number must not be negative.
-    #[error("{argument} must not be negative, got {value}")]
+    #[error("{argument} must not be negative, got {}", Shown(*value))]
     Negative {
         /// The argument's name.
         argument: &'static str,
@@ -32,7 +32,7 @@ pub enum PourError {
         value: f64,
     },
     /// A number lay outside its allowed closed range.
-    #[error("{argument} must lie in [{min}, {max}], got {value}")]
+    #[error("{argument} must lie in [{}, {}], got {}", Shown(*min), Shown(*max), Shown(*value))]
     OutOfRange {
         /// The argument's name.
         argument: &'static str,
@@ -102,6 +102,22 @@ pub enum PourError {
         /// Why it was refused.
         error: Box<PourError>,
     },
+}
+
+/// A value in a message as its user wrote it: one that is exactly an `f32` (an argument stored
+/// as one) in `f32`'s shortest form, so `-0.04` reads `-0.04`, not `-0.03999999910593033`.
+struct Shown(f64);
+
+impl core::fmt::Display for Shown {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        #[allow(clippy::cast_possible_truncation)] // compared back just below
+        let narrow = self.0 as f32;
+        if self.0.is_finite() && f64::from(narrow) == self.0 {
+            write!(f, "{narrow}")
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
 }
 
 /// Checks a scalar is finite.

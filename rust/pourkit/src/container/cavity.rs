@@ -485,7 +485,7 @@ impl Cavity {
                     return Err(bad(format!(
                         "no opening faces: no triangle faces +Y (within 1°) with all its \
                          vertices at the top of the mesh (y = {high}); name the opening's \
-                         faces with Opening::Faces"
+                         faces (the `opening` argument: face indices)"
                     )));
                 }
             }
@@ -738,6 +738,18 @@ mod tests {
         // Top and bottom: two loops.
         let r = reason(Cavity::from_mesh(v, t, Opening::Faces(vec![4, 5, 6, 7])));
         assert!(r.contains("more than one loop"), "{r}");
+    }
+
+    #[test]
+    fn a_surface_through_itself_is_refused() {
+        let (mut v, t) = box_mesh(Vec3::new(-0.5, 0.0, -0.5), Vec3::new(0.5, 0.3, 0.5));
+        let top = Opening::Faces(vec![6, 7]);
+        assert!(Cavity::from_mesh(v.clone(), t.clone(), top.clone()).is_ok());
+        // A bottom corner pulled out through the opposite (+x) wall: closed, oriented, and the
+        // signed volume still positive, but the walls cross.
+        v[0] = Vec3::new(1.0, 0.1, 0.0);
+        let r = reason(Cavity::from_mesh(v, t, top));
+        assert!(r.contains("intersect") && r.contains("cross itself"), "{r}");
     }
 
     #[test]
