@@ -9,18 +9,18 @@ use parry3d::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d::query::{PointQueryWithLocation, Ray, RayCast};
 use parry3d::shape::{FeatureId, HalfSpace, TriMesh, TriMeshFlags};
 
-/// The first pair of triangles (by index) that touch or cross without sharing a vertex: a
-/// surface that passes through itself. Only pairs whose boxes overlap (found by the mesh's own
-/// tree) are tested, so this is about `F log F` for `F` triangles.
+/// The first pair of triangles (by index) that cross: an edge of one passes through the inside
+/// of the other, so the surface passes through itself. Triangles that share a vertex, or only
+/// touch (a pinch where vertices nearly meet, as in a cone with a tiny bottom), do not count.
+/// Only pairs whose boxes overlap (found by the mesh's own tree) are tested, so this is about
+/// `F log F` for `F` triangles.
 fn crossing(mesh: &TriMesh) -> Option<(u32, u32)> {
     let corners = mesh.indices();
-    let identity = parry3d::math::Pose::IDENTITY;
     for (i, triangle) in mesh.triangles().enumerate() {
         let i = i as u32;
-        let aabb = triangle.local_aabb();
         let mut candidates: Vec<u32> = mesh
             .bvh()
-            .intersect_aabb(&aabb)
+            .intersect_aabb(&triangle.local_aabb())
             .filter(|&j| j > i)
             .collect();
         candidates.sort_unstable();
@@ -28,18 +28,26 @@ fn crossing(mesh: &TriMesh) -> Option<(u32, u32)> {
             let shares = corners[j as usize]
                 .iter()
                 .any(|v| corners[i as usize].contains(v));
-            if shares {
-                continue;
-            }
             let other = mesh.triangle(j);
-            if parry3d::query::intersection_test(&identity, &triangle, &identity, &other)
-                .unwrap_or(false)
-            {
+            if !shares && (pierces(&triangle, &other) || pierces(&other, &triangle)) {
                 return Some((i, j));
             }
         }
     }
     None
+}
+
+/// Whether an edge of `a` passes through `b` away from the edge's ends (by more than a
+/// thousandth of the edge, so ends that merely touch `b` do not count).
+fn pierces(a: &parry3d::shape::Triangle, b: &parry3d::shape::Triangle) -> bool {
+    const ENDS: f32 = 1e-3;
+    [(a.a, a.b), (a.b, a.c), (a.c, a.a)]
+        .into_iter()
+        .any(|(from, to)| {
+            let ray = Ray::new(from, to - from);
+            b.cast_local_ray(&ray, 1.0, true)
+                .is_some_and(|t| t > ENDS && t < 1.0 - ENDS)
+        })
 }
 
 /// The ground: everything at or below `height` is spilled liquid.
@@ -195,10 +203,13 @@ impl CavityCollider {
                 }
             })?;
         if let Some((a, b)) = crossing(&mesh) {
+            let corners = |t: u32| mesh.indices()[t as usize];
             return Err(crate::PourError::BadMesh {
                 reason: format!(
-                    "triangles {a} and {b} intersect: a cavity's surface must not cross itself \
-                     (its volume would be wrong)"
+                    "triangles {a} (vertices {:?}) and {b} (vertices {:?}) intersect: a cavity's \
+                     surface must not cross itself (its volume would be wrong)",
+                    corners(a),
+                    corners(b)
                 ),
             });
         }
