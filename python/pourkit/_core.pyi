@@ -241,6 +241,13 @@ class World:
 
     Every method checks its arguments before it changes anything: a ``ValueError`` or
     ``KeyError`` leaves the world exactly as it was.
+
+    Positions given (taps, containers, poses, tracks, cameras) are absolute, m, float64. The
+    world computes relative to its ``origin`` (fixed by ``origin=`` or the first tap or container
+    placed, rounded to whole metres; zero for a lab within 16 m of zero), so a lab 10 km out
+    behaves as one at zero. Float64 read-outs (``pose``, ``center_of_mass``, ``level``,
+    ``ContainerState``) are absolute; float32 arrays (particle positions, every mesh's
+    vertices) are relative to ``origin`` (the glTF export puts it in a root node's translation).
     """
 
     def __new__(
@@ -248,6 +255,7 @@ class World:
         *,
         model: Literal["key_particles", "dense_particles"] = "key_particles",
         gravity: _Vec3 = (0.0, -9.81, 0.0),
+        origin: _Vec3 | None = None,
         ground_height: float = 0.0,
         join_distance: float = 0.02,
         delivery: Literal["continuous", "lumped"] = "continuous",
@@ -288,8 +296,9 @@ class World:
         ``splash_volume_fraction`` of it, each ``splash_droplet_volume`` m³ at the threshold
         speed (smaller as the impact is faster), at ``splash_speed_fraction`` of the impact speed
         in a cone of slope ``splash_cone_slope`` around up. ``break_up``: a segment no outlet
-        feeds breaks where it is longer than ``break_up_length`` radii of its thread. Every
-        default is the core's (``World.defaults()``)."""
+        feeds breaks where it is longer than ``break_up_length`` radii of its thread.
+        ``origin`` (m, absolute) is what the float32 read-outs are relative to (None: the first
+        tap or container placed sets it). Every default is the core's (``World.defaults()``)."""
     @staticmethod
     def defaults() -> dict[str, object]:
         """The core's default of every ``World()`` keyword (``WorldParams::default()``), by
@@ -412,8 +421,13 @@ class World:
     @property
     def droplet_count(self) -> int:
         """Splash droplets in flight (not counted in ``key_particle_count``)."""
+    @property
+    def origin(self) -> tuple[float, float, float]:
+        """(x, y, z), m: what the float32 positions (particles, meshes) are relative to. Fixed by
+        ``World(origin=...)`` or the first tap or container placed (its position rounded to whole
+        metres; zero within 16 m of zero); (0, 0, 0) until then."""
     def key_particle_positions(self) -> NDArray[np.float32]:
-        """(K, 3) positions, m, segment by segment, head first."""
+        """(K, 3) positions, m, segment by segment, head first (relative to ``origin``)."""
     def key_particle_velocities(self) -> NDArray[np.float32]:
         """(K, 3) velocities, m/s."""
     def key_particle_volumes(self) -> NDArray[np.float64]:
@@ -425,7 +439,7 @@ class World:
     def segment_ids(self) -> NDArray[np.uint64]:
         """(S,) ids of the segments, in the order their key particles are listed."""
     def droplet_positions(self) -> NDArray[np.float32]:
-        """(M, 3) positions of the splash droplets, m, oldest first."""
+        """(M, 3) positions of the splash droplets, m, oldest first (relative to ``origin``)."""
     def droplet_velocities(self) -> NDArray[np.float32]:
         """(M, 3) velocities, m/s."""
     def droplet_volumes(self) -> NDArray[np.float64]:
@@ -433,7 +447,7 @@ class World:
     def droplet_colors(self) -> NDArray[np.float32]:
         """(M, 4) linear RGBA."""
     def dense_particle_positions(self) -> NDArray[np.float32]:
-        """(N, 3) positions, m."""
+        """(N, 3) positions, m (relative to ``origin``)."""
     def dense_particle_volumes(self) -> NDArray[np.float64]:
         """(N,) volumes, m³."""
     def dense_particle_colors(self) -> NDArray[np.float32]:
@@ -484,8 +498,8 @@ class World:
         """What it can hold at its current tilt, m³."""
     def mass(self, container: ContainerId) -> float:
         """Mass of the held liquid, kg."""
-    def center_of_mass(self, container: ContainerId) -> NDArray[np.float32] | None:
-        """(3,) centre of mass of the held liquid in the world, m (None when empty)."""
+    def center_of_mass(self, container: ContainerId) -> NDArray[np.float64] | None:
+        """(3,) centre of mass of the held liquid in the world, m, float64, absolute (None when empty)."""
     def liquid_force(self, container: ContainerId) -> NDArray[np.float32]:
         """(3,) force the held liquid puts on its container, N, world frame: its weight less its
         mass times its centre of mass's acceleration over the last step (slosh included)."""
@@ -497,8 +511,8 @@ class World:
         """The liquid's spin about the container's axis, rad/s."""
     def color(self, container: ContainerId) -> NDArray[np.float32]:
         """(4,) linear RGBA of the held liquid."""
-    def pose(self, container: ContainerId) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
-        """(position (3,), rotation (4,) x, y, z, w)."""
+    def pose(self, container: ContainerId) -> tuple[NDArray[np.floating], NDArray[np.float32]]:
+        """(position (3,) float64, absolute, rotation (4,) x, y, z, w)."""
     def velocity(self, container: ContainerId) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
         """(linear m/s, angular rad/s) over the last step."""
     def stream_meshes(self, sides: int = 12, rings_between: int = 4, cap_rings: int = 3) -> list[tuple[int, Mesh]]:

@@ -11,6 +11,10 @@ containers are one node each, moved by translation and rotation channels. Morph 
 need the same vertex count in every frame, which a stream that grows, breaks and lands does not
 have; per-frame visibility works in every viewer. :func:`export_frames` writes numbered GLBs
 instead.
+
+Vertices are the world's, relative to its ``origin`` (float32 keeps micrometres near it); a world
+whose origin is not zero gets one root node, ``pourkit origin``, translated to it (a JSON
+float64), so the file shows the scene where it is. At zero the file has no such node.
 """
 
 from __future__ import annotations
@@ -163,8 +167,21 @@ def export_gltf(world: pourkit.World, path: str | PathLike[str], options: MeshOp
     streams, droplets, particles) as GLB."""
     path = Path(path)
     glb, kinds = _scene(scene_meshes(world, options))
-    _with_materials(glb, kinds).save_binary(str(path))
+    gltf = _with_materials(glb, kinds)
+    _at_origin(gltf, world.origin)
+    gltf.save_binary(str(path))
     return path
+
+
+def _at_origin(gltf: pygltflib.GLTF2, origin: tuple[float, float, float]) -> None:
+    """Puts the scene's top nodes (vertices relative to the world's origin) under one root node
+    translated to the origin. Nothing changes for an origin at zero."""
+    if not any(origin):
+        return
+    scene = gltf.scenes[gltf.scene or 0]
+    root = pygltflib.Node(name="pourkit origin", translation=[float(x) for x in origin], children=list(scene.nodes))
+    gltf.nodes.append(root)
+    scene.nodes = [len(gltf.nodes) - 1]
 
 
 def export_frames(
@@ -203,11 +220,14 @@ def export_animation(
     poses: dict[pourkit.ContainerId, list[tuple[NDArray[np.float32], NDArray[np.float32]]]] = {c: [] for c in containers}
     frames: list[list[SceneMesh]] = []
     times: list[float] = []
+    origin = np.asarray(world.origin, dtype=np.float64)
     ground = scene_meshes(world, options, glass=False, liquid=False)
     for t in frame_times(world, seconds, fps, dt, progress, "animation"):
         times.append(t - times[0] if times else 0.0)
         for c in containers:
-            poses[c].append(world.pose(c))
+            position, rotation = world.pose(c)
+            # Relative to the origin, like every vertex (float32 keeps micrometres there).
+            poses[c].append(((position - origin).astype(np.float32), rotation))
         frames.append(liquid_meshes(world, options))
     meshes = [SceneMesh(f"{world.container_name(c)} glass", "glass", glass_local[c]) for c in containers]
     meshes += ground
@@ -216,6 +236,7 @@ def export_animation(
     glb, kinds = _scene(meshes)
     gltf = _with_materials(glb, kinds)
     _animate(gltf, times, {f"{world.container_name(c)} glass": poses[c] for c in containers}, len(frames))
+    _at_origin(gltf, world.origin)
     gltf.save_binary(str(path))
     return path
 

@@ -96,24 +96,42 @@ class LabScene:
 
 def lab_scene(model: str = "key_particles", **world_params: float) -> LabScene:
     """The seed's experiment, ready to step for :data:`DURATION` seconds."""
+    return lab_scene_at((0.0, 0.0, 0.0), model, **world_params)
+
+
+def lab_scene_at(at: tuple[float, float, float], model: str = "key_particles", **world_params: float) -> LabScene:
+    """:func:`lab_scene` with the whole lab moved by ``at`` (m), its ground too: the world's
+    origin lands beside it, so it runs as the lab at zero does."""
+    if any(at):
+        world_params = {"ground_height": at[1], **world_params}
     world = pourkit.World(model=model, **world_params)  # type: ignore[arg-type]
-    tap = world.add_tap(TAP_POSITION, speed=TAP_SPEED, flow_rate=TAP_FLOW_RATE)
+
+    def moved(p: tuple[float, float, float]) -> tuple[float, float, float]:
+        return (p[0] + at[0], p[1] + at[1], p[2] + at[2]) if any(at) else p
+
+    def track(name: str) -> NDArray[np.float64]:
+        rows = shipped_track(name)
+        if any(at):
+            rows[:, 1:4] += at
+        return rows
+
+    tap = world.add_tap(moved(TAP_POSITION), speed=TAP_SPEED, flow_rate=TAP_FLOW_RATE)
     tremor_filter = pourkit.OneEuroFilter()
     cup = world.add_container(
         pourkit.Cup(radius=0.035, height=0.09),
-        position=CUP_KEYS[0][1],
+        position=moved(CUP_KEYS[0][1]),
         name="cup",
         filter=tremor_filter,
     )
     beaker = world.add_container(
         pourkit.Beaker(radius=0.045, height=0.1, spout_depth=0.008),
-        position=BEAKER_KEYS[0][1],
+        position=moved(BEAKER_KEYS[0][1]),
         name="beaker",
         color=(0.9, 0.5, 0.3, 0.5),
         filter=tremor_filter,
     )
-    world.feed_track(cup, shipped_track("lab_cup"))
-    world.feed_track(beaker, shipped_track("lab_beaker"))
+    world.feed_track(cup, track("lab_cup"))
+    world.feed_track(beaker, track("lab_beaker"))
     return LabScene(world=world, tap=tap, cup=cup, beaker=beaker)
 
 

@@ -6,7 +6,7 @@ use std::sync::Mutex;
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray3};
 use pourkit::MeshBuffers;
-use pourkit::glam::Vec3;
+use pourkit::glam::{DVec3, Vec3};
 use pourkit_render::{Camera, Material, RenderError, Renderer};
 use pyo3::prelude::*;
 
@@ -41,8 +41,8 @@ pub(crate) fn renderer_adapter(py: Python<'_>) -> Result<String> {
 pub(crate) fn render_image<'py>(
     py: Python<'py>,
     world: &PyWorld,
-    position: [f32; 3],
-    target: [f32; 3],
+    position: [f64; 3],
+    target: [f64; 3],
     fov_y_degrees: f32,
     width: u32,
     height: u32,
@@ -59,7 +59,9 @@ pub(crate) fn render_image<'py>(
             "fov_y_degrees must lie in (0, 180), got {fov_y_degrees}"
         )));
     }
-    let (position, target) = (Vec3::from_array(position), Vec3::from_array(target));
+    // The camera is given absolute; the world's meshes are relative to its origin.
+    let local = |p: [f64; 3]| world.0.to_local(DVec3::from_array(p));
+    let (position, target) = (local(position), local(target));
     if !position.is_finite() || !target.is_finite() || position == target {
         return Err(Error::value(
             "camera position and target must be finite and different",

@@ -4,6 +4,8 @@
 use pyo3::prelude::*;
 
 type Triple = (f32, f32, f32);
+/// An absolute position, m.
+type Point = (f64, f64, f64);
 
 /// One container now, as one frozen object: what it holds and how it moves. Every field is what
 /// the flat getter of the same name on ``World`` returns, as plain floats and tuples.
@@ -28,7 +30,7 @@ pub(crate) struct PyContainerState {
     /// Mass of the held liquid, kg.
     pub mass: f64,
     /// Centre of mass of the held liquid in the world, m (None when empty).
-    pub center_of_mass: Option<Triple>,
+    pub center_of_mass: Option<Point>,
     /// Force the held liquid puts on it, N, world frame.
     pub liquid_force: Triple,
     /// Unit normal of the (sloshing) free surface in the world.
@@ -40,7 +42,7 @@ pub(crate) struct PyContainerState {
     /// Linear RGBA of the held liquid.
     pub color: (f32, f32, f32, f32),
     /// Where it is, m.
-    pub position: Triple,
+    pub position: Point,
     /// How it is turned, quaternion (x, y, z, w).
     pub rotation: (f32, f32, f32, f32),
     /// Velocity of its origin over the last step, m/s.
@@ -59,21 +61,22 @@ impl PyContainerState {
     ) -> Result<Self, pourkit::PourError> {
         let c = world.container(id)?;
         let t = |v: pourkit::glam::Vec3| (v.x, v.y, v.z);
+        let p = |v: pourkit::glam::Vec3| world.to_absolute(v).into();
         let q = c.pose().rotation;
         let [r, g, b, a] = c.color().to_array();
         Ok(Self {
             name: c.name().to_owned(),
             volume: c.volume(),
-            level: c.level_height(),
+            level: world.height_to_absolute(c.level_height()),
             capacity: c.capacity(),
             mass: world.liquid_mass(id)?,
-            center_of_mass: c.center_of_mass().map(t),
+            center_of_mass: c.center_of_mass().map(p),
             liquid_force: t(world.liquid_force(id)?),
             surface_normal: t(c.surface_normal_in_world()),
             slosh_frequency: world.slosh_frequency(id)?,
             swirl_rate: c.swirl_rate(),
             color: (r, g, b, a),
-            position: t(c.pose().position),
+            position: p(c.pose().position),
             rotation: (q.x, q.y, q.z, q.w),
             linear_velocity: t(c.linear_velocity()),
             angular_velocity: t(c.angular_velocity()),

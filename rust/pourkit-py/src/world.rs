@@ -3,7 +3,7 @@
 
 use numpy::{PyArray1, PyArray2, PyReadonlyArray2, PyUntypedArrayMethods};
 use pourkit::container::ContainerParams;
-use pourkit::glam::{Quat, Vec2, Vec3, Vec4};
+use pourkit::glam::{DVec3, Quat, Vec2, Vec3, Vec4};
 use pourkit::{
     BreakUpParams, Composition, Concentrations, ContainerId, Delivery, FallingModel, LiquidParams,
     MAX_SPECIES, SceneParams, SplashParams, TapId, TapParams, TrackParams, World, WorldParams,
@@ -33,6 +33,8 @@ type HoleArgs = ([f32; 3], [f32; 3], f32);
 
 /// Two small float32 vectors: (position, rotation) or (linear, angular) velocity.
 type VectorPair<'py> = (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>);
+/// An absolute position (f64) and a rotation.
+type PosePair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f32>>);
 
 /// A Python class wrapping a core handle: frozen, compared and hashed by value.
 macro_rules! py_handle {
@@ -149,14 +151,16 @@ impl PyWorld {
     /// (``swirl``: its spin follows the container's with time constant ``spin_up_time``, s);
     /// ``density`` (kg/m³) weighs it. With ``color_spread``, arriving liquid shows where it
     /// came in and mixes in at ``mixing_speed`` (m/s). ``splash_*`` shape the splashes and
-    /// ``break_up_length`` (radii) the break-up of unfed segments. Every default is the core's
-    /// (``World.defaults()``).
+    /// ``break_up_length`` (radii) the break-up of unfed segments. ``origin`` (m, absolute) is
+    /// what the float32 read-outs are relative to (None: the first tap or container placed sets
+    /// it; see ``World.origin``). Every default is the core's (``World.defaults()``).
     #[new]
     #[pyo3(
         signature = (
             *,
             model = None,
             gravity = None,
+            origin = None,
             ground_height = None,
             join_distance = None,
             delivery = None,
@@ -180,7 +184,7 @@ impl PyWorld {
             break_up = None,
             break_up_length = None,
         ),
-        text_signature = "(*, model='key_particles', gravity=(0.0, -9.81, 0.0), ground_height=0.0, \
+        text_signature = "(*, model='key_particles', gravity=(0.0, -9.81, 0.0), origin=None, ground_height=0.0, \
             join_distance=0.02, delivery='continuous', particles_per_ml=250.0, spread=0.0, seed=0, slosh=True, \
             slosh_damping=0.02, swirl=True, spin_up_time=10.0, density=1000.0, \
             color_spread=True, mixing_speed=0.02, splash=True, splash_threshold_speed=1.0, \
@@ -192,6 +196,7 @@ impl PyWorld {
     fn new(
         model: Option<&str>,
         gravity: Option<[f32; 3]>,
+        origin: Option<[f64; 3]>,
         ground_height: Option<f32>,
         join_distance: Option<f32>,
         delivery: Option<&str>,
@@ -220,6 +225,7 @@ impl PyWorld {
         let (dl, ds, db) = (d.liquid, d.splash, d.break_up);
         let params = WorldParams {
             gravity: gravity.map_or(d.gravity, Vec3::from_array),
+            origin: origin.map(DVec3::from_array).or(d.origin),
             ground_height: ground_height.unwrap_or(d.ground_height),
             model: model.map_or(Ok(d.model), parse_model)?,
             join_distance: join_distance.unwrap_or(d.join_distance),
@@ -263,6 +269,7 @@ impl PyWorld {
         let out = PyDict::new(py);
         out.set_item("model", model_name(d.model))?;
         out.set_item("gravity", d.gravity.to_array().map(widen))?;
+        out.set_item("origin", d.origin.map(<(f64, f64, f64)>::from))?;
         out.set_item("ground_height", widen(d.ground_height))?;
         out.set_item("join_distance", widen(d.join_distance))?;
         out.set_item("delivery", delivery_name(d.delivery))?;
@@ -435,6 +442,14 @@ impl PyWorld {
         self.0.time()
     }
 
+    /// (x, y, z), m: what the float32 positions (particles, meshes) are relative to. Fixed by
+    /// ``World(origin=...)`` or the first tap or container placed (its position rounded to whole
+    /// metres; zero within 16 m of zero); (0, 0, 0) until then.
+    #[getter]
+    fn origin(&self) -> (f64, f64, f64) {
+        self.0.origin().into()
+    }
+
     /// Distance D of the generation rule, m.
     #[getter]
     fn join_distance(&self) -> f32 {
@@ -488,7 +503,7 @@ impl PyWorld {
     #[allow(clippy::too_many_arguments)]
     fn add_tap(
         &mut self,
-        position: [f32; 3],
+        position: [f64; 3],
         direction: [f32; 3],
         speed: f32,
         flow_rate: f64,
@@ -497,7 +512,7 @@ impl PyWorld {
         species: Option<HashMap<String, f64>>,
     ) -> Result<PyTapId> {
         let params = TapParams {
-            position: Vec3::from_array(position),
+            position: Vec3::ZERO,
             direction: Vec3::from_array(direction),
             speed,
             flow_rate,
@@ -505,7 +520,8 @@ impl PyWorld {
             species: concentrations(&self.0, species)?,
             open,
         };
-        Ok(self.0.add_tap(params).map(PyTapId)?)
+        let position = DVec3::from_array(position);
+        Ok(self.0.add_tap_at(position, params).map(PyTapId)?)
     }
 
     /// Removes a tap; its falling liquid falls on, dense volume still in its outlet is released. An
@@ -593,7 +609,7 @@ impl PyWorld {
         self.0.droplets().len()
     }
 
-    /// (K, 3) positions, m, segment by segment, head first.
+    /// (K, 3) positions, m, segment by segment, head first (relative to ``origin``).
     fn key_particle_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec3_array(py, self.key_particles().map(|p| p.position()))
     }
@@ -631,7 +647,7 @@ impl PyWorld {
         convert::vector(py, self.0.segments().iter().map(|s| s.id().0).collect())
     }
 
-    /// (M, 3) positions of the splash droplets, m, oldest first.
+    /// (M, 3) positions of the splash droplets, m, oldest first (relative to ``origin``).
     fn droplet_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec3_array(py, self.0.droplets().iter().map(|p| p.position()))
     }
@@ -652,7 +668,7 @@ impl PyWorld {
         convert::vec4_array(py, self.0.droplets().iter().map(|p| p.color()))
     }
 
-    /// (N, 3) positions, m.
+    /// (N, 3) positions, m (relative to ``origin``).
     fn dense_particle_positions<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec3_array(py, self.0.dense_particle_positions())
     }
@@ -770,7 +786,7 @@ impl PyWorld {
         ground: Option<bool>,
         glass: Option<bool>,
         liquid: Option<bool>,
-        ground_centre: Option<[f32; 2]>,
+        ground_centre: Option<[f64; 2]>,
         ground_size: Option<f32>,
         glass_thickness: Option<f32>,
         glass_color: Option<[f32; 4]>,
@@ -784,7 +800,10 @@ impl PyWorld {
         let e = d.envelope;
         let params = SceneParams {
             ground: ground.unwrap_or(d.ground),
-            ground_centre: ground_centre.map_or(d.ground_centre, Vec2::from_array),
+            ground_centre: ground_centre.map_or(d.ground_centre, |[x, z]| {
+                let local = self.0.to_local(DVec3::new(x, 0.0, z));
+                Vec2::new(local.x, local.z)
+            }),
             ground_size: ground_size.unwrap_or(d.ground_size),
             ground_color: d.ground_color,
             glass: glass.unwrap_or(d.glass),
@@ -822,9 +841,9 @@ impl PyWorld {
 
     /// Dense particles as the seed's camera-facing squares of side `size` (m).
     #[pyo3(signature = (camera, size = 0.0025))]
-    fn dense_particle_billboards(&self, camera: [f32; 3], size: f32) -> Result<PyMesh> {
+    fn dense_particle_billboards(&self, camera: [f64; 3], size: f32) -> Result<PyMesh> {
         positive("size", size)?;
-        let camera = Vec3::from_array(camera);
+        let camera = self.0.to_local(DVec3::from_array(camera));
         let positions: Vec<Vec3> = self.0.dense_particle_positions().collect();
         let colors: Vec<Vec4> = self.0.dense_particle_colors().collect();
         Ok(PyMesh(pourkit::envelope::billboards(
@@ -873,7 +892,7 @@ impl PyWorld {
     fn add_container(
         &mut self,
         cavity: &PyCavity,
-        position: [f32; 3],
+        position: [f64; 3],
         rotation: [f32; 4],
         volume: f64,
         color: [f32; 4],
@@ -888,7 +907,7 @@ impl PyWorld {
         let params = ContainerParams {
             name: name.unwrap_or_else(|| format!("container {count}")),
             cavity: cavity.0.clone(),
-            pose: pourkit::Pose::try_new(Vec3::from_array(position), Quat::from_array(rotation))?,
+            pose: pourkit::Pose::try_new(Vec3::ZERO, Quat::from_array(rotation))?,
             volume,
             color: Vec4::from_array(color),
             species: concentrations(&self.0, species)?,
@@ -906,7 +925,11 @@ impl PyWorld {
                 })
                 .collect(),
         };
-        Ok(self.0.add_container(params).map(PyContainerId)?)
+        let position = DVec3::from_array(position);
+        Ok(self
+            .0
+            .add_container_at(position, params)
+            .map(PyContainerId)?)
     }
 
     /// Removes a container; the liquid it held counts as spilled.
@@ -930,10 +953,11 @@ impl PyWorld {
     fn set_pose(
         &mut self,
         container: PyContainerId,
-        position: [f32; 3],
+        position: [f64; 3],
         rotation: [f32; 4],
     ) -> Result<()> {
-        let (p, q) = (Vec3::from_array(position), Quat::from_array(rotation));
+        let p = self.0.to_local(DVec3::from_array(position));
+        let q = Quat::from_array(rotation);
         Ok(self.0.set_container_pose(container.0, p, q)?)
     }
 
@@ -946,10 +970,11 @@ impl PyWorld {
         &mut self,
         container: PyContainerId,
         time: f64,
-        position: [f32; 3],
+        position: [f64; 3],
         rotation: [f32; 4],
     ) -> Result<()> {
-        let (p, q) = (Vec3::from_array(position), Quat::from_array(rotation));
+        let p = self.0.to_local(DVec3::from_array(position));
+        let q = Quat::from_array(rotation);
         Ok(self.0.feed_container_pose(container.0, time, p, q)?)
     }
 
@@ -988,7 +1013,8 @@ impl PyWorld {
 
     /// World height of the free surface, m.
     fn level(&self, container: PyContainerId) -> Result<f64> {
-        Ok(self.0.container(container.0).map(|c| c.level_height())?)
+        let c = self.0.container(container.0)?;
+        Ok(self.0.height_to_absolute(c.level_height()))
     }
 
     /// What it can hold at its current tilt, m³.
@@ -1001,15 +1027,15 @@ impl PyWorld {
         Ok(self.0.liquid_mass(container.0)?)
     }
 
-    /// (3,) centre of mass of the held liquid in the world, m (None when empty).
+    /// (3,) centre of mass of the held liquid in the world, m, float64, absolute (None when empty).
     fn center_of_mass<'py>(
         &self,
         py: Python<'py>,
         container: PyContainerId,
-    ) -> Result<Option<Bound<'py, PyArray1<f32>>>> {
+    ) -> Result<Option<Bound<'py, PyArray1<f64>>>> {
         let c = self.0.container(container.0)?;
         Ok(c.center_of_mass()
-            .map(|p| convert::vector(py, p.to_array().to_vec())))
+            .map(|p| convert::vector(py, self.0.to_absolute(p).to_array().to_vec())))
     }
 
     /// (3,) force the held liquid puts on its container, N, world frame: its weight less its mass
@@ -1056,11 +1082,11 @@ impl PyWorld {
         Ok(convert::vector(py, c.color().to_array().to_vec()))
     }
 
-    /// (position (3,), rotation (4,) x, y, z, w).
-    fn pose<'py>(&self, py: Python<'py>, container: PyContainerId) -> Result<VectorPair<'py>> {
+    /// (position (3,) float64, absolute, rotation (4,) x, y, z, w).
+    fn pose<'py>(&self, py: Python<'py>, container: PyContainerId) -> Result<PosePair<'py>> {
         let pose = self.0.container(container.0)?.pose();
         Ok((
-            convert::vector(py, pose.position.to_array().to_vec()),
+            convert::vector(py, self.0.to_absolute(pose.position).to_array().to_vec()),
             convert::vector(py, pose.rotation.to_array().to_vec()),
         ))
     }

@@ -43,6 +43,7 @@ mod ledger;
 pub mod mesh;
 pub mod meshing;
 mod mix;
+pub mod origin;
 mod outlet;
 mod params;
 pub mod pose;

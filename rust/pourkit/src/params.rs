@@ -1,7 +1,7 @@
 //! Parameters of a world and of a tap: plain structs with `Default`, SI units in each field's
 //! doc, and a `validate` that runs before anything is changed.
 
-use glam::{Vec3, Vec4};
+use glam::{DVec3, Vec3, Vec4};
 
 use crate::error::{self, PourError};
 use crate::mix::{Concentrations, MAX_SPECIES};
@@ -33,7 +33,13 @@ pub enum Delivery {
 pub struct WorldParams {
     /// Gravity, m/s². Default `(0, -9.81, 0)` (Y up).
     pub gravity: Vec3,
-    /// Height of the ground plane, m. Liquid that reaches it is spilled. Default 0.
+    /// Where the world's positions are measured from, absolute, m (see
+    /// [`World::origin`](crate::World::origin)): `Some` fixes it; `None` (the default) lets the
+    /// first tap or container placed fix it, at its absolute position rounded to whole metres
+    /// (at zero for one within [`NEAR_ZERO`](crate::origin::NEAR_ZERO) m of zero).
+    pub origin: Option<DVec3>,
+    /// Height of the ground plane, m, absolute (like the origin, not relative to it). Liquid
+    /// that reaches it is spilled. Default 0.
     pub ground_height: f32,
     /// Which representation falling liquid uses. Default key particles.
     pub model: FallingModel,
@@ -62,6 +68,7 @@ impl Default for WorldParams {
     fn default() -> Self {
         Self {
             gravity: Vec3::new(0.0, -9.81, 0.0),
+            origin: None,
             ground_height: 0.0,
             model: FallingModel::KeyParticles,
             join_distance: 0.02,
@@ -85,6 +92,11 @@ impl WorldParams {
     /// refuse.
     pub fn validate(&self) -> Result<(), PourError> {
         error::finite_vec("gravity", &self.gravity.to_array())?;
+        if let Some(origin) = self.origin {
+            for value in origin.to_array() {
+                error::finite("origin", value)?;
+            }
+        }
         error::finite("ground_height", f64::from(self.ground_height))?;
         error::positive("join_distance", f64::from(self.join_distance))?;
         error::positive("particles_per_ml", self.particles_per_ml)?;

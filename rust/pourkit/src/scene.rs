@@ -135,7 +135,7 @@ pub fn assemble(world: &World, params: &SceneParams) -> Result<Vec<SceneMesh>, P
     };
     if params.ground {
         let c = params.ground_centre;
-        let centre = Vec3::new(c.x, world.params().ground_height, c.y);
+        let centre = Vec3::new(c.x, world.ground_height(), c.y);
         let quad = ground_quad(centre, params.ground_size, params.ground_color);
         push("ground".to_owned(), Role::Ground, quad);
     }

@@ -1,6 +1,8 @@
 //! `World`: the one owner of all state, and `step(dt)`, the one way it changes in time.
 
-use glam::{Quat, Vec3, Vec4};
+use std::borrow::Cow;
+
+use glam::{DVec3, Quat, Vec3, Vec4};
 use rand::SeedableRng;
 use slotmap::SlotMap;
 
@@ -11,6 +13,7 @@ use crate::error::{self, PourError};
 use crate::handles::{ContainerId, SegmentId, TapId};
 use crate::ledger::{self, Ledger, Total};
 use crate::mix::{Composition, Concentrations};
+use crate::origin::Origin;
 use crate::params::{TapParams, WorldParams};
 use crate::pose::Pose;
 use crate::species::{Account, Registry};
@@ -57,6 +60,33 @@ pub struct StepStats {
 /// Every method validates its arguments before it changes anything, so an `Err` leaves the
 /// world exactly as it was.
 ///
+/// Positions: every f32 position a world takes or gives (tap and container parameters, poses,
+/// particles, meshes, outlets) is *local*, relative to the world's [`origin`](Self::origin);
+/// every f64 position ([`add_tap_at`](Self::add_tap_at),
+/// [`add_container_at`](Self::add_container_at), the rows of
+/// [`feed_container_track`](Self::feed_container_track), [`to_local`](Self::to_local)'s
+/// argument, [`to_absolute`](Self::to_absolute)'s result) is *absolute*. A lab near zero has
+/// its origin at zero, where the two are the same numbers; a lab 10 km away placed through the
+/// f64 calls gets an origin beside it and computes exactly as one at zero would.
+///
+/// ```
+/// use std::sync::Arc;
+/// use pourkit::glam::{DVec3, Quat};
+/// use pourkit::{Cavity, ContainerParams, TapParams, World, WorldParams};
+/// let mut world = World::new(WorldParams { ground_height: -1.0, ..Default::default() })?;
+/// let lab = DVec3::new(10_000.0, 0.0, 2_500.0);             // 10 km out
+/// world.add_tap_at(lab + DVec3::new(0.0, 0.35, 0.0), TapParams::default())?;
+/// let cup = ContainerParams::new(Arc::new(Cavity::cup(0.04, 0.1, 64)?));
+/// let cup = world.add_container_at(lab + DVec3::new(0.0, 0.05, 0.0), cup)?;
+/// assert_eq!(world.origin(), lab);                            // fixed by the first placement
+/// let shaken = world.to_local(lab + DVec3::new(0.01, 0.05, 0.0));
+/// world.set_container_pose(cup, shaken, Quat::IDENTITY)?;
+/// world.step(1.0 / 60.0)?;
+/// let at = world.to_absolute(world.container(cup)?.pose().position);
+/// assert!((at - (lab + DVec3::new(0.01, 0.05, 0.0))).length() < 1e-6);
+/// # Ok::<(), pourkit::PourError>(())
+/// ```
+///
 /// ```
 /// use pourkit::{TapParams, World, WorldParams};
 /// let mut world = World::new(WorldParams::default())?;
@@ -80,6 +110,9 @@ pub struct World {
     broadphase: Broadphase,
     streams: Streams,
     dense: DenseCloud,
+    /// Where local positions are measured from (absolute, f64).
+    origin: Origin,
+    /// The ground, at its height relative to the origin.
     ground: Ground,
     rng: WorldRng,
     initial: Total,
@@ -102,6 +135,7 @@ impl PartialEq for World {
             broadphase: _,
             streams,
             dense,
+            origin,
             ground,
             rng,
             initial,
@@ -116,6 +150,7 @@ impl PartialEq for World {
             && containers.iter().eq(other.containers.iter())
             && *streams == other.streams
             && *dense == other.dense
+            && *origin == other.origin
             && *ground == other.ground
             && *rng == other.rng
             && *initial == other.initial
@@ -132,6 +167,7 @@ impl World {
     /// Whatever [`WorldParams::validate`] refuses.
     pub fn new(params: WorldParams) -> Result<Self, PourError> {
         params.validate()?;
+        let origin = Origin::new(params.origin);
         Ok(Self {
             time: 0.0,
             last_step: NOMINAL_FIRST_STEP,
@@ -140,7 +176,8 @@ impl World {
             broadphase: Broadphase::default(),
             streams: Streams::default(),
             dense: DenseCloud::default(),
-            ground: Ground::new(params.ground_height),
+            origin,
+            ground: Ground::new(local_ground(params.ground_height, origin)),
             rng: WorldRng::seed_from_u64(params.seed),
             initial: Total::default(),
             emitted: Total::default(),
@@ -162,15 +199,76 @@ impl World {
         self.time
     }
 
-    /// Adds a tap.
+    /// Adds a tap, its position local (relative to the [`origin`](Self::origin); the first
+    /// placement fixes an origin not yet fixed at zero).
     ///
     /// # Errors
     /// Whatever [`TapParams::validate`] refuses; `UnknownSpecies` for a concentration of a
     /// species not registered.
     pub fn add_tap(&mut self, params: TapParams) -> Result<TapId, PourError> {
+        let origin = self.origin.chosen_for(DVec3::ZERO);
+        self.add_tap_in(origin, params)
+    }
+
+    /// Adds a tap at the absolute `position` (m; `params.position` is not used). The first
+    /// placement fixes an origin not yet fixed (see [`WorldParams::origin`]).
+    ///
+    /// # Errors
+    /// As [`add_tap`](Self::add_tap) (a position not finite is `NotFinite`).
+    pub fn add_tap_at(&mut self, position: DVec3, params: TapParams) -> Result<TapId, PourError> {
+        let origin = self.origin.chosen_for(position);
+        let position = origin.to_local(position);
+        self.add_tap_in(origin, TapParams { position, ..params })
+    }
+
+    fn add_tap_in(&mut self, origin: Origin, params: TapParams) -> Result<TapId, PourError> {
         self.species.check(&params.species)?;
         let tap = Tap::new(params)?;
+        self.fix_origin(origin);
         Ok(self.taps.insert(tap))
+    }
+
+    /// The world's origin, absolute, m: what every local (f32) position is relative to. Zero
+    /// until fixed (by [`WorldParams::origin`] or the first placement), and then for good.
+    #[must_use]
+    pub fn origin(&self) -> DVec3 {
+        self.origin.at()
+    }
+
+    /// The absolute position `absolute` (m) as a local one: relative to the origin, subtracted
+    /// in f64 and then rounded to f32. What to give [`set_container_pose`](Self::set_container_pose)
+    /// and the like for an absolute pose.
+    #[must_use]
+    pub fn to_local(&self, absolute: DVec3) -> Vec3 {
+        self.origin.to_local(absolute)
+    }
+
+    /// A local position (any the world gives: poses, particles, mesh vertices), absolute, m.
+    /// With the origin at zero, the position widened bit for bit.
+    #[must_use]
+    pub fn to_absolute(&self, local: Vec3) -> DVec3 {
+        self.origin.to_absolute(local)
+    }
+
+    /// A local height (e.g. [`Container::level_height`]), absolute, m.
+    #[must_use]
+    pub fn height_to_absolute(&self, local: f64) -> f64 {
+        self.origin.height_to_absolute(local)
+    }
+
+    /// The ground's height relative to the origin, m (where local positions are spilled).
+    #[must_use]
+    pub fn ground_height(&self) -> f32 {
+        local_ground(self.params.ground_height, self.origin)
+    }
+
+    /// Fixes the origin (the first placement's; later ones pass it unchanged) and the ground
+    /// relative to it.
+    fn fix_origin(&mut self, origin: Origin) {
+        if origin != self.origin {
+            self.origin = origin;
+            self.ground = Ground::new(local_ground(self.params.ground_height, origin));
+        }
     }
 
     /// Removes a tap. Its falling liquid falls on; dense volume still waiting in its outlet
@@ -232,14 +330,44 @@ impl World {
         Ok(())
     }
 
-    /// Adds a container.
+    /// Adds a container, its pose local (relative to the [`origin`](Self::origin); the first
+    /// placement fixes an origin not yet fixed at zero).
     ///
     /// # Errors
     /// A bad pose, colour, concentration or track parameter; a volume that is negative or more
     /// than the cavity holds; `UnknownSpecies`.
     pub fn add_container(&mut self, params: ContainerParams) -> Result<ContainerId, PourError> {
+        let origin = self.origin.chosen_for(DVec3::ZERO);
+        self.add_container_in(origin, params)
+    }
+
+    /// Adds a container with its origin at the absolute `position` (m; `params.pose.position`
+    /// is not used, its rotation is). The first placement fixes an origin not yet fixed (see
+    /// [`WorldParams::origin`]).
+    ///
+    /// # Errors
+    /// As [`add_container`](Self::add_container).
+    pub fn add_container_at(
+        &mut self,
+        position: DVec3,
+        params: ContainerParams,
+    ) -> Result<ContainerId, PourError> {
+        let origin = self.origin.chosen_for(position);
+        let pose = Pose {
+            position: origin.to_local(position),
+            ..params.pose
+        };
+        self.add_container_in(origin, ContainerParams { pose, ..params })
+    }
+
+    fn add_container_in(
+        &mut self,
+        origin: Origin,
+        params: ContainerParams,
+    ) -> Result<ContainerId, PourError> {
         self.species.check(&params.species)?;
         let container = Container::new(params)?;
+        self.fix_origin(origin);
         self.initial.add(container.volume());
         let held = (container.volume(), *container.composition());
         self.species.book(Account::Initial, held.0, &held.1);
@@ -373,7 +501,8 @@ impl World {
     }
 
     /// Feeds a recorded track: rows of `(t, x, y, z, qx, qy, qz, qw)`, all validated before
-    /// any is applied.
+    /// any is applied. The positions are absolute (f64, like every f64 position of the world):
+    /// the origin is subtracted from them in f64 before they are rounded to f32.
     ///
     /// # Errors
     /// `UnknownContainer`; `InTrack` naming the first bad row.
@@ -382,7 +511,16 @@ impl World {
         id: ContainerId,
         rows: &[[f64; 8]],
     ) -> Result<(), PourError> {
-        self.container_mut(id)?.track_mut().push_rows(rows)
+        let o = self.origin.at();
+        let rows = if o == DVec3::ZERO {
+            Cow::Borrowed(rows)
+        } else {
+            let local = |[t, x, y, z, qx, qy, qz, qw]: [f64; 8]| {
+                [t, x - o.x, y - o.y, z - o.z, qx, qy, qz, qw]
+            };
+            Cow::Owned(rows.iter().copied().map(local).collect())
+        };
+        self.container_mut(id)?.track_mut().push_rows(&rows)
     }
 
     /// Every outlet that is flowing now, with the segment it feeds: (segment, position m,
@@ -603,4 +741,9 @@ impl World {
             spilled: self.spilled.value(),
         }
     }
+}
+
+/// The ground's absolute height `ground_height` relative to `origin`, m.
+fn local_ground(ground_height: f32, origin: Origin) -> f32 {
+    origin.height_to_local(f64::from(ground_height)) as f32
 }

@@ -5,6 +5,7 @@ mod color;
 mod containers;
 mod determinism;
 mod envelope_shape;
+mod far;
 mod generation;
 mod hard_cases;
 mod ledger;
