@@ -17,6 +17,13 @@
 //! depend on the frame timing. Volumes are f64 and the [`Ledger`] balances at every step:
 //! emitted = held + falling + spilled. The same calls give the same state, bit for bit.
 //!
+//! Positions are f32 relative to the world's [`origin`](World::origin) and f64 when absolute
+//! (see [`origin`]): a lab 10 km from zero placed with [`World::add_tap_at`] and
+//! [`World::add_container_at`] (or with [`WorldParams::origin`] set) gets an origin beside it
+//! and computes as a lab at zero does; a lab near zero has its origin at zero, where local and
+//! absolute positions are the same numbers. Read-outs (poses, particles, meshes) are local;
+//! [`World::to_absolute`] and [`World::to_local`] convert.
+//!
 //! ```
 //! use pourkit::{FallingModel, TapParams, World, WorldParams};
 //! let params = WorldParams { model: FallingModel::KeyParticles, join_distance: 0.05, ..Default::default() };
