@@ -119,7 +119,12 @@ pub(crate) fn reals32<const N: usize>(
     Ok(out)
 }
 
-/// A point or direction (x, y, z) as `f32`.
+/// An absolute point (x, y, z), m, as `f64`: the world measures it from its origin.
+pub(crate) fn point(value: &Bound<'_, PyAny>, argument: &str) -> Result<[f64; 3]> {
+    reals::<3>(value, argument, "x, y, z")
+}
+
+/// A direction or a vector relative to something (x, y, z) as `f32`.
 pub(crate) fn vec3(value: &Bound<'_, PyAny>, argument: &str) -> Result<[f32; 3]> {
     reals32::<3>(value, argument, "x, y, z")
 }

@@ -6,7 +6,7 @@ use std::sync::Mutex;
 use numpy::ndarray::Array3;
 use numpy::{IntoPyArray, PyArray3};
 use pourkit::MeshBuffers;
-use pourkit::glam::Vec3;
+use pourkit::glam::{DVec3, Vec3};
 use pourkit_render::{Camera, Material, RenderError, Renderer};
 use pyo3::prelude::*;
 
@@ -53,8 +53,8 @@ pub(crate) fn render_image<'py>(
     let world = world
         .cast::<PyWorld>()
         .map_err(|_| Error::Type("world must be a pourkit.World".to_owned()))?;
-    let position = args::vec3(position, "position")?;
-    let target = args::vec3(target, "target")?;
+    let position = DVec3::from_array(args::point(position, "position")?);
+    let target = DVec3::from_array(args::point(target, "target")?);
     let fov_y_degrees = args::real32(fov_y_degrees, "fov_y_degrees")?;
     let width = args::count(width, "width")?;
     let height = args::count(height, "height")?;
@@ -76,12 +76,17 @@ pub(crate) fn render_image<'py>(
             "fov_y_degrees must lie in (0, 180), got {fov_y_degrees}"
         )));
     }
-    let (position, target) = (Vec3::from_array(position), Vec3::from_array(target));
     if !position.is_finite() || !target.is_finite() || position == target {
         return Err(Error::value(format!(
             "position and target (the camera) must be finite and different, got {position} and {target}"
         )));
     }
+    // The camera is given absolute; the world's meshes are relative to its origin.
+    let world = world.get();
+    let (position, target) = {
+        let state = world.lock(py)?;
+        (state.world.to_local(position), state.world.to_local(target))
+    };
     let camera = Camera {
         position,
         target,
@@ -91,7 +96,7 @@ pub(crate) fn render_image<'py>(
         height,
     };
     let meshes = {
-        let state = world.get().lock(py)?;
+        let state = world.lock(py)?;
         pourkit_render::world_meshes(&state.world, &camera, particle_size)?
     };
     let image = py.detach(|| {

@@ -10,7 +10,7 @@ use std::sync::{Mutex, MutexGuard};
 
 use numpy::{PyArray1, PyArray2};
 use pourkit::container::ContainerParams;
-use pourkit::glam::{Quat, Vec2, Vec3, Vec4};
+use pourkit::glam::{DVec3, Quat, Vec2, Vec3, Vec4};
 use pourkit::{
     BreakUpParams, Composition, Concentrations, ContainerId, Delivery, FallingModel, LiquidParams,
     MAX_SPECIES, SceneParams, SplashParams, TapId, TapParams, TrackParams, World, WorldParams,
@@ -39,8 +39,10 @@ fn deprecated(py: Python<'_>, message: &std::ffi::CStr) -> Result<()> {
     Ok(())
 }
 
-/// Two small float32 vectors: (position, rotation) or (linear, angular) velocity.
+/// Two small float32 vectors: (linear, angular) velocity.
 type VectorPair<'py> = (Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>);
+/// An absolute position (float64) and a rotation (float32).
+type PosePair<'py> = (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f32>>);
 
 /// An `f32` as the `f64` of its shortest decimal form (0.02_f32 as 0.02, not 0.0199999995…),
 /// as Python writes the same default.
@@ -163,11 +165,11 @@ fn by_name(world: &World, values: Concentrations) -> HashMap<String, f64> {
     world.species_names().iter().cloned().zip(values).collect()
 }
 
-/// A container's pose arguments as the core's.
-fn pose_of(position: Opt<'_, '_>, rotation: Opt<'_, '_>) -> Result<(Vec3, Quat)> {
+/// A container's pose arguments: the absolute position and the rotation.
+fn pose_of(position: Opt<'_, '_>, rotation: Opt<'_, '_>) -> Result<(DVec3, Quat)> {
     let position = match position {
-        Some(p) => Vec3::from_array(args::vec3(p, "position")?),
-        None => Vec3::ZERO,
+        Some(p) => DVec3::from_array(args::point(p, "position")?),
+        None => DVec3::ZERO,
     };
     let rotation = match rotation {
         Some(r) => Quat::from_array(args::quat(r, "rotation")?),
@@ -203,14 +205,16 @@ impl PyWorld {
     /// (``swirl``: its spin follows the container's with time constant ``spin_up_time``, s);
     /// ``density`` (kg/m³) weighs it. With ``color_spread``, arriving liquid shows where it
     /// came in and mixes in at ``mixing_speed`` (m/s). ``splash_*`` shape the splashes and
-    /// ``break_up_length`` (radii) the break-up of unfed segments. Every default is the core's
-    /// (``World.defaults()``).
+    /// ``break_up_length`` (radii) the break-up of unfed segments. ``origin`` (m, absolute) is
+    /// what the float32 read-outs are relative to (None: the first tap or container placed sets
+    /// it; see ``World.origin``). Every default is the core's (``World.defaults()``).
     #[new]
     #[pyo3(
         signature = (
             *,
             model = None,
             gravity = None,
+            origin = None,
             ground_height = None,
             join_distance = None,
             delivery = None,
@@ -234,7 +238,7 @@ impl PyWorld {
             break_up = None,
             break_up_length = None,
         ),
-        text_signature = "(*, model='key_particles', gravity=(0.0, -9.81, 0.0), ground_height=0.0, \
+        text_signature = "(*, model='key_particles', gravity=(0.0, -9.81, 0.0), origin=None, ground_height=0.0, \
             join_distance=0.02, delivery='continuous', particles_per_ml=250.0, spread=0.0, seed=0, slosh=True, \
             slosh_damping=0.02, swirl=True, spin_up_time=10.0, density=1000.0, \
             color_spread=True, mixing_speed=0.02, splash=True, splash_threshold_speed=1.0, \
@@ -246,6 +250,7 @@ impl PyWorld {
     fn new(
         model: Opt<'_, '_>,
         gravity: Opt<'_, '_>,
+        origin: Opt<'_, '_>,
         ground_height: Opt<'_, '_>,
         join_distance: Opt<'_, '_>,
         delivery: Opt<'_, '_>,
@@ -276,6 +281,10 @@ impl PyWorld {
             gravity: match gravity {
                 Some(g) => Vec3::from_array(args::vec3(g, "gravity")?),
                 None => d.gravity,
+            },
+            origin: match origin {
+                Some(o) => Some(DVec3::from_array(args::point(o, "origin")?)),
+                None => d.origin,
             },
             ground_height: args::opt_real32(ground_height, "ground_height")?
                 .unwrap_or(d.ground_height),
@@ -345,6 +354,7 @@ impl PyWorld {
         let out = PyDict::new(py);
         out.set_item("model", model_name(d.model))?;
         out.set_item("gravity", d.gravity.to_array().map(widen))?;
+        out.set_item("origin", d.origin.map(<(f64, f64, f64)>::from))?;
         out.set_item("ground_height", widen(d.ground_height))?;
         out.set_item("join_distance", widen(d.join_distance))?;
         out.set_item("delivery", delivery_name(d.delivery))?;
@@ -545,6 +555,14 @@ impl PyWorld {
         self.read(py, World::time)
     }
 
+    /// (x, y, z), m: what the float32 positions (particles, meshes) are relative to. Fixed by
+    /// ``World(origin=...)`` or the first tap or container placed (its position rounded to whole
+    /// metres; zero within 16 m of zero); (0, 0, 0) until then.
+    #[getter]
+    fn origin(&self, py: Python<'_>) -> Result<(f64, f64, f64)> {
+        self.read(py, |w| w.origin().into())
+    }
+
     /// Distance D of the generation rule, m.
     #[getter]
     fn join_distance(&self, py: Python<'_>) -> Result<f64> {
@@ -609,8 +627,9 @@ impl PyWorld {
     ) -> Result<PyTapId> {
         let d = TapParams::default();
         let species = args::species(species, "species")?;
+        let position = DVec3::from_array(args::point(position, "position")?);
         let params = TapParams {
-            position: Vec3::from_array(args::vec3(position, "position")?),
+            position: Vec3::ZERO,
             direction: match direction {
                 Some(v) => Vec3::from_array(args::vec3(v, "direction")?),
                 None => d.direction,
@@ -624,7 +643,7 @@ impl PyWorld {
             species: self.concentrations(py, &species)?,
             open: args::opt_flag(open, "open")?.unwrap_or(d.open),
         };
-        let id = self.write(py, |w| w.add_tap(params))??;
+        let id = self.write(py, |w| w.add_tap_at(position, params))??;
         Ok(self.tap_handle(id))
     }
 
@@ -743,7 +762,7 @@ impl PyWorld {
         self.read(py, |w| w.droplets().len())
     }
 
-    /// (K, 3) positions, m, segment by segment, head first.
+    /// (K, 3) positions, m, segment by segment, head first (relative to ``origin``).
     fn key_particle_positions<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray2<f32>>> {
         let state = self.lock(py)?;
         Ok(convert::vec3_array(
@@ -795,7 +814,7 @@ impl PyWorld {
         Ok(convert::vector(py, ids))
     }
 
-    /// (M, 3) positions of the splash droplets, m, oldest first.
+    /// (M, 3) positions of the splash droplets, m, oldest first (relative to ``origin``).
     fn droplet_positions<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray2<f32>>> {
         let state = self.lock(py)?;
         Ok(convert::vec3_array(
@@ -829,7 +848,7 @@ impl PyWorld {
         ))
     }
 
-    /// (N, 3) positions, m.
+    /// (N, 3) positions, m (relative to ``origin``).
     fn dense_particle_positions<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyArray2<f32>>> {
         let state = self.lock(py)?;
         Ok(convert::vec3_array(
@@ -992,12 +1011,17 @@ impl PyWorld {
         particle_radius: Opt<'_, '_>,
     ) -> Result<Vec<(String, &'static str, PyMesh)>> {
         let d = SceneParams::default();
+        let ground_centre = match ground_centre {
+            Some(c) => {
+                let [x, z] = args::reals::<2>(c, "ground_centre", "x, z")?;
+                let local = self.read(py, |w| w.to_local(DVec3::new(x, 0.0, z)))?;
+                Vec2::new(local.x, local.z)
+            }
+            None => d.ground_centre,
+        };
         let params = SceneParams {
             ground: args::opt_flag(ground, "ground")?.unwrap_or(d.ground),
-            ground_centre: match ground_centre {
-                Some(c) => Vec2::from_array(args::reals32::<2>(c, "ground_centre", "x, z")?),
-                None => d.ground_centre,
-            },
+            ground_centre,
             ground_size: args::opt_real32(ground_size, "ground_size")?.unwrap_or(d.ground_size),
             ground_color: d.ground_color,
             glass: args::opt_flag(glass, "glass")?.unwrap_or(d.glass),
@@ -1064,11 +1088,13 @@ impl PyWorld {
     ) -> Result<PyMesh> {
         let size = args::opt_real32(size, "size")?.unwrap_or(0.0025);
         positive("size", size)?;
-        let camera = args::vec3(camera, "camera")?;
-        pourkit::finite_vec("camera", &camera)?;
-        let camera = Vec3::from_array(camera);
-        let (positions, colors): (Vec<Vec3>, Vec<Vec4>) = self.read(py, |w| {
+        let camera = DVec3::from_array(args::point(camera, "camera")?);
+        if !camera.is_finite() {
+            return Err(Error::value(format!("camera must be finite, got {camera}")));
+        }
+        let (camera, positions, colors): (Vec3, Vec<Vec3>, Vec<Vec4>) = self.read(py, |w| {
             (
+                w.to_local(camera),
                 w.dense_particle_positions().collect(),
                 w.dense_particle_colors().collect(),
             )
@@ -1142,7 +1168,7 @@ impl PyWorld {
         let mut params = ContainerParams {
             name: String::new(),
             cavity,
-            pose: pourkit::Pose::try_new(position, rotation)?,
+            pose: pourkit::Pose::try_new(Vec3::ZERO, rotation)?,
             volume: args::opt_real(volume, "volume")?.unwrap_or(0.0),
             color: match color {
                 Some(c) => Vec4::from_array(args::rgba(c, "color")?),
@@ -1158,7 +1184,7 @@ impl PyWorld {
         let mut world = self.lock(py)?;
         params.name =
             name.unwrap_or_else(|| format!("container {}", world.world.containers().count()));
-        let id = world.world.add_container(params)?;
+        let id = world.world.add_container_at(position, params)?;
         Ok(self.handle(id))
     }
 
@@ -1190,7 +1216,7 @@ impl PyWorld {
     ) -> Result<()> {
         let id = self.container_id(container)?;
         let (p, q) = pose_of(Some(position), rotation)?;
-        Ok(self.write(py, |w| w.set_container_pose(id, p, q))??)
+        Ok(self.write(py, |w| w.set_container_pose(id, w.to_local(p), q))??)
     }
 
     /// Feeds one timestamped tracker sample (``time`` s, ``position`` m, ``rotation``
@@ -1210,7 +1236,7 @@ impl PyWorld {
         let id = self.container_id(container)?;
         let time = args::real(time, "time")?;
         let (p, q) = pose_of(Some(position), rotation)?;
-        Ok(self.write(py, |w| w.feed_container_pose(id, time, p, q))??)
+        Ok(self.write(py, |w| w.feed_container_pose(id, time, w.to_local(p), q))??)
     }
 
     /// Feeds a (T, 8) track: rows t, x, y, z, qx, qy, qz, qw (see pourkit.load_track_csv); any
@@ -1246,10 +1272,13 @@ impl PyWorld {
         Ok(self.read(py, |w| w.container(id).map(|c| c.volume()))??)
     }
 
-    /// World height of the free surface, m.
+    /// World height of the free surface, m (absolute).
     fn level(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<f64> {
         let id = self.container_id(container)?;
-        Ok(self.read(py, |w| w.container(id).map(|c| c.level_height()))??)
+        Ok(self.read(py, |w| {
+            w.container(id)
+                .map(|c| w.height_to_absolute(c.level_height()))
+        })??)
     }
 
     /// What it can hold at its current tilt, m³.
@@ -1264,14 +1293,18 @@ impl PyWorld {
         Ok(self.read(py, |w| w.liquid_mass(id))??)
     }
 
-    /// (3,) centre of mass of the held liquid in the world, m (None when empty).
+    /// (3,) centre of mass of the held liquid in the world, m, float64, absolute (None when
+    /// empty).
     fn center_of_mass<'py>(
         &self,
         py: Python<'py>,
         container: &Bound<'py, PyAny>,
-    ) -> Result<Option<Bound<'py, PyArray1<f32>>>> {
+    ) -> Result<Option<Bound<'py, PyArray1<f64>>>> {
         let id = self.container_id(container)?;
-        let centre = self.read(py, |w| w.container(id).map(|c| c.center_of_mass()))??;
+        let centre = self.read(py, |w| {
+            w.container(id)
+                .map(|c| c.center_of_mass().map(|p| w.to_absolute(p)))
+        })??;
         Ok(centre.map(|p| convert::vector(py, p.to_array().to_vec())))
     }
 
@@ -1321,13 +1354,16 @@ impl PyWorld {
         Ok(convert::vector(py, rgba.to_array().to_vec()))
     }
 
-    /// (position (3,), rotation (4,) x, y, z, w) as of the last step: a pose set or fed since
-    /// takes effect during the next step.
-    fn pose<'py>(&self, py: Python<'py>, container: &Bound<'py, PyAny>) -> Result<VectorPair<'py>> {
+    /// (position (3,) float64, absolute, rotation (4,) x, y, z, w) as of the last step: a pose
+    /// set or fed since takes effect during the next step.
+    fn pose<'py>(&self, py: Python<'py>, container: &Bound<'py, PyAny>) -> Result<PosePair<'py>> {
         let id = self.container_id(container)?;
-        let pose = self.read(py, |w| w.container(id).map(|c| c.pose()))??;
+        let (position, pose) = self.read(py, |w| {
+            w.container(id)
+                .map(|c| (w.to_absolute(c.pose().position), c.pose()))
+        })??;
         Ok((
-            convert::vector(py, pose.position.to_array().to_vec()),
+            convert::vector(py, position.to_array().to_vec()),
             convert::vector(py, pose.rotation.to_array().to_vec()),
         ))
     }
