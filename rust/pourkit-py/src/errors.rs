@@ -5,7 +5,7 @@
 use pourkit::PourError;
 use pourkit_render::RenderError;
 use pyo3::PyErr;
-use pyo3::exceptions::{PyKeyError, PyRuntimeError, PyValueError};
+use pyo3::exceptions::{PyKeyError, PyMemoryError, PyRuntimeError, PyValueError};
 
 /// What a binding can fail with.
 #[derive(Debug)]
@@ -51,8 +51,9 @@ impl From<PyErr> for Error {
     }
 }
 
-/// `UnknownTap`, `UnknownContainer` and `UnknownSpecies` are a missing key (`KeyError`); every
-/// other refusal is a bad value (`ValueError`). The message is the core's, which already names
+/// `UnknownTap`, `UnknownContainer` and `UnknownSpecies` are a missing key (`KeyError`);
+/// `TooLarge`, a request past a resource limit, is a `MemoryError`; every other refusal is a
+/// bad value (`ValueError`). The message is the core's, which already names
 /// the argument.
 impl From<Error> for PyErr {
     fn from(error: Error) -> Self {
@@ -62,6 +63,7 @@ impl From<Error> for PyErr {
                 | PourError::UnknownContainer(_)
                 | PourError::UnknownSpecies(_)),
             ) => PyKeyError::new_err(e.to_string()),
+            Error::Core(e @ PourError::TooLarge { .. }) => PyMemoryError::new_err(e.to_string()),
             Error::Core(e) => PyValueError::new_err(e.to_string()),
             Error::Value(message) => PyValueError::new_err(message),
             Error::Render(e) => PyRuntimeError::new_err(e.to_string()),

@@ -70,17 +70,6 @@ fn widen(x: f32) -> f64 {
     x.to_string().parse().unwrap_or(f64::from(x))
 }
 
-/// A size argument of a mesh read-out: finite and positive.
-fn positive(argument: &str, value: f32) -> Result<()> {
-    if value > 0.0 && value.is_finite() {
-        Ok(())
-    } else {
-        Err(Error::value(format!(
-            "{argument} must be finite and greater than 0, got {value}"
-        )))
-    }
-}
-
 fn parse_model(model: &str) -> Result<FallingModel> {
     match model {
         "key_particles" => Ok(FallingModel::KeyParticles),
@@ -249,6 +238,7 @@ impl PyWorld {
                 enabled: break_up.unwrap_or(db.enabled),
                 length: break_up_length.unwrap_or(db.length),
             },
+            max_particles: d.max_particles,
         };
         let world = World::new(params)?;
         Ok(Self(world, ColorFunction::default()))
@@ -680,7 +670,7 @@ impl PyWorld {
             rings_between,
             cap_rings,
         };
-        params.validate()?;
+        pourkit::scene::check_envelopes(&self.0, &params)?;
         let meshes = pourkit::scene::world_envelopes(&self.0, &params);
         Ok(meshes
             .into_iter()
@@ -696,7 +686,7 @@ impl PyWorld {
             cap_rings,
             ..pourkit::EnvelopeParams::default()
         };
-        params.validate()?;
+        pourkit::scene::check_envelopes(&self.0, &params)?;
         Ok(PyMesh(pourkit::scene::world_droplets(&self.0, &params)))
     }
 
@@ -704,7 +694,7 @@ impl PyWorld {
     /// empty); its free surface is triangulated with edges about `surface_spacing` m.
     #[pyo3(signature = (container, surface_spacing = 0.005))]
     fn liquid_mesh(&self, container: PyContainerId, surface_spacing: f32) -> Result<PyMesh> {
-        positive("surface_spacing", surface_spacing)?;
+        pourkit::limits::SURFACE_SPACING.check(f64::from(surface_spacing))?;
         let c = self.0.container(container.0)?;
         Ok(PyMesh(pourkit::meshing::container_liquid(
             c,
@@ -725,7 +715,7 @@ impl PyWorld {
         color: [f32; 4],
         local: bool,
     ) -> Result<PyMesh> {
-        positive("thickness", thickness)?;
+        pourkit::limits::GLASS_THICKNESS.check(f64::from(thickness))?;
         let c = self.0.container(container.0)?;
         let wall = pourkit::meshing::glass(c.cavity(), thickness, Vec4::from_array(color));
         Ok(PyMesh(if local {
@@ -809,27 +799,16 @@ impl PyWorld {
     /// Dense particles as small closed spheres of `radius` (m).
     #[pyo3(signature = (radius = 0.00125, subdivisions = 1))]
     fn dense_particle_spheres(&self, radius: f32, subdivisions: u32) -> Result<PyMesh> {
-        positive("radius", radius)?;
-        let positions: Vec<Vec3> = self.0.dense_particle_positions().collect();
-        let colors: Vec<Vec4> = self.0.dense_particle_colors().collect();
-        Ok(PyMesh(pourkit::envelope::spheres(
-            &positions,
-            &colors,
-            radius,
-            subdivisions,
-        )))
+        let mesh = pourkit::scene::dense_particle_spheres(&self.0, radius, subdivisions)?;
+        Ok(PyMesh(mesh))
     }
 
     /// Dense particles as the seed's camera-facing squares of side `size` (m).
     #[pyo3(signature = (camera, size = 0.0025))]
     fn dense_particle_billboards(&self, camera: [f32; 3], size: f32) -> Result<PyMesh> {
-        positive("size", size)?;
         let camera = Vec3::from_array(camera);
-        let positions: Vec<Vec3> = self.0.dense_particle_positions().collect();
-        let colors: Vec<Vec4> = self.0.dense_particle_colors().collect();
-        Ok(PyMesh(pourkit::envelope::billboards(
-            &positions, &colors, camera, size,
-        )))
+        let mesh = pourkit::scene::dense_particle_billboards(&self.0, camera, size)?;
+        Ok(PyMesh(mesh))
     }
 
     /// Where the world's liquid is, m³: initial + emitted = held + falling + spilled.

@@ -94,6 +94,17 @@ pub enum PourError {
         /// The last accepted sample's time, s.
         last: f64,
     },
+    /// A request would make more than a resource limit allows (see
+    /// [`limits`](crate::limits)): refused before anything is allocated.
+    #[error("{what}: {asked} asked for, at most {limit} allowed")]
+    TooLarge {
+        /// What was asked for (e.g. "vertices of dense_particle_spheres").
+        what: &'static str,
+        /// How many.
+        asked: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// A row of a recorded track was refused; nothing of the track was applied.
     #[error("track row {row}: {error}")]
     InTrack {
@@ -153,25 +164,6 @@ pub(crate) fn unit_interval(argument: &'static str, value: &[f32]) -> Result<(),
             max: 1.0,
         }),
         None => Ok(()),
-    }
-}
-
-/// Checks a count lies in `[min, max]`.
-pub(crate) fn count_in(
-    argument: &'static str,
-    value: u32,
-    min: u32,
-    max: u32,
-) -> Result<(), PourError> {
-    if (min..=max).contains(&value) {
-        Ok(())
-    } else {
-        Err(PourError::OutOfRange {
-            argument,
-            value: f64::from(value),
-            min: f64::from(min),
-            max: f64::from(max),
-        })
     }
 }
 

@@ -40,6 +40,7 @@ mod error;
 mod handles;
 mod integrate;
 mod ledger;
+pub mod limits;
 pub mod mesh;
 pub mod meshing;
 mod mix;

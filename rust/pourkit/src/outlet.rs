@@ -16,9 +16,10 @@ pub(crate) struct OutletState {
     pub flowed_last_step: bool,
     /// The segment the outlet is feeding, while it flows.
     pub segment: Option<SegmentId>,
-    /// Dense model: volume that has left but is less than one particle, m³.
+    /// Volume that has left but is not yet in a particle, m³: in the dense model less than
+    /// one particle, or what the particle budget had no room for (either model).
     pub pending: f64,
-    /// Dense model: what that pending volume is.
+    /// What that pending volume is.
     pub pending_composition: Composition,
     /// Where and how liquid last left it: (position m, velocity m/s, stream radius m). The
     /// envelope of the segment it feeds hangs from here.

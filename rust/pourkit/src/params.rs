@@ -4,6 +4,7 @@
 use glam::{Vec3, Vec4};
 
 use crate::error::{self, PourError};
+use crate::limits;
 use crate::mix::{Concentrations, MAX_SPECIES};
 
 /// How falling liquid is represented. Both give the same ledger; they differ in cost and look.
@@ -56,6 +57,14 @@ pub struct WorldParams {
     pub splash: SplashParams,
     /// Falling segments no longer fed by an outlet breaking into drops. Default on.
     pub break_up: BreakUpParams,
+    /// Most particles in flight (dense particles, key particles and splash droplets
+    /// together), in `[1, MAX_PARTICLES]`. Default [`MAX_PARTICLES`](limits::MAX_PARTICLES)
+    /// (a million). At the budget no step fails and the ledger stays exact: an outlet makes
+    /// no particle the budget has no room for, and the liquid waits in the outlet (on the
+    /// ledger as falling, as a dense particle's part already does) until it has; a flowing
+    /// segment's newest stretch takes the new liquid instead of a new key particle; an
+    /// impact throws no droplet. Not a Python keyword.
+    pub max_particles: usize,
 }
 
 impl Default for WorldParams {
@@ -72,6 +81,7 @@ impl Default for WorldParams {
             liquid: LiquidParams::default(),
             splash: SplashParams::default(),
             break_up: BreakUpParams::default(),
+            max_particles: limits::MAX_PARTICLES,
         }
     }
 }
@@ -80,15 +90,26 @@ impl WorldParams {
     /// Checks every field.
     ///
     /// # Errors
-    /// Non-finite numbers, `join_distance <= 0`, `particles_per_ml <= 0`, `spread < 0`; what
-    /// [`LiquidParams::validate`], [`SplashParams::validate`] and [`BreakUpParams::validate`]
-    /// refuse.
+    /// Non-finite numbers; numbers outside their [`limits`] (the length of `gravity` for it);
+    /// `max_particles` outside `[1, MAX_PARTICLES]`; what [`LiquidParams::validate`],
+    /// [`SplashParams::validate`] and [`BreakUpParams::validate`] refuse.
     pub fn validate(&self) -> Result<(), PourError> {
         error::finite_vec("gravity", &self.gravity.to_array())?;
-        error::finite("ground_height", f64::from(self.ground_height))?;
-        error::positive("join_distance", f64::from(self.join_distance))?;
-        error::positive("particles_per_ml", self.particles_per_ml)?;
-        error::non_negative("spread", f64::from(self.spread))?;
+        let g = self.gravity.to_array().map(f64::from);
+        limits::GRAVITY.check((g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt())?;
+        limits::GROUND_HEIGHT.check(f64::from(self.ground_height))?;
+        limits::JOIN_DISTANCE.check(f64::from(self.join_distance))?;
+        limits::PARTICLES_PER_ML.check(self.particles_per_ml)?;
+        limits::SPREAD.check(f64::from(self.spread))?;
+        let budget = self.max_particles;
+        if !(1..=limits::MAX_PARTICLES).contains(&budget) {
+            return Err(PourError::OutOfRange {
+                argument: "max_particles",
+                value: budget as f64,
+                min: 1.0,
+                max: limits::MAX_PARTICLES as f64,
+            });
+        }
         self.liquid.validate()?;
         self.splash.validate()?;
         self.break_up.validate()?;
@@ -158,7 +179,7 @@ impl Default for LiquidParams {
 
 impl LiquidParams {
     /// Largest damping ratio accepted: far past critical (1), where the surface creeps back.
-    pub const MAX_DAMPING: f64 = 10.0;
+    pub const MAX_DAMPING: f64 = limits::SLOSH_DAMPING.max;
 
     /// The defaults with slosh and swirl off: the surface stays level in the world.
     #[must_use]
@@ -173,21 +194,13 @@ impl LiquidParams {
     /// Checks every field.
     ///
     /// # Errors
-    /// `slosh_damping` outside `[0, 10]` or not finite; `spin_up_time`, `density` or
-    /// `mixing_speed` not finite and positive.
+    /// `slosh_damping`, `spin_up_time`, `density` or `mixing_speed` not finite or outside
+    /// its [`limits`].
     pub fn validate(&self) -> Result<(), PourError> {
-        let damping = error::finite("slosh_damping", self.slosh_damping)?;
-        if !(0.0..=Self::MAX_DAMPING).contains(&damping) {
-            return Err(PourError::OutOfRange {
-                argument: "slosh_damping",
-                value: damping,
-                min: 0.0,
-                max: Self::MAX_DAMPING,
-            });
-        }
-        error::positive("spin_up_time", self.spin_up_time)?;
-        error::positive("density", self.density)?;
-        error::positive("mixing_speed", self.mixing_speed)?;
+        limits::SLOSH_DAMPING.check(self.slosh_damping)?;
+        limits::SPIN_UP_TIME.check(self.spin_up_time)?;
+        limits::DENSITY.check(self.density)?;
+        limits::MIXING_SPEED.check(self.mixing_speed)?;
         Ok(())
     }
 }
@@ -230,25 +243,25 @@ impl TapParams {
     /// Checks every field.
     ///
     /// # Errors
-    /// Non-finite numbers, a zero direction, a negative speed, flow rate or concentration, a
-    /// colour outside `[0, 1]`.
+    /// Non-finite numbers, a zero direction, a speed, flow rate or concentration outside its
+    /// [`limits`], a colour outside `[0, 1]`.
     pub fn validate(&self) -> Result<(), PourError> {
         error::finite_vec("position", &self.position.to_array())?;
         unit_direction("direction", self.direction)?;
-        error::non_negative("speed", f64::from(self.speed))?;
-        error::non_negative("flow_rate", self.flow_rate)?;
+        limits::SPEED.check(f64::from(self.speed))?;
+        limits::FLOW_RATE.check(self.flow_rate)?;
         error::unit_interval("color", &self.color.to_array())?;
         concentrations(&self.species)
     }
 }
 
-/// Checks species concentrations: finite and not negative.
+/// Checks species concentrations: finite and in [`limits::CONCENTRATION`].
 ///
 /// # Errors
-/// `NotFinite` or `Negative` for `species`.
+/// `NotFinite` or `OutOfRange` for `species`.
 pub(crate) fn concentrations(species: &Concentrations) -> Result<(), PourError> {
     for &c in species {
-        error::non_negative("species", c)?;
+        limits::CONCENTRATION.check(c)?;
     }
     Ok(())
 }
@@ -332,19 +345,14 @@ impl SplashParams {
     /// Checks every field, also when disabled.
     ///
     /// # Errors
-    /// Non-finite numbers, `threshold_speed <= 0`, `droplet_volume <= 0`, and the ranges above.
+    /// Non-finite numbers and numbers outside their [`limits`].
     pub fn validate(&self) -> Result<(), PourError> {
-        error::positive("splash_threshold_speed", f64::from(self.threshold_speed))?;
-        error::in_range("splash_volume_fraction", self.volume_fraction, 0.0, 0.5)?;
-        error::positive("splash_droplet_volume", self.droplet_volume)?;
-        error::count_in("splash_max_droplets", self.max_droplets, 1, 64)?;
-        error::in_range(
-            "splash_speed_fraction",
-            f64::from(self.speed_fraction),
-            0.0,
-            2.0,
-        )?;
-        error::in_range("splash_cone_slope", f64::from(self.cone_slope), 0.0, 10.0)?;
+        limits::SPLASH_THRESHOLD_SPEED.check(f64::from(self.threshold_speed))?;
+        limits::SPLASH_VOLUME_FRACTION.check(self.volume_fraction)?;
+        limits::SPLASH_DROPLET_VOLUME.check(self.droplet_volume)?;
+        limits::SPLASH_MAX_DROPLETS.check_count(self.max_droplets)?;
+        limits::SPLASH_SPEED_FRACTION.check(f64::from(self.speed_fraction))?;
+        limits::SPLASH_CONE_SLOPE.check(f64::from(self.cone_slope))?;
         Ok(())
     }
 }
@@ -387,7 +395,7 @@ impl BreakUpParams {
     /// # Errors
     /// A non-finite `length` or one outside `[1, 1000]`.
     pub fn validate(&self) -> Result<(), PourError> {
-        error::in_range("break_up_length", f64::from(self.length), 1.0, 1000.0)?;
+        limits::BREAK_UP_LENGTH.check(f64::from(self.length))?;
         Ok(())
     }
 }

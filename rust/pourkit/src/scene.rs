@@ -5,9 +5,12 @@
 
 use glam::{Vec2, Vec3, Vec4};
 
-use crate::envelope::{EnvelopeParams, Outlet, droplet_envelopes, segment_envelopes, spheres};
+use crate::envelope::{
+    EnvelopeParams, Outlet, billboards, droplet_envelopes, segment_envelopes, spheres,
+};
 use crate::error::{self, PourError};
 use crate::handles::SegmentId;
+use crate::limits::{self, mesh_vertices};
 use crate::mesh::MeshBuffers;
 use crate::meshing::{container_liquid, glass};
 use crate::world::World;
@@ -105,16 +108,18 @@ impl SceneParams {
     /// Checks every field.
     ///
     /// # Errors
-    /// A non-finite centre; a size, thickness, spacing or radius not finite and positive; a
-    /// colour outside [0, 1]; what [`EnvelopeParams::validate`] refuses.
+    /// A non-finite centre; a size, thickness, spacing or radius not finite or outside its
+    /// [`limits`]; a colour outside [0, 1]; what [`EnvelopeParams::validate`] refuses.
     pub fn validate(&self) -> Result<(), PourError> {
         error::finite_vec("ground_centre", &self.ground_centre.to_array())?;
-        error::positive("ground_size", f64::from(self.ground_size))?;
+        limits::GROUND_SIZE.check(f64::from(self.ground_size))?;
         error::unit_interval("ground_color", &self.ground_color.to_array())?;
-        error::positive("glass_thickness", f64::from(self.glass_thickness))?;
+        let thickness = f64::from(self.glass_thickness);
+        limits::GLASS_THICKNESS.check_as("glass_thickness", thickness)?;
         error::unit_interval("glass_color", &self.glass_color.to_array())?;
-        error::positive("surface_spacing", f64::from(self.surface_spacing))?;
-        error::positive("particle_radius", f64::from(self.particle_radius))?;
+        limits::SURFACE_SPACING.check(f64::from(self.surface_spacing))?;
+        let radius = f64::from(self.particle_radius);
+        limits::PARTICLE_SIZE.check_as("particle_radius", radius)?;
         self.envelope.validate()
     }
 }
@@ -124,9 +129,15 @@ impl SceneParams {
 /// cup, no particles) are left out.
 ///
 /// # Errors
-/// What [`SceneParams::validate`] refuses.
+/// What [`SceneParams::validate`] refuses; `TooLarge` when the streams, the droplets or the
+/// dense particles would take more than [`limits::MAX_MESH_VERTICES`] vertices.
 pub fn assemble(world: &World, params: &SceneParams) -> Result<Vec<SceneMesh>, PourError> {
     params.validate()?;
+    if params.liquid {
+        check_envelopes(world, &params.envelope)?;
+        let spheres = sphere_vertices(1) * world.dense_particle_count() as u64;
+        mesh_vertices("vertices of the dense particles' spheres", spheres)?;
+    }
     let mut out = Vec::new();
     let mut push = |name: String, role: Role, mesh: MeshBuffers| {
         if !mesh.is_empty() {
@@ -208,6 +219,74 @@ pub fn world_envelopes(world: &World, params: &EnvelopeParams) -> Vec<(SegmentId
         .collect();
     let velocity = |p: &crate::stream::KeyParticle| world.key_particle_velocity(p);
     segment_envelopes(world.segments(), &outlets, velocity, params)
+}
+
+/// Vertices of one icosphere of `subdivisions` (`10·4ˢ + 2`).
+fn sphere_vertices(subdivisions: u32) -> u64 {
+    10 * 4u64.pow(subdivisions) + 2
+}
+
+/// Refuses, before anything is made, envelopes of `world`'s streams or droplets
+/// ([`world_envelopes`], [`world_droplets`]) that would take more than
+/// [`limits::MAX_MESH_VERTICES`] vertices (a bound: sides × rings of every key particle and cap).
+///
+/// # Errors
+/// What [`EnvelopeParams::validate`] refuses; `TooLarge`.
+pub fn check_envelopes(world: &World, params: &EnvelopeParams) -> Result<(), PourError> {
+    params.validate()?;
+    let (sides, between, caps) = (
+        u64::from(params.sides),
+        u64::from(params.rings_between) + 1,
+        2 * (u64::from(params.cap_rings) + 2),
+    );
+    let streams: u64 = world
+        .segments()
+        .iter()
+        .map(|s| sides * ((s.particles().len() as u64 + 1) * between + caps) + 2)
+        .sum();
+    mesh_vertices("vertices of the stream meshes", streams)?;
+    let droplets = (sides * (between + caps) + 2) * world.droplets().len() as u64;
+    mesh_vertices("vertices of the droplet mesh", droplets)
+}
+
+/// The dense particles of `world` as small closed spheres ([`spheres`]) of `radius`, m, in
+/// [`limits::PARTICLE_SIZE`], icospheres of `subdivisions` in [`limits::SUBDIVISIONS`].
+///
+/// # Errors
+/// `radius` or `subdivisions` outside their ranges; `TooLarge` when the spheres would take
+/// more than [`limits::MAX_MESH_VERTICES`] vertices (checked before anything is made).
+pub fn dense_particle_spheres(
+    world: &World,
+    radius: f32,
+    subdivisions: u32,
+) -> Result<MeshBuffers, PourError> {
+    limits::PARTICLE_SIZE.check(f64::from(radius))?;
+    limits::SUBDIVISIONS.check_count(subdivisions)?;
+    let vertices = sphere_vertices(subdivisions) * world.dense_particle_count() as u64;
+    mesh_vertices("vertices of dense_particle_spheres", vertices)?;
+    let positions: Vec<Vec3> = world.dense_particle_positions().collect();
+    let colors: Vec<Vec4> = world.dense_particle_colors().collect();
+    Ok(spheres(&positions, &colors, radius, subdivisions))
+}
+
+/// The dense particles of `world` as camera-facing squares ([`billboards`]) of side `size`,
+/// m, in [`limits::PARTICLE_SIZE`], facing `camera` (finite).
+///
+/// # Errors
+/// `size` outside its range, a non-finite `camera`; `TooLarge` past
+/// [`limits::MAX_MESH_VERTICES`] vertices.
+pub fn dense_particle_billboards(
+    world: &World,
+    camera: Vec3,
+    size: f32,
+) -> Result<MeshBuffers, PourError> {
+    limits::PARTICLE_SIZE.check_as("size", f64::from(size))?;
+    error::finite_vec("camera", &camera.to_array())?;
+    let vertices = 4 * world.dense_particle_count() as u64;
+    mesh_vertices("vertices of dense_particle_billboards", vertices)?;
+    let positions: Vec<Vec3> = world.dense_particle_positions().collect();
+    let colors: Vec<Vec4> = world.dense_particle_colors().collect();
+    Ok(billboards(&positions, &colors, camera, size))
 }
 
 /// Every splash droplet of `world` ([`World::droplets`]) as one mesh ([`droplet_envelopes`]).

@@ -12,16 +12,16 @@ use glam::Vec3;
 
 use super::cavity::{Cavity, Opening, Solid};
 use crate::error::{self, PourError};
+use crate::limits::{self, BOTTOM_RADIUS, SIZE};
 
-/// Most segments or rings accepted: beyond this a mesh is only slow, not more accurate.
-const MAX_SEGMENTS: u32 = 1 << 16;
 /// Half-width of a beaker's spout, radians: the rim dips over ±20° around +X.
 const SPOUT_HALF_WIDTH: f64 = 20.0 * std::f64::consts::PI / 180.0;
 /// A cone's bottom ring with edges under this fraction of its size is a point.
 const POINT: f64 = 1e-9;
 
-fn count(argument: &'static str, value: u32, min: u32) -> Result<(), PourError> {
-    crate::error::count_in(argument, value, min, MAX_SEGMENTS)
+/// A size of a ready-made shape, m, in [`limits::SIZE`].
+fn size(argument: &'static str, value: f32) -> Result<(), PourError> {
+    SIZE.check_as(argument, f64::from(value)).map(|_| ())
 }
 
 /// The factor that gives a regular N-gon the area of its circle.
@@ -91,7 +91,8 @@ impl Cavity {
     /// face; `4·segments` triangles.
     ///
     /// # Errors
-    /// `radius`, `height` not finite or not > 0; `segments` outside `[3, 65536]`.
+    /// `radius`, `height` not finite or outside [`limits::SIZE`], `[1e-4, 10]` m; `segments`
+    /// outside `[3, 65536]`.
     ///
     /// ```
     /// let cup = pourkit::Cavity::cup(0.04, 0.1, 64)?;
@@ -100,9 +101,9 @@ impl Cavity {
     /// # Ok::<(), pourkit::PourError>(())
     /// ```
     pub fn cup(radius: f32, height: f32, segments: u32) -> Result<Self, PourError> {
-        error::positive("radius", f64::from(radius))?;
-        error::positive("height", f64::from(height))?;
-        count("segments", segments, 3)?;
+        size("radius", radius)?;
+        size("height", height)?;
+        limits::SEGMENTS.check_count(segments)?;
         let r = f64::from(radius) * area_scale(segments);
         let (vertices, triangles) = tube(r, r, segments, |_| height, height);
         Self::from_mesh(vertices, triangles, Opening::Top)
@@ -129,8 +130,8 @@ impl Cavity {
         spout_depth: f32,
         segments: u32,
     ) -> Result<Self, PourError> {
-        error::positive("radius", f64::from(radius))?;
-        error::positive("height", f64::from(height))?;
+        size("radius", radius)?;
+        size("height", height)?;
         let depth = error::finite("spout_depth", f64::from(spout_depth))?;
         if !(0.0..f64::from(height)).contains(&depth) {
             return Err(PourError::OutOfRange {
@@ -140,7 +141,7 @@ impl Cavity {
                 max: f64::from(height),
             });
         }
-        count("segments", segments, 3)?;
+        limits::SEGMENTS.check_count(segments)?;
         let r = f64::from(radius) * area_scale(segments);
         let rim = |k: u32| {
             let phi = TAU * f64::from(k) / f64::from(segments);
@@ -162,17 +163,18 @@ impl Cavity {
     ///
     /// # Errors
     /// `bottom_radius` not finite or negative; `top_radius` (the opening) and `height` not
-    /// finite or not > 0; `segments` outside `[3, 65536]`.
+    /// finite or outside `[1e-4, 10]` m (`bottom_radius` in `[0, 10]`); `segments` outside
+    /// `[3, 65536]`.
     pub fn cone(
         bottom_radius: f32,
         top_radius: f32,
         height: f32,
         segments: u32,
     ) -> Result<Self, PourError> {
-        error::non_negative("bottom_radius", f64::from(bottom_radius))?;
-        error::positive("top_radius", f64::from(top_radius))?;
-        error::positive("height", f64::from(height))?;
-        count("segments", segments, 3)?;
+        BOTTOM_RADIUS.check(f64::from(bottom_radius))?;
+        size("top_radius", top_radius)?;
+        size("height", height)?;
+        limits::SEGMENTS.check_count(segments)?;
         let scale = area_scale(segments);
         let mut bottom = f64::from(bottom_radius) * scale;
         // A bottom ring whose edges are this small beside the cone's size would make side
@@ -195,11 +197,10 @@ impl Cavity {
     /// triangles). 12 triangles.
     ///
     /// # Errors
-    /// A component of `size` not finite or not > 0.
+    /// A component of `size` not finite or outside `[1e-4, 10]` m.
     pub fn cuboid(size: Vec3) -> Result<Self, PourError> {
-        error::finite_vec("size", &size.to_array())?;
         for c in size.to_array() {
-            error::positive("size", f64::from(c))?;
+            self::size("size", c)?;
         }
         let half = Vec3::new(0.5 * size.x, 0.0, 0.5 * size.z);
         let vertices: Vec<Vec3> = (0..8)
@@ -240,12 +241,14 @@ impl Solid {
     /// For tests of level from volume; `2·segments·(rings − 1)` triangles.
     ///
     /// # Errors
-    /// `radius` not finite or not > 0; `rings` outside `[2, 65536]`; `segments` outside
-    /// `[3, 65536]`.
+    /// `radius` not finite or outside `[1e-4, 10]` m; `rings` outside `[2, 65536]`; `segments`
+    /// outside `[3, 65536]`; `TooLarge` past [`limits::MAX_MESH_VERTICES`] vertices.
     pub fn sphere(radius: f32, rings: u32, segments: u32) -> Result<Self, PourError> {
-        error::positive("radius", f64::from(radius))?;
-        count("rings", rings, 2)?;
-        count("segments", segments, 3)?;
+        size("radius", radius)?;
+        limits::RINGS.check_count(rings)?;
+        limits::SEGMENTS.check_count(segments)?;
+        let vertices = u64::from(rings - 1) * u64::from(segments) + 2;
+        limits::mesh_vertices("vertices of Solid::sphere", vertices)?;
         let r = f64::from(radius);
         let n = segments;
         let mut vertices = vec![Vec3::new(0.0, radius, 0.0)];
@@ -387,7 +390,7 @@ mod tests {
         );
         assert!(matches!(
             Cavity::cup(0.0, 0.1, 8),
-            Err(PourError::NotPositive { .. })
+            Err(PourError::OutOfRange { .. })
         ));
         assert!(matches!(
             Cavity::beaker(0.04, 0.1, 0.2, 8),

@@ -47,14 +47,15 @@ impl DenseCloud {
     }
 
     /// Turns the outlet's pending volume plus `emission` into whole particles of
-    /// `particle_volume`, placed by their age within the frame of length `step`.
+    /// `particle_volume`, placed by their age within the frame of length `step`; at most
+    /// `room` of them (the world's particle budget), the rest waits in the outlet.
     #[allow(clippy::too_many_arguments)]
     pub fn emit(
         &mut self,
         outlet: &mut OutletState,
         emission: &Emission,
         mouth: &Mouth,
-        particle_volume: f64,
+        (particle_volume, room): (f64, usize),
         gravity: Vec3,
         step: f32,
         rng: &mut WorldRng,
@@ -67,12 +68,13 @@ impl DenseCloud {
             &emission.composition,
         );
         outlet.flowed_last_step = true;
-        let count = (outlet.pending / particle_volume).floor();
+        let count = (outlet.pending / particle_volume).floor().min(room as f64);
         if count < 1.0 {
             return;
         }
         outlet.pending -= count * particle_volume;
         let count = count as usize;
+        self.particles.reserve(count);
         let (u, w) = mouth.axis.any_orthonormal_pair();
         for i in 0..count {
             // Particle i left the outlet (i + ½)/count of the way through its part of the frame.

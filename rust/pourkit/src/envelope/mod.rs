@@ -122,9 +122,9 @@ impl Default for EnvelopeParams {
 }
 
 /// Most sides of the cross-section.
-const MAX_SIDES: u32 = 256;
+const MAX_SIDES: u32 = crate::limits::SIDES.max as u32;
 /// Most rings between key particles or in a cap.
-const MAX_RINGS: u32 = 64;
+const MAX_RINGS: u32 = crate::limits::ENVELOPE_RINGS.max as u32;
 
 impl EnvelopeParams {
     /// Checks every field.
@@ -133,9 +133,10 @@ impl EnvelopeParams {
     /// [`PourError::OutOfRange`] for `sides` outside `[3, 256]`, or `rings_between` or
     /// `cap_rings` above 64.
     pub fn validate(&self) -> Result<(), PourError> {
-        crate::error::count_in("sides", self.sides, 3, MAX_SIDES)?;
-        crate::error::count_in("rings_between", self.rings_between, 0, MAX_RINGS)?;
-        crate::error::count_in("cap_rings", self.cap_rings, 0, MAX_RINGS)?;
+        crate::limits::SIDES.check_count(self.sides)?;
+        crate::limits::ENVELOPE_RINGS.check_count(self.rings_between)?;
+        let caps = crate::limits::ENVELOPE_RINGS;
+        caps.check_as("cap_rings", f64::from(self.cap_rings))?;
         Ok(())
     }
 

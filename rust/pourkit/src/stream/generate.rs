@@ -93,12 +93,14 @@ impl Emission {
 
 impl Streams {
     /// Applies the generation rule for one outlet and a frame of length `step` that ends at
-    /// world time `now`.
+    /// world time `now`, making at most `room` key particles (the world's particle budget): a
+    /// flowing segment with no room puts the liquid into its newest stretch, and a new
+    /// segment with no room for its two leaves it waiting in the outlet.
     pub fn emit(
         &mut self,
         outlet: &mut OutletState,
         emission: &Emission,
-        join_distance: f32,
+        (join_distance, room): (f32, usize),
         (gravity, step, now): (Vec3, f32, f64),
     ) {
         let continuing = if outlet.flowed_last_step {
@@ -119,7 +121,14 @@ impl Streams {
                         .distance(segment.particles[n - 1].position())
                         <= join_distance;
                 let open = outlet.open_end == Some(segment.particles[n - 1].emitted);
-                if joins && open {
+                if room == 0 && !(n >= 2 && open) {
+                    // No room for the open end: the newest particle takes the liquid.
+                    segment.particles[n - 1].absorb(emission.volume, &emission.composition);
+                    segment.fed = true;
+                    outlet.flowed_last_step = true;
+                    return;
+                }
+                if (joins || room == 0) && open {
                     // The stretch from `p` runs on to the outlet: the open end moves there.
                     segment.particles[n - 2].absorb(emission.volume, &emission.composition);
                     segment.particles[n - 1] = open_end;
@@ -131,6 +140,16 @@ impl Streams {
                     segment.particles.push(open_end);
                 }
                 segment.fed = true;
+            }
+            None if room < 2 => {
+                // No room for a new segment's head and open end: the liquid waits.
+                (outlet.pending, outlet.pending_composition) = crate::mix::mix(
+                    outlet.pending,
+                    &outlet.pending_composition,
+                    emission.volume,
+                    &emission.composition,
+                );
+                return;
             }
             None => {
                 let id = self.fresh_id();
@@ -148,5 +167,14 @@ impl Streams {
         outlet.open_end = Some(open_end.emitted);
         outlet.flowed_last_step = true;
         self.unresolved |= open_end.fresh;
+    }
+
+    /// A lone particle (a droplet) of the liquid waiting in an outlet that goes away, launched
+    /// at the middle of `emission`'s part of a frame of `step` ending at `now`.
+    pub fn release(&mut self, emission: &Emission, (gravity, step, now): (Vec3, f32, f64)) {
+        let flown = emission.age + 0.5 * emission.span;
+        let mut p = emission.particle(flown, emission.volume, now, gravity, step);
+        p.fresh = false;
+        self.droplets.push(p);
     }
 }

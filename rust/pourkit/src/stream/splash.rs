@@ -92,6 +92,8 @@ pub(crate) struct Splasher<'a> {
     /// World time at the end of that step, s.
     pub time: f64,
     pub rng: &'a mut WorldRng,
+    /// Droplets the world's particle budget still has room for.
+    pub room: usize,
 }
 
 impl Splasher<'_> {
@@ -113,10 +115,12 @@ impl Splasher<'_> {
         let per_droplet = p.droplet_volume * f64::from(p.threshold_speed / landing.speed);
         let count = (splashed / per_droplet + f64::from(self.rng.random::<f32>()))
             .floor()
-            .min(f64::from(p.max_droplets));
+            .min(f64::from(p.max_droplets))
+            .min(self.room as f64);
         if count < 1.0 {
             return 0.0;
         }
+        self.room -= count as usize;
         let each = splashed / count;
         for _ in 0..count as u32 {
             self.throw(streams, landing, each, composition);

@@ -11,7 +11,7 @@ use crate::error::{self, PourError};
 use crate::handles::{ContainerId, SegmentId, TapId};
 use crate::ledger::{self, Ledger, Total};
 use crate::mix::{Composition, Concentrations};
-use crate::params::{TapParams, WorldParams};
+use crate::params::{FallingModel, TapParams, WorldParams};
 use crate::pose::Pose;
 use crate::species::{Account, Registry};
 use crate::spread::WorldRng;
@@ -71,7 +71,9 @@ pub struct StepStats {
 #[derive(Debug, Clone)]
 pub struct World {
     params: WorldParams,
-    time: f64,
+    /// Simulated time, s: the compensated sum of every step's `dt`, so it is their sum to one
+    /// rounding however many steps are taken.
+    time: Total,
     /// Length of the step that led to the current state, s (the Verlet history's `h'`).
     last_step: f32,
     taps: SlotMap<TapId, Tap>,
@@ -133,7 +135,7 @@ impl World {
     pub fn new(params: WorldParams) -> Result<Self, PourError> {
         params.validate()?;
         Ok(Self {
-            time: 0.0,
+            time: Total::default(),
             last_step: NOMINAL_FIRST_STEP,
             taps: SlotMap::with_key(),
             containers: SlotMap::with_key(),
@@ -156,10 +158,12 @@ impl World {
         &self.params
     }
 
-    /// Simulated time, s.
+    /// Simulated time, s: the sum of every step's `dt`, kept compensated (Neumaier), so it
+    /// is exact to one rounding of the total after any number of steps and every step (at
+    /// least [`limits::DT`](crate::limits::DT)`.min`) moves it on.
     #[must_use]
     pub fn time(&self) -> f64 {
-        self.time
+        self.time.value()
     }
 
     /// Adds a tap.
@@ -173,8 +177,10 @@ impl World {
         Ok(self.taps.insert(tap))
     }
 
-    /// Removes a tap. Its falling liquid falls on; dense volume still waiting in its outlet
-    /// leaves as one last, smaller particle, so no volume is lost.
+    /// Removes a tap. Its falling liquid falls on; volume still waiting in its outlet (dense
+    /// volume less than a particle, or what the particle budget held back) leaves as one last
+    /// particle (a dense particle, or in the key-particle model a droplet), so no volume is
+    /// lost.
     ///
     /// # Errors
     /// `UnknownTap`.
@@ -191,7 +197,14 @@ impl World {
                 span: self.last_step,
             };
             let (g, h) = (self.params.gravity, self.last_step);
-            self.dense.release(tap.outlet.pending, &emission, g, h);
+            match self.params.model {
+                FallingModel::DenseParticles => {
+                    self.dense.release(tap.outlet.pending, &emission, g, h);
+                }
+                FallingModel::KeyParticles => {
+                    self.streams.release(&emission, (g, h, self.time.value()));
+                }
+            }
         }
         Ok(tap.params().clone())
     }
@@ -225,9 +238,9 @@ impl World {
     /// Sets a tap's flow rate, m³/s.
     ///
     /// # Errors
-    /// `UnknownTap`; a negative or non-finite rate.
+    /// `UnknownTap`; a rate that is not finite or outside [`limits::FLOW_RATE`](crate::limits::FLOW_RATE).
     pub fn set_tap_flow_rate(&mut self, id: TapId, flow_rate: f64) -> Result<(), PourError> {
-        error::non_negative("flow_rate", flow_rate)?;
+        crate::limits::FLOW_RATE.check(flow_rate)?;
         self.tap_mut(id)?.set_flow_rate(flow_rate);
         Ok(())
     }
@@ -424,6 +437,13 @@ impl World {
             .velocity(self.params.gravity, self.last_step)
     }
 
+    /// Particles in flight: dense particles, key particles and splash droplets, what
+    /// [`WorldParams::max_particles`] bounds.
+    #[must_use]
+    pub fn particles_in_flight(&self) -> usize {
+        self.dense.len() + self.streams.particle_count() + self.streams.droplets().len()
+    }
+
     /// Number of dense particles in flight.
     #[must_use]
     pub fn dense_particle_count(&self) -> usize {
@@ -538,7 +558,7 @@ impl World {
         volume: f64,
         liquid: &Composition,
     ) -> Result<(), PourError> {
-        error::non_negative("volume", volume)?;
+        crate::limits::VOLUME.check(volume)?;
         error::unit_interval("color", &liquid.color.to_array())?;
         crate::params::concentrations(&liquid.species)?;
         self.species.check(&liquid.species)?;

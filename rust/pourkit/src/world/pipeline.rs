@@ -5,7 +5,7 @@
 
 use crate::catch::{Arrivals, Fate, Obstacles, swept_bounds};
 use crate::dense::{DenseCloud, Mouth};
-use crate::error::{self, PourError};
+use crate::error::PourError;
 use crate::ledger::Total;
 use crate::mix::Composition;
 use crate::outlet::OutletState;
@@ -41,23 +41,13 @@ impl World {
     /// ground is spilled, open taps emit.
     ///
     /// # Errors
-    /// `dt` not finite, not positive, or outside `[f32::MIN_POSITIVE, f32::MAX]` (too small
-    /// or large for an f32 step).
+    /// `dt` not finite or outside [`limits::DT`](crate::limits::DT), `[1e-6, 1]` s.
     pub fn step(&mut self, dt: f64) -> Result<StepStats, PourError> {
-        error::positive("dt", dt)?;
-        // The step runs in f32: `dt` in this range makes `h` a normal, finite f32 (a subnormal
-        // one is positive but keeps almost no precision).
-        let (min, max) = (f64::from(f32::MIN_POSITIVE), f64::from(f32::MAX));
-        if !(min..=max).contains(&dt) {
-            return Err(PourError::OutOfRange {
-                argument: "dt",
-                value: dt,
-                min,
-                max,
-            });
-        }
+        crate::limits::DT.check(dt)?;
         let h = dt as f32;
-        let end = self.time + dt;
+        let mut time = self.time;
+        time.add(dt);
+        let end = time.value();
         let gravity = f64::from(self.params.gravity.length());
         for c in self.containers.values_mut() {
             c.move_to(end, dt, &self.params.liquid, gravity);
@@ -72,7 +62,7 @@ impl World {
             landed.add(self.land((h, end), Some(placed)));
         }
         let break_ups = self.streams.break_up(&self.params.break_up);
-        self.time = end;
+        self.time = time;
         self.last_step = h;
         Ok(StepStats {
             key_particles: self.streams.particle_count(),
@@ -118,12 +108,17 @@ impl World {
             self.params.gravity,
             h,
         );
+        let room = self
+            .params
+            .max_particles
+            .saturating_sub(self.particles_in_flight());
         let mut splasher = Splasher {
             params: &self.params.splash,
             gravity: self.params.gravity,
             step: h,
             time: end,
             rng: &mut self.rng,
+            room,
         };
         let mut fates = Fates {
             arrivals: Arrivals::default(),
@@ -370,12 +365,26 @@ fn emit_into(
 ) {
     let g = params.gravity;
     outlet.mouth = Some((emission.position, emission.velocity, mouth.radius));
+    let in_flight = dense.len() + streams.particle_count() + streams.droplets().len();
+    let room = params.max_particles.saturating_sub(in_flight);
     match params.model {
         FallingModel::KeyParticles => {
-            streams.emit(outlet, emission, params.join_distance, (g, h, now));
+            let mut emission = *emission;
+            if outlet.pending > 0.0 {
+                // Liquid the budget held back leaves now, with this frame's.
+                (emission.volume, emission.composition) = crate::mix::mix(
+                    outlet.pending,
+                    &outlet.pending_composition,
+                    emission.volume,
+                    &emission.composition,
+                );
+                outlet.pending = 0.0;
+            }
+            let rule = (params.join_distance, room);
+            streams.emit(outlet, &emission, rule, (g, h, now));
         }
         FallingModel::DenseParticles => {
-            let vp = params.dense_particle_volume();
+            let vp = (params.dense_particle_volume(), room);
             dense.emit(outlet, emission, mouth, vp, g, h, rng);
         }
     }

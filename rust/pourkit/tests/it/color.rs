@@ -279,7 +279,7 @@ fn bad_species_input_is_refused_and_changes_nothing() {
     tap.species[acid] = -1.0;
     assert!(matches!(
         world.add_tap(tap),
-        Err(PourError::Negative { .. })
+        Err(PourError::OutOfRange { .. })
     ));
     let mut dose = Composition::of_color(RED);
     dose.species[acid] = f64::NAN;

@@ -163,9 +163,19 @@ fn a_five_second_hitch_in_a_60_hz_run() {
         for _ in 0..60 {
             step(&mut world, 1.0 / 60.0);
         }
-        step(&mut world, 5.0);
+        // Past the longest step (1 s) a hitch is refused, the world unchanged; the caller
+        // takes it in steps of at most 1 s.
+        let before = world.clone();
+        assert!(world.step(5.0).is_err());
+        assert!(
+            world == before,
+            "{model:?}: a refused step changed the world"
+        );
+        for _ in 0..5 {
+            step(&mut world, 1.0);
+        }
         let held = world.container(id).expect("cup").volume();
-        assert!(held <= cup_bound(q, 5.0), "{model:?}: {held:e}");
+        assert!(held <= cup_bound(q, 1.0), "{model:?}: {held:e}");
         for _ in 0..120 {
             step(&mut world, 1.0 / 60.0);
         }

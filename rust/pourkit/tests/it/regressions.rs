@@ -57,15 +57,25 @@ fn an_emptied_container_held_a_negative_volume() {
 
 #[test]
 fn a_step_shorter_than_the_smallest_normal_f32_was_accepted() {
-    // The error names [f32::MIN_POSITIVE, f32::MAX] s, but a dt that rounds to a subnormal f32
-    // passed the check (`h > 0`) and stepped the world.
+    // The error named [f32::MIN_POSITIVE, f32::MAX] s, but a dt that rounds to a subnormal f32
+    // passed the check (`h > 0`) and stepped the world. The smallest step is now 1 µs
+    // (`limits::DT`), and every dt below it is refused.
     for model in [FallingModel::KeyParticles, FallingModel::DenseParticles] {
         let mut world = free_fall_world(model);
         world.add_tap(TapParams::default()).expect("tap");
         world.step(1.0 / 60.0).expect("step");
         let before = world.clone();
-        let min = f64::from(f32::MIN_POSITIVE);
-        for dt in [min * 0.5, 5.877471754111438e-39, 1e-40, 1e-45, 1e-39] {
+        let min = pourkit::limits::DT.min;
+        let normal = f64::from(f32::MIN_POSITIVE);
+        for dt in [
+            normal * 0.5,
+            5.877471754111438e-39,
+            1e-40,
+            1e-45,
+            1e-39,
+            1e-17,
+            9.99e-7,
+        ] {
             let e = world.step(dt).expect_err("a subnormal f32 step");
             assert!(
                 matches!(e, pourkit::PourError::OutOfRange { argument: "dt", .. }),
@@ -73,7 +83,7 @@ fn a_step_shorter_than_the_smallest_normal_f32_was_accepted() {
             );
             assert!(world == before, "dt = {dt:e} changed the world");
         }
-        world.step(min).expect("the smallest normal f32 step");
+        world.step(min).expect("the smallest step");
         sane(&world);
     }
 }
@@ -131,7 +141,10 @@ fn liquid_fell_on_under_the_ground() {
             ..pourkit::ContainerParams::new(cavity)
         })
         .expect("cup");
-    world.step(31.24705882352922).expect("step");
+    // The fuzzer's one step of 31 s is now past the longest step: 31 of 1 s.
+    for _ in 0..31 {
+        world.step(1.0).expect("step");
+    }
     // Liquid under the ground at the end of a step has been spilled.
     let under = world.segments().iter().flat_map(|s| s.particles());
     for p in under.chain(world.droplets()) {

@@ -130,7 +130,7 @@ fn with_both_off_a_busy_scene_is_what_it_is_with_both_on_but_never_firing_bit_fo
             |_, _| {},
         );
         let idle = SplashParams {
-            threshold_speed: 1e9,
+            threshold_speed: 1e3,
             ..SplashParams::default()
         };
         let never = BreakUpParams {

@@ -1,0 +1,351 @@
+//! The one home of the ranges the core accepts, and of its resource limits.
+//!
+//! Every number the API takes has a closed [`Range`] here, with its unit and why it is wide
+//! enough: each is chosen from what a real scene needs (a lab, a bar, a kitchen, a game level)
+//! with a margin of orders of magnitude, and tight enough that inside it nothing the world
+//! computes overflows (the corners are run by `tests/it/limits.rs`). Outside its range a value
+//! is refused with [`PourError::OutOfRange`] naming the Python keyword, the value and the
+//! range (a `ValueError` in Python), before anything changes. [`RANGES`] lists them all for
+//! the README's table.
+//!
+//! Resources: a world keeps at most [`MAX_PARTICLES`] particles in flight (see
+//! [`WorldParams::max_particles`](crate::WorldParams::max_particles) for what happens at the
+//! budget), and no mesh read-out makes more than [`MAX_MESH_VERTICES`] vertices
+//! ([`PourError::TooLarge`], a `MemoryError` in Python, asked before anything is allocated).
+
+use crate::error::{self, PourError};
+
+/// A closed range of one argument.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Range {
+    /// The argument's name, as the Python keyword spells it.
+    pub argument: &'static str,
+    /// Smallest value accepted.
+    pub min: f64,
+    /// Largest value accepted.
+    pub max: f64,
+    /// Its unit.
+    pub unit: &'static str,
+    /// Why the range is what it is, in one line.
+    pub why: &'static str,
+}
+
+impl Range {
+    /// `value` if it is finite and in the range.
+    ///
+    /// # Errors
+    /// [`PourError::NotFinite`] or [`PourError::OutOfRange`], naming [`Range::argument`].
+    pub fn check(&self, value: f64) -> Result<f64, PourError> {
+        self.check_as(self.argument, value)
+    }
+
+    /// As [`check`](Self::check), naming `argument` instead (one range, several keywords).
+    ///
+    /// # Errors
+    /// [`PourError::NotFinite`] or [`PourError::OutOfRange`], naming `argument`.
+    pub fn check_as(&self, argument: &'static str, value: f64) -> Result<f64, PourError> {
+        error::in_range(argument, value, self.min, self.max)
+    }
+
+    /// As [`check`](Self::check) for a count.
+    ///
+    /// # Errors
+    /// [`PourError::OutOfRange`], naming [`Range::argument`].
+    pub fn check_count(&self, value: u32) -> Result<u32, PourError> {
+        self.check(f64::from(value)).map(|_| value)
+    }
+}
+
+const fn range(
+    argument: &'static str,
+    (min, max): (f64, f64),
+    unit: &'static str,
+    why: &'static str,
+) -> Range {
+    Range {
+        argument,
+        min,
+        max,
+        unit,
+        why,
+    }
+}
+
+/// Most particles a world keeps in flight: dense particles, key particles and splash droplets
+/// together. A million dense particles is 100 times the 9841 of the demo's dense run and about
+/// 100 MB of state; the key-particle model needs thousands of times fewer.
+pub const MAX_PARTICLES: usize = 1_000_000;
+
+/// Most vertices one mesh read-out makes: 2²³, about 400 MB with its normals, colours and
+/// triangles, hundreds of times what a frame of the demo draws.
+pub const MAX_MESH_VERTICES: u64 = 1 << 23;
+
+/// Step length.
+pub const DT: Range = range(
+    "dt",
+    (1e-6, 1.0),
+    "s",
+    "1 µs is far finer than any physics or frame step; a 1 s frame is already a slide show",
+);
+/// Length of the gravity vector.
+pub const GRAVITY: Range = range(
+    "gravity",
+    (0.0, 100.0),
+    "m/s² (length)",
+    "10 g: any planet, a lurching vehicle; more is a centrifuge",
+);
+/// Height of the ground plane.
+pub const GROUND_HEIGHT: Range = range(
+    "ground_height",
+    (-1e5, 1e5),
+    "m",
+    "100 km either way of the origin: any floor of any scene",
+);
+/// The generation rule's D.
+pub const JOIN_DISTANCE: Range = range(
+    "join_distance",
+    (1e-4, 1.0),
+    "m",
+    "0.1 mm to 1 m around the seed's 2 cm: finer is dense particles, coarser is no stream",
+);
+/// Dense particles per mL.
+pub const PARTICLES_PER_ML: Range = range(
+    "particles_per_ml",
+    (1e-3, 1e6),
+    "1/mL",
+    "a particle from 1 L down to 1 nL (62 µm); the particle budget caps the count",
+);
+/// Random spread of falling liquid.
+pub const SPREAD: Range = range(
+    "spread",
+    (0.0, 10.0),
+    "m/s per √s",
+    "0 (off) to a spray far wider than any poured stream",
+);
+/// Damping ratio of the first sloshing mode.
+pub const SLOSH_DAMPING: Range = range(
+    "slosh_damping",
+    (0.0, 10.0),
+    "1",
+    "undamped to far past critical (1), where the surface creeps back",
+);
+/// Spin-up time constant.
+pub const SPIN_UP_TIME: Range = range(
+    "spin_up_time",
+    (1e-3, 1e6),
+    "s",
+    "1 ms (spins with the container at once) to 11 days (never in a session)",
+);
+/// Density of held liquid.
+pub const DENSITY: Range = range(
+    "density",
+    (1.0, 1e5),
+    "kg/m³",
+    "from a foam (1) past mercury (13 534) with a margin",
+);
+/// Speed of the mixing.
+pub const MIXING_SPEED: Range = range(
+    "mixing_speed",
+    (1e-6, 100.0),
+    "m/s",
+    "a still layer that takes a day to mix to a blender's stir",
+);
+/// Splash threshold speed.
+pub const SPLASH_THRESHOLD_SPEED: Range = range(
+    "splash_threshold_speed",
+    (1e-3, 1e3),
+    "m/s",
+    "around the measured 1-1.5 m/s of water drops, by orders of magnitude both ways",
+);
+/// Fraction of a splash's impact volume the droplets carry.
+pub const SPLASH_VOLUME_FRACTION: Range = range(
+    "splash_volume_fraction",
+    (0.0, 0.5),
+    "1",
+    "a splash throws up less than half of what lands",
+);
+/// Volume of a droplet at the threshold speed.
+pub const SPLASH_DROPLET_VOLUME: Range = range(
+    "splash_droplet_volume",
+    (1e-12, 1e-3),
+    "m³",
+    "1 nL (a mist droplet) to 1 L",
+);
+/// Most droplets of one impact.
+pub const SPLASH_MAX_DROPLETS: Range = range(
+    "splash_max_droplets",
+    (1.0, 64.0),
+    "1",
+    "a few droplets per impact look like a splash; more only cost",
+);
+/// Mean droplet speed over the impact speed.
+pub const SPLASH_SPEED_FRACTION: Range = range(
+    "splash_speed_fraction",
+    (0.0, 2.0),
+    "1",
+    "droplets leave slower than the impact, twice as fast at most",
+);
+/// Tangent of the splash cone's half-angle.
+pub const SPLASH_CONE_SLOPE: Range = range(
+    "splash_cone_slope",
+    (0.0, 10.0),
+    "1",
+    "straight up to 84° from up",
+);
+/// Break-up length in thread radii.
+pub const BREAK_UP_LENGTH: Range = range(
+    "break_up_length",
+    (1.0, 1000.0),
+    "radii",
+    "around Rayleigh-Plateau's 9.02, from a thread that breaks at once to one that never does",
+);
+/// A tap's exit speed.
+pub const SPEED: Range = range("speed", (0.0, 100.0), "m/s", "a drip to a pressure washer");
+/// A tap's flow rate.
+pub const FLOW_RATE: Range = range(
+    "flow_rate",
+    (0.0, 1e-2),
+    "m³/s",
+    "up to 10 L/s, a fire hose; a kitchen tap gives 0.1-0.2 L/s",
+);
+/// Concentration of a species.
+pub const CONCENTRATION: Range = range(
+    "species",
+    (0.0, 1e12),
+    "amount/m³",
+    "water is 5.5e4 mol/m³ or 1e6 g/m³: any unit of any real mix fits",
+);
+/// Sizes of the ready-made cavities (radii, heights, box sides) and a sphere's radius.
+pub const SIZE: Range = range(
+    "radius",
+    (1e-4, 10.0),
+    "m",
+    "a 0.1 mm capillary to a 10 m tank",
+);
+/// A cone's bottom radius (0: a point).
+pub const BOTTOM_RADIUS: Range = range(
+    "bottom_radius",
+    (0.0, 10.0),
+    "m",
+    "as the sizes, with 0 for a cone's point",
+);
+/// Sides (segments) of a ready-made round cavity, and of a test sphere.
+pub const SEGMENTS: Range = range(
+    "segments",
+    (3.0, 65536.0),
+    "1",
+    "a triangle to far past what looks round",
+);
+/// Latitude bands of a test sphere.
+pub const RINGS: Range = range(
+    "rings",
+    (2.0, 65536.0),
+    "1",
+    "as segments; rings × segments is also held to the mesh limit",
+);
+/// Liquid put straight into a container (above that, what it has room for refuses it).
+pub const VOLUME: Range = range("volume", (0.0, 1e3), "m³", "what a 10 m cube holds");
+/// Sides of a stream's or droplet's envelope.
+pub const SIDES: Range = range(
+    "sides",
+    (3.0, 256.0),
+    "1",
+    "a triangle to a tube smoother than any screen shows",
+);
+/// Rings between key particles, or in a cap.
+pub const ENVELOPE_RINGS: Range = range(
+    "rings_between",
+    (0.0, 64.0),
+    "1",
+    "straight to smoother than any screen shows",
+);
+/// Edge length of a held liquid's surface mesh.
+pub const SURFACE_SPACING: Range = range(
+    "surface_spacing",
+    (1e-4, 10.0),
+    "m",
+    "0.1 mm to a flat surface (the mesher also keeps it above 1/128 of the cavity's size)",
+);
+/// Glass wall thickness.
+pub const GLASS_THICKNESS: Range = range("thickness", (1e-5, 1.0), "m", "a film to a 1 m wall");
+/// Radius of a dense particle's sphere, and side of its billboard.
+pub const PARTICLE_SIZE: Range = range("radius", (1e-5, 1.0), "m", "10 µm to 1 m: any drawn drop");
+/// Subdivisions of a dense particle's icosphere.
+pub const SUBDIVISIONS: Range = range(
+    "subdivisions",
+    (0.0, 6.0),
+    "1",
+    "an icosahedron (20 triangles) to 81 920 triangles a sphere",
+);
+/// Side of the drawn ground quad.
+pub const GROUND_SIZE: Range = range("ground_size", (1e-3, 1e6), "m", "a tile to a plain");
+
+/// Every range, for the README's table (a test checks it lists each).
+pub const RANGES: &[Range] = &[
+    DT,
+    GRAVITY,
+    GROUND_HEIGHT,
+    JOIN_DISTANCE,
+    PARTICLES_PER_ML,
+    SPREAD,
+    SLOSH_DAMPING,
+    SPIN_UP_TIME,
+    DENSITY,
+    MIXING_SPEED,
+    SPLASH_THRESHOLD_SPEED,
+    SPLASH_VOLUME_FRACTION,
+    SPLASH_DROPLET_VOLUME,
+    SPLASH_MAX_DROPLETS,
+    SPLASH_SPEED_FRACTION,
+    SPLASH_CONE_SLOPE,
+    BREAK_UP_LENGTH,
+    SPEED,
+    FLOW_RATE,
+    CONCENTRATION,
+    SIZE,
+    BOTTOM_RADIUS,
+    SEGMENTS,
+    RINGS,
+    VOLUME,
+    SIDES,
+    ENVELOPE_RINGS,
+    SURFACE_SPACING,
+    GLASS_THICKNESS,
+    PARTICLE_SIZE,
+    SUBDIVISIONS,
+    GROUND_SIZE,
+];
+
+/// Refuses a mesh of `vertices` vertices past [`MAX_MESH_VERTICES`], before it is made.
+///
+/// # Errors
+/// [`PourError::TooLarge`] naming `what`.
+pub fn mesh_vertices(what: &'static str, vertices: u64) -> Result<(), PourError> {
+    if vertices > MAX_MESH_VERTICES {
+        return Err(PourError::TooLarge {
+            what,
+            asked: vertices,
+            limit: MAX_MESH_VERTICES,
+        });
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_are_ordered_and_named_once() {
+        for r in RANGES {
+            assert!(
+                r.min <= r.max && r.min.is_finite() && r.max.is_finite(),
+                "{r:?}"
+            );
+        }
+        let err = DT.check(0.0).expect_err("refused");
+        assert_eq!(err.to_string(), "dt must lie in [0.000001, 1], got 0");
+        assert!(mesh_vertices("mesh", MAX_MESH_VERTICES).is_ok());
+        assert!(mesh_vertices("mesh", MAX_MESH_VERTICES + 1).is_err());
+    }
+}
