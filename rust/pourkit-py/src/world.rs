@@ -694,7 +694,7 @@ impl PyWorld {
     /// empty); its free surface is triangulated with edges about `surface_spacing` m.
     #[pyo3(signature = (container, surface_spacing = 0.005))]
     fn liquid_mesh(&self, container: PyContainerId, surface_spacing: f32) -> Result<PyMesh> {
-        pourkit::limits::SURFACE_SPACING.check(f64::from(surface_spacing))?;
+        pourkit::limits::SURFACE_SPACING.check32(surface_spacing)?;
         let c = self.0.container(container.0)?;
         Ok(PyMesh(pourkit::meshing::container_liquid(
             c,
@@ -715,7 +715,7 @@ impl PyWorld {
         color: [f32; 4],
         local: bool,
     ) -> Result<PyMesh> {
-        pourkit::limits::GLASS_THICKNESS.check(f64::from(thickness))?;
+        pourkit::limits::GLASS_THICKNESS.check32(thickness)?;
         let c = self.0.container(container.0)?;
         let wall = pourkit::meshing::glass(c.cavity(), thickness, Vec4::from_array(color));
         Ok(PyMesh(if local {

@@ -47,6 +47,34 @@ impl Range {
         error::in_range(argument, value, self.min, self.max)
     }
 
+    /// As [`check`](Self::check) for an `f32` argument: the bounds are taken as the nearest
+    /// `f32`, so the documented bounds themselves (`1e-4` is a little less as an `f32`) are
+    /// accepted.
+    ///
+    /// # Errors
+    /// [`PourError::NotFinite`] or [`PourError::OutOfRange`], naming [`Range::argument`].
+    pub fn check32(&self, value: f32) -> Result<f32, PourError> {
+        self.check32_as(self.argument, value)
+    }
+
+    /// As [`check32`](Self::check32), naming `argument`.
+    ///
+    /// # Errors
+    /// [`PourError::NotFinite`] or [`PourError::OutOfRange`], naming `argument`.
+    pub fn check32_as(&self, argument: &'static str, value: f32) -> Result<f32, PourError> {
+        let wide = error::finite(argument, f64::from(value))?;
+        if (self.min as f32..=self.max as f32).contains(&value) {
+            Ok(value)
+        } else {
+            Err(PourError::OutOfRange {
+                argument,
+                value: wide,
+                min: self.min,
+                max: self.max,
+            })
+        }
+    }
+
     /// As [`check`](Self::check) for a count.
     ///
     /// # Errors

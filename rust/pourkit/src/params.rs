@@ -97,10 +97,10 @@ impl WorldParams {
         error::finite_vec("gravity", &self.gravity.to_array())?;
         let g = self.gravity.to_array().map(f64::from);
         limits::GRAVITY.check((g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt())?;
-        limits::GROUND_HEIGHT.check(f64::from(self.ground_height))?;
-        limits::JOIN_DISTANCE.check(f64::from(self.join_distance))?;
+        limits::GROUND_HEIGHT.check32(self.ground_height)?;
+        limits::JOIN_DISTANCE.check32(self.join_distance)?;
         limits::PARTICLES_PER_ML.check(self.particles_per_ml)?;
-        limits::SPREAD.check(f64::from(self.spread))?;
+        limits::SPREAD.check32(self.spread)?;
         let budget = self.max_particles;
         if !(1..=limits::MAX_PARTICLES).contains(&budget) {
             return Err(PourError::OutOfRange {
@@ -248,7 +248,7 @@ impl TapParams {
     pub fn validate(&self) -> Result<(), PourError> {
         error::finite_vec("position", &self.position.to_array())?;
         unit_direction("direction", self.direction)?;
-        limits::SPEED.check(f64::from(self.speed))?;
+        limits::SPEED.check32(self.speed)?;
         limits::FLOW_RATE.check(self.flow_rate)?;
         error::unit_interval("color", &self.color.to_array())?;
         concentrations(&self.species)
@@ -347,12 +347,12 @@ impl SplashParams {
     /// # Errors
     /// Non-finite numbers and numbers outside their [`limits`].
     pub fn validate(&self) -> Result<(), PourError> {
-        limits::SPLASH_THRESHOLD_SPEED.check(f64::from(self.threshold_speed))?;
+        limits::SPLASH_THRESHOLD_SPEED.check32(self.threshold_speed)?;
         limits::SPLASH_VOLUME_FRACTION.check(self.volume_fraction)?;
         limits::SPLASH_DROPLET_VOLUME.check(self.droplet_volume)?;
         limits::SPLASH_MAX_DROPLETS.check_count(self.max_droplets)?;
-        limits::SPLASH_SPEED_FRACTION.check(f64::from(self.speed_fraction))?;
-        limits::SPLASH_CONE_SLOPE.check(f64::from(self.cone_slope))?;
+        limits::SPLASH_SPEED_FRACTION.check32(self.speed_fraction)?;
+        limits::SPLASH_CONE_SLOPE.check32(self.cone_slope)?;
         Ok(())
     }
 }
@@ -395,7 +395,7 @@ impl BreakUpParams {
     /// # Errors
     /// A non-finite `length` or one outside `[1, 1000]`.
     pub fn validate(&self) -> Result<(), PourError> {
-        limits::BREAK_UP_LENGTH.check(f64::from(self.length))?;
+        limits::BREAK_UP_LENGTH.check32(self.length)?;
         Ok(())
     }
 }

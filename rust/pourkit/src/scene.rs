@@ -112,14 +112,14 @@ impl SceneParams {
     /// [`limits`]; a colour outside [0, 1]; what [`EnvelopeParams::validate`] refuses.
     pub fn validate(&self) -> Result<(), PourError> {
         error::finite_vec("ground_centre", &self.ground_centre.to_array())?;
-        limits::GROUND_SIZE.check(f64::from(self.ground_size))?;
+        limits::GROUND_SIZE.check32(self.ground_size)?;
         error::unit_interval("ground_color", &self.ground_color.to_array())?;
-        let thickness = f64::from(self.glass_thickness);
-        limits::GLASS_THICKNESS.check_as("glass_thickness", thickness)?;
+        let thickness = self.glass_thickness;
+        limits::GLASS_THICKNESS.check32_as("glass_thickness", thickness)?;
         error::unit_interval("glass_color", &self.glass_color.to_array())?;
-        limits::SURFACE_SPACING.check(f64::from(self.surface_spacing))?;
-        let radius = f64::from(self.particle_radius);
-        limits::PARTICLE_SIZE.check_as("particle_radius", radius)?;
+        limits::SURFACE_SPACING.check32(self.surface_spacing)?;
+        let radius = self.particle_radius;
+        limits::PARTICLE_SIZE.check32_as("particle_radius", radius)?;
         self.envelope.validate()
     }
 }
@@ -260,7 +260,7 @@ pub fn dense_particle_spheres(
     radius: f32,
     subdivisions: u32,
 ) -> Result<MeshBuffers, PourError> {
-    limits::PARTICLE_SIZE.check(f64::from(radius))?;
+    limits::PARTICLE_SIZE.check32(radius)?;
     limits::SUBDIVISIONS.check_count(subdivisions)?;
     let vertices = sphere_vertices(subdivisions) * world.dense_particle_count() as u64;
     mesh_vertices("vertices of dense_particle_spheres", vertices)?;
@@ -280,7 +280,7 @@ pub fn dense_particle_billboards(
     camera: Vec3,
     size: f32,
 ) -> Result<MeshBuffers, PourError> {
-    limits::PARTICLE_SIZE.check_as("size", f64::from(size))?;
+    limits::PARTICLE_SIZE.check32_as("size", size)?;
     error::finite_vec("camera", &camera.to_array())?;
     let vertices = 4 * world.dense_particle_count() as u64;
     mesh_vertices("vertices of dense_particle_billboards", vertices)?;

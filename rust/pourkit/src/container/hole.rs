@@ -34,7 +34,7 @@ impl Hole {
     /// The hole checked, its normal of unit length.
     pub(crate) fn validated(self) -> Result<Self, PourError> {
         error::finite_vec("hole centre", &self.centre.to_array())?;
-        crate::limits::SIZE.check_as("hole radius", f64::from(self.radius))?;
+        crate::limits::SIZE.check32_as("hole radius", self.radius)?;
         let normal = crate::params::unit_direction("hole normal", self.normal)?;
         Ok(Self { normal, ..self })
     }

@@ -21,7 +21,7 @@ const POINT: f64 = 1e-9;
 
 /// A size of a ready-made shape, m, in [`limits::SIZE`].
 fn size(argument: &'static str, value: f32) -> Result<(), PourError> {
-    SIZE.check_as(argument, f64::from(value)).map(|_| ())
+    SIZE.check32_as(argument, value).map(|_| ())
 }
 
 /// The factor that gives a regular N-gon the area of its circle.
@@ -171,7 +171,7 @@ impl Cavity {
         height: f32,
         segments: u32,
     ) -> Result<Self, PourError> {
-        BOTTOM_RADIUS.check(f64::from(bottom_radius))?;
+        BOTTOM_RADIUS.check32(bottom_radius)?;
         size("top_radius", top_radius)?;
         size("height", height)?;
         limits::SEGMENTS.check_count(segments)?;

@@ -263,8 +263,14 @@ fn monotone(a: (Vec3, Vec3), b: (Vec3, Vec3), span: f32) -> Span {
 
 impl Segment {
     /// Cuts every stretch where the fate of its liquid changes this step. `before[i]` is
-    /// particle `i` as it was before its path was resolved.
-    pub(crate) fn cut(&mut self, before: &[Unresolved], obstacles: &mut Obstacles<'_>) {
+    /// particle `i` as it was before its path was resolved. Makes at most `room` key particles
+    /// (less what it makes): a stretch whose cuts have no room is not cut, and lands whole.
+    pub(crate) fn cut(
+        &mut self,
+        before: &[Unresolved],
+        obstacles: &mut Obstacles<'_>,
+        room: &mut usize,
+    ) {
         let n = self.particles.len();
         debug_assert_eq!(before.len(), n);
         // (stretch, its cuts) for each stretch that is cut, in order.
@@ -276,7 +282,11 @@ impl Segment {
                 continue;
             }
             Stretch::new(a, b, (&before[i], &before[i + 1]), obstacles).cut(obstacles, &mut cuts);
+            if cuts.len() > *room {
+                cuts.clear();
+            }
             if !cuts.is_empty() {
+                *room -= cuts.len();
                 cut.push((i, core::mem::take(&mut cuts)));
             }
         }

@@ -175,8 +175,14 @@ impl Streams {
     /// only those placed during this step (their paths from their outlets, in the containers'
     /// current poses), otherwise every other one and the droplets. With `cut`, every stretch of
     /// a segment whose ends met different fates is cut where the fate changes ([`cut`]), so
-    /// what lands is the part of the tube that crossed.
-    pub fn resolve(&mut self, obstacles: &mut Obstacles<'_>, fresh: bool, cut: bool) {
+    /// what lands is the part of the tube that crossed; at most `room` new key particles in
+    /// all (the particle budget), a stretch with no room for its cuts landing whole.
+    pub fn resolve(
+        &mut self,
+        obstacles: &mut Obstacles<'_>,
+        fresh: bool,
+        (cut, room): (bool, &mut usize),
+    ) {
         if fresh && !self.unresolved {
             return;
         }
@@ -195,7 +201,7 @@ impl Streams {
                 p.fresh = false;
             }
             if cutting {
-                segment.cut(&before, obstacles);
+                segment.cut(&before, obstacles, room);
             }
         }
         if !fresh {

@@ -285,7 +285,10 @@ fn land_keys(
     fates: &mut Fates<'_>,
     (fresh, cut): (bool, bool),
 ) {
-    streams.resolve(obstacles, fresh, cut);
+    // Cuts come out of the budget's room first, splashes get what is left.
+    let mut room = splasher.room;
+    streams.resolve(obstacles, fresh, (cut, &mut room));
+    splasher.room = room;
     let (mut landed, mut droplets) = (Vec::new(), Vec::new());
     streams.remove_landed(&mut landed, &mut droplets);
     let splashing = landed.iter().map(|p| (p, splasher.params.enabled));

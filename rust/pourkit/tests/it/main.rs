@@ -8,6 +8,7 @@ mod envelope_shape;
 mod generation;
 mod hard_cases;
 mod ledger;
+mod limits;
 mod liquid_motion;
 mod plausible;
 mod pouring;
