@@ -19,6 +19,7 @@ from PIL import Image
 
 import pourkit
 from pourkit import gltf, render
+from pourkit.playback import frame_count
 from pourkit.scene import DURATION, lab_scene
 
 #: The two models, as ``World(model=...)`` names them.
@@ -58,7 +59,7 @@ def run_model(
     scene = lab_scene(model, join_distance=0.02, particles_per_ml=PARTICLES_PER_ML)
     world = scene.world
     dt = 1.0 / hz
-    steps = round(seconds * hz)
+    steps = frame_count(seconds, hz)
     counts: list[int] = []
     segments: list[int] = []
     costs_ns: list[int] = []

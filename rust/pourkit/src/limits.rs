@@ -28,6 +28,8 @@ pub struct Range {
     pub unit: &'static str,
     /// Why the range is what it is, in one line.
     pub why: &'static str,
+    /// Every keyword and place it applies to, for the README (empty: just `argument`).
+    pub keywords: &'static str,
 }
 
 impl Range {
@@ -96,6 +98,7 @@ const fn range(
         max,
         unit,
         why,
+        keywords: "",
     }
 }
 
@@ -116,12 +119,15 @@ pub const DT: Range = range(
     "1 µs is far finer than any physics or frame step; a 1 s frame is already a slide show",
 );
 /// Length of the gravity vector.
-pub const GRAVITY: Range = range(
-    "gravity",
-    (0.0, 100.0),
-    "m/s² (length)",
-    "10 g: any planet, a lurching vehicle; more is a centrifuge",
-);
+pub const GRAVITY: Range = Range {
+    keywords: "`gravity` (its length)",
+    ..range(
+        "gravity",
+        (0.0, 100.0),
+        "m/s² (length)",
+        "10 g: any planet, a lurching vehicle; more is a centrifuge",
+    )
+};
 /// Height of the ground plane.
 pub const GROUND_HEIGHT: Range = range(
     "ground_height",
@@ -228,85 +234,130 @@ pub const BREAK_UP_LENGTH: Range = range(
     "around Rayleigh-Plateau's 9.02, from a thread that breaks at once to one that never does",
 );
 /// A tap's exit speed.
-pub const SPEED: Range = range("speed", (0.0, 100.0), "m/s", "a drip to a pressure washer");
+pub const SPEED: Range = Range {
+    keywords: "`speed` (`add_tap`)",
+    ..range("speed", (0.0, 100.0), "m/s", "a drip to a pressure washer")
+};
 /// A tap's flow rate.
-pub const FLOW_RATE: Range = range(
-    "flow_rate",
-    (0.0, 1e-2),
-    "m³/s",
-    "up to 10 L/s, a fire hose; a kitchen tap gives 0.1-0.2 L/s",
-);
+pub const FLOW_RATE: Range = Range {
+    keywords: "`flow_rate` (`add_tap`, `set_tap_flow_rate`)",
+    ..range(
+        "flow_rate",
+        (0.0, 1e-2),
+        "m³/s",
+        "up to 10 L/s, a fire hose; a kitchen tap gives 0.1-0.2 L/s",
+    )
+};
 /// Concentration of a species.
-pub const CONCENTRATION: Range = range(
-    "species",
-    (0.0, 1e12),
-    "amount/m³",
-    "water is 5.5e4 mol/m³ or 1e6 g/m³: any unit of any real mix fits",
-);
+pub const CONCENTRATION: Range = Range {
+    keywords: "`species` values (`add_tap`, `add_container`, `add_liquid`)",
+    ..range(
+        "species",
+        (0.0, 1e12),
+        "amount/m³",
+        "water is 5.5e4 mol/m³ or 1e6 g/m³: any unit of any real mix fits",
+    )
+};
 /// Sizes of the ready-made cavities (radii, heights, box sides) and a sphere's radius.
-pub const SIZE: Range = range(
-    "radius",
-    (1e-4, 10.0),
-    "m",
-    "a 0.1 mm capillary to a 10 m tank",
-);
+pub const SIZE: Range = Range {
+    keywords: "`radius`, `height`, `top_radius` (`Cup`, `Beaker`, `Cone`), `Box` sides, a hole's radius",
+    ..range(
+        "radius",
+        (1e-4, 10.0),
+        "m",
+        "a 0.1 mm capillary to a 10 m tank",
+    )
+};
 /// A cone's bottom radius (0: a point).
-pub const BOTTOM_RADIUS: Range = range(
-    "bottom_radius",
-    (0.0, 10.0),
-    "m",
-    "as the sizes, with 0 for a cone's point",
-);
+pub const BOTTOM_RADIUS: Range = Range {
+    keywords: "`bottom_radius` (`Cone`)",
+    ..range(
+        "bottom_radius",
+        (0.0, 10.0),
+        "m",
+        "as the sizes, with 0 for a cone's point",
+    )
+};
 /// Sides (segments) of a ready-made round cavity, and of a test sphere.
-pub const SEGMENTS: Range = range(
-    "segments",
-    (3.0, 65536.0),
-    "1",
-    "a triangle to far past what looks round",
-);
+pub const SEGMENTS: Range = Range {
+    keywords: "`segments` (`Cup`, `Beaker`, `Cone`)",
+    ..range(
+        "segments",
+        (3.0, 65536.0),
+        "1",
+        "a triangle to far past what looks round",
+    )
+};
 /// Latitude bands of a test sphere.
-pub const RINGS: Range = range(
-    "rings",
-    (2.0, 65536.0),
-    "1",
-    "as segments; rings × segments is also held to the mesh limit",
-);
+pub const RINGS: Range = Range {
+    keywords: "`rings` (`Solid::sphere`, Rust only)",
+    ..range(
+        "rings",
+        (2.0, 65536.0),
+        "1",
+        "as segments; rings × segments is also held to the mesh limit",
+    )
+};
 /// Liquid put straight into a container (above that, what it has room for refuses it).
-pub const VOLUME: Range = range("volume", (0.0, 1e3), "m³", "what a 10 m cube holds");
+pub const VOLUME: Range = Range {
+    keywords: "`volume` (`add_liquid`; at most what it has room for)",
+    ..range("volume", (0.0, 1e3), "m³", "what a 10 m cube holds")
+};
 /// Sides of a stream's or droplet's envelope.
-pub const SIDES: Range = range(
-    "sides",
-    (3.0, 256.0),
-    "1",
-    "a triangle to a tube smoother than any screen shows",
-);
+pub const SIDES: Range = Range {
+    keywords: "`sides` (`stream_meshes`, `droplet_mesh`, `scene_meshes`)",
+    ..range(
+        "sides",
+        (3.0, 256.0),
+        "1",
+        "a triangle to a tube smoother than any screen shows",
+    )
+};
 /// Rings between key particles, or in a cap.
-pub const ENVELOPE_RINGS: Range = range(
-    "rings_between",
-    (0.0, 64.0),
-    "1",
-    "straight to smoother than any screen shows",
-);
+pub const ENVELOPE_RINGS: Range = Range {
+    keywords: "`rings_between`, `cap_rings`",
+    ..range(
+        "rings_between",
+        (0.0, 64.0),
+        "1",
+        "straight to smoother than any screen shows",
+    )
+};
 /// Edge length of a held liquid's surface mesh.
-pub const SURFACE_SPACING: Range = range(
-    "surface_spacing",
-    (1e-4, 10.0),
-    "m",
-    "0.1 mm to a flat surface (the mesher also keeps it above 1/128 of the cavity's size)",
-);
+pub const SURFACE_SPACING: Range = Range {
+    keywords: "`surface_spacing` (`liquid_mesh`, `scene_meshes`)",
+    ..range(
+        "surface_spacing",
+        (1e-4, 10.0),
+        "m",
+        "0.1 mm to a flat surface (the mesher also keeps it above 1/128 of the cavity's size)",
+    )
+};
 /// Glass wall thickness.
-pub const GLASS_THICKNESS: Range = range("thickness", (1e-5, 1.0), "m", "a film to a 1 m wall");
+pub const GLASS_THICKNESS: Range = Range {
+    keywords: "`thickness` (`glass_mesh`), `glass_thickness` (`scene_meshes`)",
+    ..range("thickness", (1e-5, 1.0), "m", "a film to a 1 m wall")
+};
 /// Radius of a dense particle's sphere, and side of its billboard.
-pub const PARTICLE_SIZE: Range = range("radius", (1e-5, 1.0), "m", "10 µm to 1 m: any drawn drop");
+pub const PARTICLE_SIZE: Range = Range {
+    keywords: "`radius` (`dense_particle_spheres`), `size` (`dense_particle_billboards`), `particle_radius`",
+    ..range("radius", (1e-5, 1.0), "m", "10 µm to 1 m: any drawn drop")
+};
 /// Subdivisions of a dense particle's icosphere.
-pub const SUBDIVISIONS: Range = range(
-    "subdivisions",
-    (0.0, 6.0),
-    "1",
-    "an icosahedron (20 triangles) to 81 920 triangles a sphere",
-);
+pub const SUBDIVISIONS: Range = Range {
+    keywords: "`subdivisions` (`dense_particle_spheres`)",
+    ..range(
+        "subdivisions",
+        (0.0, 6.0),
+        "1",
+        "an icosahedron (20 triangles) to 81 920 triangles a sphere",
+    )
+};
 /// Side of the drawn ground quad.
-pub const GROUND_SIZE: Range = range("ground_size", (1e-3, 1e6), "m", "a tile to a plain");
+pub const GROUND_SIZE: Range = Range {
+    keywords: "`ground_size` (`scene_meshes`)",
+    ..range("ground_size", (1e-3, 1e6), "m", "a tile to a plain")
+};
 
 /// Every range, for the README's table (a test checks it lists each).
 pub const RANGES: &[Range] = &[

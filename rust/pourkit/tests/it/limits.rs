@@ -353,7 +353,7 @@ fn time_is_the_exact_sum_of_the_steps_and_never_freezes() {
         last = world.time();
     }
     assert!((world.time() - 1.001).abs() < 1e-15, "{}", world.time());
-    // An hour of 60 Hz steps sums to the hour (a plain sum is 1.3e-9 s off).
+    // An hour of 60 Hz steps sums to the hour (a plain sum is 1.8e-8 s off).
     let mut world = World::new(WorldParams::default()).expect("world");
     let mut plain = 0.0_f64;
     for _ in 0..216_000 {
@@ -455,4 +455,35 @@ fn the_envelope_bound_is_at_least_what_is_meshed() {
         let drop_bound = (s * (r + c) + 2) * world.droplets().len();
         assert!(drops <= drop_bound, "{envelope:?}: {drops} > {drop_bound}");
     }
+}
+
+/// A bound as the README writes it: plain for small integers and ordinary magnitudes, else
+/// in exponent form (`1e-6`, `1e5`).
+fn written(v: f64) -> String {
+    let integer = v.fract() == 0.0 && v.abs() < 1e5;
+    if v == 0.0 || integer || (1e-2..1e4).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+#[test]
+fn the_readme_lists_every_range() {
+    // The README's table is this one, row for row (the core is its one home).
+    let mut table = String::from("| Keyword | Range | Unit | Why |\n|---|---|---|---|\n");
+    for r in limits::RANGES {
+        let (lo, hi) = (written(r.min), written(r.max));
+        let keywords = if r.keywords.is_empty() {
+            format!("`{}`", r.argument)
+        } else {
+            r.keywords.to_owned()
+        };
+        table += &format!("| {keywords} | [{lo}, {hi}] | {} | {} |\n", r.unit, r.why);
+    }
+    let readme = include_str!("../../../../README.md");
+    assert!(
+        readme.contains(&table),
+        "the README's table should be:\n{table}"
+    );
 }
