@@ -56,13 +56,17 @@ class Cavity:
     when upright, bottom at y = 0) whose top faces are the opening."""
 
     @staticmethod
-    def cup(radius: float, height: float, segments: int = 64) -> Cavity: ...
+    def cup(radius: float, height: float, segments: int = 64) -> Cavity:
+        """A cylinder cup; ``radius`` and ``height`` in [1e-4, 10] m, ``segments`` in [3, 65536]."""
     @staticmethod
-    def beaker(radius: float, height: float, spout_depth: float = 0.005, segments: int = 64) -> Cavity: ...
+    def beaker(radius: float, height: float, spout_depth: float = 0.005, segments: int = 64) -> Cavity:
+        """A cup whose rim dips by ``spout_depth`` (in [0, height)) toward +x; sizes as ``cup``."""
     @staticmethod
-    def cone(bottom_radius: float, top_radius: float, height: float, segments: int = 64) -> Cavity: ...
+    def cone(bottom_radius: float, top_radius: float, height: float, segments: int = 64) -> Cavity:
+        """A truncated cone; ``top_radius`` and ``height`` in [1e-4, 10] m, ``bottom_radius`` in [0, 10] m."""
     @staticmethod
-    def box(size: _Vec3) -> Cavity: ...
+    def box(size: _Vec3) -> Cavity:
+        """An open box; each side of ``size`` in [1e-4, 10] m."""
     @staticmethod
     def from_mesh(vertices: _Array, faces: _Array, opening: list[int] | None = None) -> Cavity:
         """Any closed, watertight, consistently oriented mesh; ``opening`` lists the faces of
@@ -289,7 +293,17 @@ class World:
         speed (smaller as the impact is faster), at ``splash_speed_fraction`` of the impact speed
         in a cone of slope ``splash_cone_slope`` around up. ``break_up``: a segment no outlet
         feeds breaks where it is longer than ``break_up_length`` radii of its thread. Every
-        default is the core's (``World.defaults()``)."""
+        default is the core's (``World.defaults()``).
+
+        Ranges (outside one, ``ValueError`` naming the keyword and the range): ``gravity``'s
+        length [0, 100] m/s², ``ground_height`` [-1e5, 1e5] m, ``join_distance`` [1e-4, 1] m,
+        ``particles_per_ml`` [1e-3, 1e6], ``spread`` [0, 10], ``slosh_damping`` [0, 10],
+        ``spin_up_time`` [1e-3, 1e6] s, ``density`` [1, 1e5] kg/m³, ``mixing_speed`` [1e-6, 100]
+        m/s, ``splash_threshold_speed`` [1e-3, 1000] m/s, ``splash_volume_fraction`` [0, 0.5],
+        ``splash_droplet_volume`` [1e-12, 1e-3] m³, ``splash_max_droplets`` [1, 64],
+        ``splash_speed_fraction`` [0, 2], ``splash_cone_slope`` [0, 10], ``break_up_length``
+        [1, 1000]. At most 1,000,000 particles are in flight: past that, liquid waits in its
+        outlet (the ledger stays exact)."""
     @staticmethod
     def defaults() -> dict[str, object]:
         """The core's default of every ``World()`` keyword (``WorldParams::default()``), by
@@ -380,7 +394,8 @@ class World:
 
         ``direction`` (default straight down) is normalised; ``color`` is linear RGBA in
         [0, 1] (default pale blue, alpha 0.5); ``species`` maps registered species to their
-        concentration, amount per m³."""
+        concentration, amount per m³. Ranges: ``speed`` [0, 100] m/s, ``flow_rate`` [0, 0.01]
+        m³/s, each concentration [0, 1e12]."""
     def remove_tap(self, tap: TapId) -> None:
         """Removes a tap; its falling liquid falls on, dense volume still in its outlet is released. An unknown tap raises KeyError."""
     def taps(self) -> list[TapId]:
@@ -391,7 +406,7 @@ class World:
     def is_open(self, tap: TapId) -> bool:
         """Whether ``tap`` is open."""
     def set_tap_flow_rate(self, tap: TapId, flow_rate: float) -> None:
-        """Sets what ``tap`` emits, m³/s (finite, >= 0; 0 emits nothing)."""
+        """Sets what ``tap`` emits, m³/s, in [0, 0.01] (0 emits nothing)."""
     def open(self, tap: TapId) -> None:
         """Deprecated: ``set_tap_open(tap, True)``."""
     def close(self, tap: TapId) -> None:
@@ -399,7 +414,8 @@ class World:
     def set_flow_rate(self, tap: TapId, flow_rate: float) -> None:
         """Deprecated: ``set_tap_flow_rate(tap, flow_rate)``."""
     def step(self, dt: float) -> StepStats:
-        """Advances by ``dt`` seconds (any positive, finite length); returns what the step did."""
+        """Advances by ``dt`` seconds, in [1e-6, 1] (``ValueError`` naming ``dt`` outside; take a
+        longer gap as several steps); returns what the step did."""
     @property
     def key_particle_count(self) -> int:
         """Key particles in flight in segments (splash droplets not counted)."""
@@ -502,15 +518,18 @@ class World:
     def velocity(self, container: ContainerId) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
         """(linear m/s, angular rad/s) over the last step."""
     def stream_meshes(self, sides: int = 12, rings_between: int = 4, cap_rings: int = 3) -> list[tuple[int, Mesh]]:
-        """The envelope of each segment of falling liquid: (segment id, closed mesh)."""
+        """The envelope of each segment of falling liquid: (segment id, closed mesh). ``sides``
+        in [3, 256], ``rings_between`` and ``cap_rings`` in [0, 64]; more than 2**23 vertices
+        raises ``MemoryError``."""
     def droplet_mesh(self, sides: int = 12, cap_rings: int = 3) -> Mesh:
         """Every splash droplet as one mesh: each a closed round drop of its volume."""
     def liquid_mesh(self, container: ContainerId, surface_spacing: float = 0.005) -> Mesh:
-        """The held liquid as a closed mesh, world coordinates."""
+        """The held liquid as a closed mesh, world coordinates; ``surface_spacing`` in [1e-4, 10] m."""
     def glass_mesh(
         self, container: ContainerId, thickness: float = 0.002, color: _Rgba = ..., local: bool = False
     ) -> Mesh:
-        """The container's wall as a closed mesh (world coordinates, or its own with local=True)."""
+        """The container's wall as a closed mesh (world coordinates, or its own with local=True);
+        ``thickness`` in [1e-5, 1] m."""
     def scene_meshes(
         self,
         *,
@@ -533,5 +552,9 @@ class World:
         droplets (``droplets``) and the dense particles (``particles``, spheres of
         ``particle_radius`` m). ``ground``, ``glass`` and ``liquid`` say what to draw. World
         coordinates; empty meshes are left out."""
-    def dense_particle_spheres(self, radius: float = 0.00125, subdivisions: int = 1) -> Mesh: ...
-    def dense_particle_billboards(self, camera: _Vec3, size: float = 0.0025) -> Mesh: ...
+    def dense_particle_spheres(self, radius: float = 0.00125, subdivisions: int = 1) -> Mesh:
+        """Dense particles as closed spheres of ``radius`` (m, in [1e-5, 1]), icospheres of
+        ``subdivisions`` in [0, 6]; more than 2**23 vertices in all raises ``MemoryError``."""
+    def dense_particle_billboards(self, camera: _Vec3, size: float = 0.0025) -> Mesh:
+        """Dense particles as camera-facing squares of side ``size`` (m, in [1e-5, 1]); more
+        than 2**23 vertices raises ``MemoryError``."""

@@ -23,7 +23,8 @@ fn wrap(cavity: std::result::Result<Cavity, pourkit::PourError>) -> Result<PyCav
 
 #[pymethods]
 impl PyCavity {
-    /// A cylinder cup of `radius` and `height` (m), bottom at y = 0.
+    /// A cylinder cup of `radius` and `height` (m, each in [1e-4, 10]), bottom at y = 0;
+    /// `segments` in [3, 65536].
     #[staticmethod]
     #[pyo3(signature = (radius, height, segments = 64))]
     fn cup(radius: f32, height: f32, segments: u32) -> Result<Self> {
@@ -37,14 +38,15 @@ impl PyCavity {
         wrap(Cavity::beaker(radius, height, spout_depth, segments))
     }
 
-    /// A truncated cone (a flask when `top_radius < bottom_radius`).
+    /// A truncated cone (a flask when `top_radius < bottom_radius`): `top_radius` and `height`
+    /// in [1e-4, 10] m, `bottom_radius` in [0, 10] m.
     #[staticmethod]
     #[pyo3(signature = (bottom_radius, top_radius, height, segments = 64))]
     fn cone(bottom_radius: f32, top_radius: f32, height: f32, segments: u32) -> Result<Self> {
         wrap(Cavity::cone(bottom_radius, top_radius, height, segments))
     }
 
-    /// An open box of `size` (m), x and z centred, y from 0.
+    /// An open box of `size` (m, each side in [1e-4, 10]), x and z centred, y from 0.
     #[staticmethod]
     #[pyo3(name = "box")]
     fn cuboid(size: [f32; 3]) -> Result<Self> {

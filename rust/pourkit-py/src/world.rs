@@ -139,7 +139,15 @@ impl PyWorld {
     /// ``density`` (kg/m³) weighs it. With ``color_spread``, arriving liquid shows where it
     /// came in and mixes in at ``mixing_speed`` (m/s). ``splash_*`` shape the splashes and
     /// ``break_up_length`` (radii) the break-up of unfed segments. Every default is the core's
-    /// (``World.defaults()``).
+    /// (``World.defaults()``). Ranges (outside one, ``ValueError`` naming the keyword and the range): ``gravity``'s
+    /// length [0, 100] m/s², ``ground_height`` [-1e5, 1e5] m, ``join_distance`` [1e-4, 1] m,
+    /// ``particles_per_ml`` [1e-3, 1e6], ``spread`` [0, 10], ``slosh_damping`` [0, 10],
+    /// ``spin_up_time`` [1e-3, 1e6] s, ``density`` [1, 1e5] kg/m³, ``mixing_speed`` [1e-6, 100]
+    /// m/s, ``splash_threshold_speed`` [1e-3, 1000] m/s, ``splash_volume_fraction`` [0, 0.5],
+    /// ``splash_droplet_volume`` [1e-12, 1e-3] m³, ``splash_max_droplets`` [1, 64],
+    /// ``splash_speed_fraction`` [0, 2], ``splash_cone_slope`` [0, 10], ``break_up_length``
+    /// [1, 1000]. At most 1,000,000 particles are in flight: past that, liquid waits in its
+    /// outlet (the ledger stays exact).
     #[new]
     #[pyo3(
         signature = (
@@ -461,7 +469,8 @@ impl PyWorld {
     ///
     /// ``direction`` (default straight down) is normalised; ``color`` is linear RGBA in [0, 1]
     /// (default pale blue, alpha 0.5); ``species`` maps registered species to their concentration,
-    /// amount per m³.
+    /// amount per m³. Ranges: ``speed`` [0, 100] m/s, ``flow_rate`` [0, 0.01] m³/s, each
+    /// concentration [0, 1e12].
     #[pyo3(
         signature = (
             position,
@@ -520,7 +529,7 @@ impl PyWorld {
         Ok(self.0.tap(tap.0).map(|t| t.params().open)?)
     }
 
-    /// Sets what ``tap`` emits, m³/s (finite, >= 0; 0 emits nothing).
+    /// Sets what ``tap`` emits, m³/s, in [0, 0.01] (0 emits nothing).
     fn set_tap_flow_rate(&mut self, tap: PyTapId, flow_rate: f64) -> Result<()> {
         Ok(self.0.set_tap_flow_rate(tap.0, flow_rate)?)
     }
@@ -552,7 +561,8 @@ impl PyWorld {
         self.set_tap_flow_rate(tap, flow_rate)
     }
 
-    /// Advances by ``dt`` seconds (any positive, finite length).
+    /// Advances by ``dt`` seconds, in [1e-6, 1] (``ValueError`` naming ``dt`` outside; take a
+    /// longer gap as several steps).
     fn step(&mut self, py: Python<'_>, dt: f64) -> Result<PyStepStats> {
         let stats = self.0.step(dt)?;
         self.apply_color_function(py)?;
@@ -657,7 +667,9 @@ impl PyWorld {
         convert::vec4_array(py, self.0.dense_particle_colors())
     }
 
-    /// The envelope mesh of every segment of falling liquid: (segment id, mesh) pairs.
+    /// The envelope mesh of every segment of falling liquid: (segment id, mesh) pairs. ``sides``
+    /// in [3, 256], ``rings_between`` and ``cap_rings`` in [0, 64]; more than 2**23 vertices
+    /// raises ``MemoryError``.
     #[pyo3(signature = (sides = 12, rings_between = 4, cap_rings = 3))]
     fn stream_meshes(
         &self,
@@ -691,7 +703,8 @@ impl PyWorld {
     }
 
     /// The liquid held by `container` as a closed mesh in world coordinates (empty when it is
-    /// empty); its free surface is triangulated with edges about `surface_spacing` m.
+    /// empty); its free surface is triangulated with edges about `surface_spacing` m, in
+    /// [1e-4, 10].
     #[pyo3(signature = (container, surface_spacing = 0.005))]
     fn liquid_mesh(&self, container: PyContainerId, surface_spacing: f32) -> Result<PyMesh> {
         pourkit::limits::SURFACE_SPACING.check32(surface_spacing)?;
@@ -702,7 +715,7 @@ impl PyWorld {
         )))
     }
 
-    /// The glass of `container`: a closed wall `thickness` m thick around its cavity, in world
+    /// The glass of `container`: a closed wall `thickness` m (in [1e-5, 1]) thick around its cavity, in world
     /// coordinates (or the container's own frame with `local=True`).
     #[pyo3(
         signature = (container, thickness = 0.002, color = [0.85, 0.92, 1.0, 0.18], local = false),
@@ -796,14 +809,16 @@ impl PyWorld {
             .collect())
     }
 
-    /// Dense particles as small closed spheres of `radius` (m).
+    /// Dense particles as small closed spheres of `radius` (m, in [1e-5, 1]), icospheres of
+    /// `subdivisions` in [0, 6]; more than 2**23 vertices in all raises ``MemoryError``.
     #[pyo3(signature = (radius = 0.00125, subdivisions = 1))]
     fn dense_particle_spheres(&self, radius: f32, subdivisions: u32) -> Result<PyMesh> {
         let mesh = pourkit::scene::dense_particle_spheres(&self.0, radius, subdivisions)?;
         Ok(PyMesh(mesh))
     }
 
-    /// Dense particles as the seed's camera-facing squares of side `size` (m).
+    /// Dense particles as the seed's camera-facing squares of side `size` (m, in [1e-5, 1]);
+    /// more than 2**23 vertices raises ``MemoryError``.
     #[pyo3(signature = (camera, size = 0.0025))]
     fn dense_particle_billboards(&self, camera: [f32; 3], size: f32) -> Result<PyMesh> {
         let camera = Vec3::from_array(camera);
