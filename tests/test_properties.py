@@ -81,7 +81,15 @@ def points(lo: Vec3 = (-0.3, -0.05, -0.3), hi: Vec3 = (0.3, 0.6, 0.3)) -> st.Sea
 
 unit = coordinate(0.0, 1.0)
 colors = st.tuples(unit, unit, unit, unit)
-rates = st.one_of(st.just(0.0), coordinate(-12.0, -4.0).map(lambda e: 10.0**e))  # m³/s
+# m³/s: up to 10 L/s, the largest flow accepted (the dense model's taps at most 1 L/s: a debug
+# build makes their particles one by one; `DENSE_MOST`).
+rates = st.one_of(st.just(0.0), coordinate(-12.0, -2.0).map(lambda e: 10.0**e))
+DENSE_MOST = 1e-3
+#: Gravity: Earth's, or any direction and any length up to the largest accepted (100 m/s²).
+gravities = st.one_of(
+    st.just((0.0, -9.81, 0.0)),
+    st.tuples(coordinate(-57.7, 57.7), coordinate(-57.7, 57.7), coordinate(-57.7, 57.7)),
+)
 
 
 @st.composite
@@ -114,7 +122,9 @@ def shapes(draw: st.DrawFn) -> pourkit.Cavity:
 def scenes(draw: st.DrawFn) -> Scene:
     world = {
         "model": draw(st.sampled_from(["key_particles", "dense_particles"])),
-        "join_distance": draw(coordinate(1e-3, 0.2)),
+        "join_distance": math.exp(draw(coordinate(math.log(1e-4), 0.0))),
+        "gravity": draw(gravities),
+        "density": math.exp(draw(coordinate(0.0, math.log(1e5)))),
         "delivery": draw(st.sampled_from(["continuous", "lumped"])),
         "particles_per_ml": draw(coordinate(0.5, 20.0)),
         "spread": draw(st.one_of(st.just(0.0), coordinate(0.0, 0.5))),
@@ -146,6 +156,9 @@ def scenes(draw: st.DrawFn) -> Scene:
             "filter": draw(st.sampled_from([None, pourkit.OneEuroFilter()])),
         }
         containers.append((shape, kwargs))
+    if world["model"] == "dense_particles":
+        for tap in taps:
+            tap["flow_rate"] = min(float(tap["flow_rate"]), DENSE_MOST)  # type: ignore[arg-type]
     aligned = draw(st.booleans())
     if aligned and taps and containers:
         # The first tap open over the first container, so that streams are caught.
@@ -172,12 +185,13 @@ def calls() -> st.SearchStrategy[Call]:
 
 @st.composite
 def frame_times(draw: st.DrawFn, n: int) -> list[float]:
-    """Each anywhere in [1e-5, 0.5] s (log-uniform), or a steady rate jittering tenfold."""
-    log_dt = coordinate(math.log(1e-5), math.log(0.5))
+    """Each anywhere in the whole range of ``dt``, [1e-6, 1] s (log-uniform), or a steady rate
+    jittering tenfold."""
+    log_dt = coordinate(math.log(1e-6), 0.0)
     if draw(st.booleans()):
-        return [math.exp(draw(log_dt)) for _ in range(n)]
+        return [min(max(math.exp(draw(log_dt)), 1e-6), 1.0) for _ in range(n)]
     base = math.exp(draw(log_dt))
-    return [min(max(base * 10.0 ** draw(coordinate(-1.0, 1.0)), 1e-5), 0.5) for _ in range(n)]
+    return [min(max(base * 10.0 ** draw(coordinate(-1.0, 1.0)), 1e-6), 1.0) for _ in range(n)]
 
 
 @st.composite
@@ -222,7 +236,8 @@ def apply(world: pourkit.World, ids: Ids, call: Call) -> None:
     elif name == "open":
         world.set_tap_open(target, args[0])
     elif name == "set_flow_rate":
-        world.set_tap_flow_rate(target, *args)
+        (rate,) = args
+        world.set_tap_flow_rate(target, min(rate, DENSE_MOST) if world.model == "dense_particles" else rate)
     elif name == "remove_tap":
         world.remove_tap(target)
         pool.remove(target)

@@ -10,14 +10,15 @@
 //!   faster than it could be (the integration tests' plausibility bound on speeds);
 //! - at the end, the same calls on a fresh world give the same world.
 //!
-//! The core refuses NaN, infinities, negative rates and a dt outside f32's normal range, but
-//! takes any other finite number: a tap 1e16 m away pouring 5e83 m³/s over a step of 3.7e19 s
-//! is accepted and overflows f32 (NaN positions). Such inputs are still run (no panic, errors
-//! change nothing), but finiteness is only asserted inside the envelope.
+//! The core refuses every number outside its documented range (`pourkit::limits`: dt in
+//! [1e-6, 1] s, flow rates up to 1e-2 m³/s, speeds up to 100 m/s, sizes in [1e-4, 10] m, ...),
+//! and the small numbers are drawn over those whole ranges, so finiteness is asserted for every
+//! accepted call; only positions and poses (their magnitude is not bounded by a range) are
+//! held to the envelope's 10 km.
 //!
-//! The dense model makes `flow · dt / particle volume` particles a step by design; calls that
-//! would make more than [`DENSE_BUDGET`] in flight are skipped, so that an input explores
-//! behaviour rather than memory.
+//! The dense model makes `flow · dt / particle volume` particles a step by design; the world's
+//! particle budget is set to [`BUDGET`], so that an input explores behaviour (the budget's
+//! policy included) rather than memory.
 
 #![no_main]
 
@@ -31,23 +32,18 @@ use pourkit::{
     TapId, TapParams, TrackParams, World, WorldParams,
 };
 
-/// Most dense particles (in flight, or about to be made by a step) an input may reach.
-const DENSE_BUDGET: f64 = 20_000.0;
+/// The world's particle budget (`WorldParams::max_particles`) in the fuzzed worlds.
+const BUDGET: usize = 20_000;
 
 /// Where finiteness is asserted: magnitudes a scene may have (10 km from the origin is a hard
-/// case of the tests), well inside what f32 and f64 hold.
+/// case of the tests), well inside what f32 and f64 hold. Every other number is held to its
+/// range by the core itself.
 struct Envelope;
 
 impl Envelope {
-    /// Coordinates of taps, containers and poses, and sizes of cavities, m.
+    /// Coordinates of taps, containers and poses, m.
     const COORDINATE: f64 = 1e4;
-    /// Tap speeds, m/s.
-    const SPEED: f64 = 1e3;
-    /// Flow rates, m³/s.
-    const FLOW_RATE: f64 = 1e3;
-    /// Step lengths, s.
-    const STEP: (f64, f64) = (1e-7, 1e2);
-    /// D and the spread (m, m/s per √s), and how long a track is extrapolated, s.
+    /// How long a track is extrapolated, s (no range of the core's).
     const OTHER: f64 = 1e3;
 
     fn within(x: f64, most: f64) -> bool {
@@ -107,12 +103,12 @@ impl Shape {
     fn cavity(&self) -> Result<Cavity, PourError> {
         let segments = |n: u8| u32::from(n % 40);
         match *self {
-            Shape::Cup([r, h], n) => Cavity::cup(r.get32(0.2), h.get32(0.3), segments(n)),
+            Shape::Cup([r, h], n) => Cavity::cup(r.get32(SIZE), h.get32(SIZE), segments(n)),
             Shape::Beaker([r, h, d], n) => {
-                Cavity::beaker(r.get32(0.2), h.get32(0.3), d.get32(0.3), segments(n))
+                Cavity::beaker(r.get32(SIZE), h.get32(SIZE), d.get32(SIZE), segments(n))
             }
             Shape::Cone([r0, r1, h], n) => {
-                Cavity::cone(r0.get32(0.2), r1.get32(0.2), h.get32(0.3), segments(n))
+                Cavity::cone(r0.get32(SIZE), r1.get32(SIZE), h.get32(SIZE), segments(n))
             }
             Shape::Box(size) => Cavity::cuboid(vec3(size, 0.5)),
             Shape::Warped(size, ref moves) => {
@@ -138,20 +134,9 @@ impl Shape {
     }
 }
 
-impl Shape {
-    fn within(&self) -> bool {
-        let size = |v: &[Num], scale: f64| {
-            v.iter()
-                .all(|n| Envelope::within(n.get(scale), Envelope::COORDINATE))
-        };
-        match self {
-            Shape::Cup(v, _) => size(v, 0.3),
-            Shape::Beaker(v, _) | Shape::Cone(v, _) => size(v, 0.3),
-            Shape::Box(v) => size(v, 0.5),
-            Shape::Warped(v, moves) => size(v, 0.5) && moves.iter().all(|m| size(m, 0.05)),
-        }
-    }
-}
+/// Scale of the small sizes of the ready-made cavities, m: over their whole range, 10 m (a
+/// drawn size `k / 32768 · 10`, so from 0.3 mm up).
+const SIZE: f64 = 10.0;
 
 #[derive(Arbitrary, Debug)]
 struct Scene {
@@ -202,34 +187,20 @@ impl Call {
     fn within(&self) -> bool {
         use Envelope as E;
         match *self {
-            Call::AddTap(at, _, [speed, rate], ..) => {
-                E::point(at, 1.0)
-                    && E::within(speed.get(5.0), E::SPEED)
-                    && E::within(rate.get(1e-4), E::FLOW_RATE)
-            }
-            Call::SetFlowRate(_, q) => E::within(q.get(1e-4), E::FLOW_RATE),
+            Call::AddTap(at, ..) => E::point(at, 1.0),
             Call::AddContainer(ref c) => {
-                c.shape.within()
-                    && E::point(c.position, 1.0)
-                    && E::within(c.max_extrapolation.get(0.2), E::OTHER)
+                E::point(c.position, 1.0) && E::within(c.max_extrapolation.get(0.2), E::OTHER)
             }
             Call::SetPose(_, p, _) | Call::FeedPose(_, _, p, _) => E::point(p, 1.0),
             Call::FeedTrack(_, ref rows) => rows
                 .iter()
                 .all(|r| r[1..4].iter().all(|n| E::within(n.get(1.0), E::COORDINATE))),
-            Call::Step(dt) => {
-                let dt = dt.get(0.5);
-                (E::STEP.0..=E::STEP.1).contains(&dt)
-            }
-            Call::RemoveTap(_) | Call::SetOpen(..) | Call::RemoveContainer(_) => true,
+            Call::Step(_)
+            | Call::SetFlowRate(..)
+            | Call::RemoveTap(_)
+            | Call::SetOpen(..)
+            | Call::RemoveContainer(_) => true,
         }
-    }
-}
-
-impl Scene {
-    fn within(&self) -> bool {
-        Envelope::within(self.join_distance.get(0.1), Envelope::OTHER)
-            && Envelope::within(self.spread.get(1.0), Envelope::OTHER)
     }
 }
 
@@ -244,28 +215,15 @@ fn pick<T: Copy>(items: &[T], i: u8) -> Option<T> {
     (!items.is_empty()).then(|| items[usize::from(i) % items.len()])
 }
 
-/// Dense particles a step of `dt` could leave in flight at most: those there, what the taps
-/// emit and all that the containers hold and could pour.
-fn dense_after(world: &World, dt: f64) -> f64 {
-    let emitted: f64 = world
-        .taps()
-        .filter(|(_, t)| t.params().open)
-        .map(|(_, t)| t.params().flow_rate * dt)
-        .sum();
-    let held: f64 = world.containers().map(|(_, c)| c.volume()).sum();
-    world.dense_particle_count() as f64 + (emitted + held) / world.params().dense_particle_volume()
-}
-
-/// Makes one call; `None` where it names nothing yet or is skipped for the dense budget.
+/// Makes one call; `None` where it names nothing yet.
 fn call(world: &mut World, ids: &mut Ids, call: &Call) -> Option<Result<(), PourError>> {
-    let dense = world.params().model == FallingModel::DenseParticles;
     Some(match *call {
         Call::AddTap(at, toward, [speed, rate], color, open) => world
             .add_tap(TapParams {
                 position: vec3(at, 1.0),
                 direction: vec3(toward, 1.0),
-                speed: speed.get32(5.0),
-                flow_rate: rate.get(1e-4),
+                speed: speed.get32(100.0),
+                flow_rate: rate.get(1e-2),
                 color: vec4(color, 1.0),
                 open,
                 ..TapParams::default()
@@ -273,7 +231,7 @@ fn call(world: &mut World, ids: &mut Ids, call: &Call) -> Option<Result<(), Pour
             .map(|id| ids.taps.push(id)),
         Call::RemoveTap(i) => world.remove_tap(pick(&ids.taps, i)?).map(drop),
         Call::SetOpen(i, open) => world.set_tap_open(pick(&ids.taps, i)?, open),
-        Call::SetFlowRate(i, q) => world.set_tap_flow_rate(pick(&ids.taps, i)?, q.get(1e-4)),
+        Call::SetFlowRate(i, q) => world.set_tap_flow_rate(pick(&ids.taps, i)?, q.get(1e-2)),
         Call::AddContainer(ref c) => c.shape.cavity().and_then(|cavity| {
             let cavity = Arc::new(cavity);
             let params = ContainerParams {
@@ -323,13 +281,7 @@ fn call(world: &mut World, ids: &mut Ids, call: &Call) -> Option<Result<(), Pour
                 .collect();
             world.feed_container_track(pick(&ids.containers, i)?, &rows)
         }
-        Call::Step(dt) => {
-            let dt = dt.get(0.5);
-            if dense && dense_after(world, dt) > DENSE_BUDGET {
-                return None;
-            }
-            world.step(dt).map(drop)
-        }
+        Call::Step(dt) => world.step(dt.get(1.0)).map(drop),
     })
 }
 
@@ -402,17 +354,18 @@ fn run(input: &Input) -> Option<World> {
         } else {
             FallingModel::KeyParticles
         },
-        join_distance: s.join_distance.get32(0.1),
-        particles_per_ml: s.particles_per_ml.get(50.0),
-        spread: s.spread.get32(1.0),
+        join_distance: s.join_distance.get32(1.0),
+        particles_per_ml: s.particles_per_ml.get(1e3),
+        spread: s.spread.get32(10.0),
         seed: s.seed,
+        max_particles: BUDGET,
         ..WorldParams::default()
     };
     let Ok(mut world) = World::new(params) else {
         return None;
     };
     let mut ids = Ids::default();
-    let mut within = s.within();
+    let mut within = true;
     let mut plausible = plausible::Plausible::default();
     for c in &input.calls {
         let before = world.clone();

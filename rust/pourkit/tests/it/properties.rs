@@ -339,9 +339,17 @@ fn color() -> impl Strategy<Value = Vec4> {
     (unit(), unit(), unit(), unit()).prop_map(|(r, g, b, a)| Vec4::new(r, g, b, a))
 }
 
-/// m³/s: shut, a picolitre a second, up to 100 mL/s.
+/// m³/s: shut, a picolitre a second, up to the largest flow accepted (10 L/s).
 fn flow_rate() -> impl Strategy<Value = f64> {
-    prop_oneof![1 => Just(0.0), 4 => log_uniform(1e-12, 1e-4)]
+    prop_oneof![1 => Just(0.0), 4 => log_uniform(1e-12, pourkit::limits::FLOW_RATE.max)]
+}
+
+/// Gravity: mostly Earth's, else any direction and any length up to the largest accepted.
+fn gravity() -> impl Strategy<Value = Vec3> {
+    let most = pourkit::limits::GRAVITY.max as f32;
+    let any = (vec3(-1.0..1.0, -1.0..1.0, -1.0..1.0), 0.0f32..=1.0)
+        .prop_map(move |(d, s)| d.normalize_or_zero() * s * most);
+    prop_oneof![3 => Just(WorldParams::default().gravity), 1 => any]
 }
 
 fn world_params() -> impl Strategy<Value = WorldParams> {
@@ -350,28 +358,44 @@ fn world_params() -> impl Strategy<Value = WorldParams> {
             FallingModel::KeyParticles,
             FallingModel::DenseParticles,
         ]),
-        log_uniform(1e-3, 0.2),
+        log_uniform(
+            pourkit::limits::JOIN_DISTANCE.min,
+            pourkit::limits::JOIN_DISTANCE.max,
+        ),
         // Few dense particles per mL keep a debug run fast; the rules do not depend on it.
         log_uniform(0.5, 20.0),
         prop_oneof![Just(0.0_f32), 0.0f32..0.5],
         any::<u64>(),
         any::<bool>(),
         prop::sample::select(vec![Delivery::Continuous, Delivery::Lumped]),
+        // The whole ranges of gravity and density; a particle budget that keeps a debug run
+        // fast at the largest flows and steps (and runs into it).
+        (
+            gravity(),
+            log_uniform(1.0, pourkit::limits::DENSITY.max),
+            1usize..20_000,
+        ),
     )
         .prop_map(
-            |(model, join_distance, particles_per_ml, spread, seed, still, delivery)| WorldParams {
-                model,
-                join_distance: join_distance as f32,
-                delivery,
-                particles_per_ml,
-                spread,
-                seed,
-                liquid: if still {
+            |(model, join_distance, particles_per_ml, spread, seed, still, delivery, more)| {
+                let (gravity, density, max_particles) = more;
+                let liquid = if still {
                     LiquidParams::still()
                 } else {
                     LiquidParams::default()
-                },
-                ..WorldParams::default()
+                };
+                WorldParams {
+                    model,
+                    join_distance: join_distance as f32,
+                    delivery,
+                    particles_per_ml,
+                    spread,
+                    seed,
+                    gravity,
+                    max_particles,
+                    liquid: LiquidParams { density, ..liquid },
+                    ..WorldParams::default()
+                }
             },
         )
 }
@@ -384,7 +408,7 @@ fn tap_params() -> impl Strategy<Value = TapParams> {
     (
         vec3(-0.3..0.3, 0.05..1.0, -0.3..0.3),
         direction,
-        0.0f32..3.0,
+        prop_oneof![3 => 0.0f32..3.0, 1 => 0.0f32..=pourkit::limits::SPEED.max as f32],
         flow_rate(),
         color(),
         prop::bool::weighted(0.8),
@@ -511,20 +535,22 @@ fn call() -> impl Strategy<Value = Op> {
     ]
 }
 
-/// `n` frame times, s: each anywhere in [1e-5, 0.5] (log-uniform), or a steady rate (any, or
-/// a display's 30–240 Hz) jittering up to tenfold either way, clamped to the same range.
+/// `n` frame times, s: each anywhere in the whole range of `dt`, [1e-6, 1] (log-uniform), or a
+/// steady rate (any, or a display's 30–240 Hz) jittering up to tenfold either way, clamped to
+/// the same range.
 fn frame_times(n: usize) -> impl Strategy<Value = Vec<f64>> {
+    use pourkit::limits::DT;
     let steady = |lo: f64, hi: f64| {
         (log_uniform(lo, hi), vec(-1.0f64..1.0, n)).prop_map(|(base, jitter)| {
             jitter
                 .into_iter()
-                .map(|j| (base * 10f64.powf(j)).clamp(1e-5, 0.5))
+                .map(|j| (base * 10f64.powf(j)).clamp(DT.min, DT.max))
                 .collect()
         })
     };
     prop_oneof![
-        vec(log_uniform(1e-5, 0.5), n),
-        steady(1e-5, 0.5),
+        vec(log_uniform(DT.min, DT.max), n),
+        steady(DT.min, DT.max),
         steady(1.0 / 240.0, 1.0 / 30.0),
     ]
 }
