@@ -70,7 +70,9 @@ def test_far_read_outs_are_absolute_and_arrays_relative_to_the_origin(tmp_path: 
         np.testing.assert_allclose(centres[0] - origin, centres[1], atol=1e-6)
         assert far.world.container(c).position[0] == pytest.approx(near.world.container(n).position[0] + at[0], abs=1e-6)
         assert far.world.level(c) == pytest.approx(near.world.level(n), abs=1e-6)
-    np.testing.assert_array_equal(far.world.key_particle_positions(), near.world.key_particle_positions())
+    # Relative to its origin, the far lab's falling liquid is where the near lab's is, to f32's
+    # rounding of the absolute track rows (a micrometre).
+    np.testing.assert_allclose(far.world.key_particle_positions(), near.world.key_particle_positions(), atol=1e-6)
     # The same picture, the camera moved with the lab.
     camera = render.Camera()
     moved = render.Camera(tuple(np.add(camera.position, at)), tuple(np.add(camera.target, at)), camera.fov_y_degrees)

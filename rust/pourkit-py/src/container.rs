@@ -51,7 +51,8 @@ fn segments_of(segments: Opt<'_, '_>) -> Result<u32> {
 
 #[pymethods]
 impl PyCavity {
-    /// A cylinder cup of `radius` and `height` (m), bottom at y = 0.
+    /// A cylinder cup of `radius` and `height` (m, each in [1e-4, 10]), bottom at y = 0;
+    /// `segments` in [3, 65536].
     #[staticmethod]
     #[pyo3(signature = (radius, height, segments = None), text_signature = "(radius, height, segments=64)")]
     fn cup(
@@ -91,7 +92,8 @@ impl PyCavity {
         ))
     }
 
-    /// A truncated cone (a flask when `top_radius < bottom_radius`).
+    /// A truncated cone (a flask when `top_radius < bottom_radius`): `top_radius` and `height`
+    /// in [1e-4, 10] m, `bottom_radius` in [0, 10] m.
     #[staticmethod]
     #[pyo3(
         signature = (bottom_radius, top_radius, height, segments = None),
@@ -109,7 +111,7 @@ impl PyCavity {
         wrap(Cavity::cone(bottom, top, height, segments_of(segments)?))
     }
 
-    /// An open box of `size` (m), x and z centred, y from 0.
+    /// An open box of `size` (m, each side in [1e-4, 10]), x and z centred, y from 0.
     #[staticmethod]
     #[pyo3(name = "box")]
     fn cuboid(size: &Bound<'_, PyAny>) -> Result<Self> {

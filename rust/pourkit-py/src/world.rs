@@ -50,17 +50,6 @@ fn widen(x: f32) -> f64 {
     x.to_string().parse().unwrap_or(f64::from(x))
 }
 
-/// A size argument of a mesh read-out: finite and positive.
-fn positive(argument: &str, value: f32) -> Result<()> {
-    if value > 0.0 && value.is_finite() {
-        Ok(())
-    } else {
-        Err(Error::value(format!(
-            "{argument} must be finite and greater than 0, got {value}"
-        )))
-    }
-}
-
 const MODELS: [&str; 2] = ["key_particles", "dense_particles"];
 const DELIVERIES: [&str; 2] = ["continuous", "lumped"];
 
@@ -208,6 +197,16 @@ impl PyWorld {
     /// ``break_up_length`` (radii) the break-up of unfed segments. ``origin`` (m, absolute) is
     /// what the float32 read-outs are relative to (None: the first tap or container placed sets
     /// it; see ``World.origin``). Every default is the core's (``World.defaults()``).
+    ///
+    /// Ranges (outside one, ``ValueError`` naming the keyword and the range): ``gravity``'s
+    /// length [0, 100] m/s², ``ground_height`` [-1e5, 1e5] m, ``join_distance`` [1e-4, 1] m,
+    /// ``particles_per_ml`` [1e-3, 1e6], ``spread`` [0, 10], ``slosh_damping`` [0, 10],
+    /// ``spin_up_time`` [1e-3, 1e6] s, ``density`` [1, 1e5] kg/m³, ``mixing_speed`` [1e-6, 100]
+    /// m/s, ``splash_threshold_speed`` [1e-3, 1000] m/s, ``splash_volume_fraction`` [0, 0.5],
+    /// ``splash_droplet_volume`` [1e-12, 1e-3] m³, ``splash_max_droplets`` [1, 64],
+    /// ``splash_speed_fraction`` [0, 2], ``splash_cone_slope`` [0, 10], ``break_up_length``
+    /// [1, 1000]. At most 1,000,000 particles are in flight: past that, liquid waits in its
+    /// outlet (the ledger stays exact).
     #[new]
     #[pyo3(
         signature = (
@@ -334,6 +333,7 @@ impl PyWorld {
                 enabled: args::opt_flag(break_up, "break_up")?.unwrap_or(db.enabled),
                 length: args::opt_real32(break_up_length, "break_up_length")?.unwrap_or(db.length),
             },
+            max_particles: d.max_particles,
         };
         let world = World::new(params)?;
         Ok(Self {
@@ -599,7 +599,8 @@ impl PyWorld {
     ///
     /// ``direction`` (default straight down) is normalised; ``color`` is linear RGBA in [0, 1]
     /// (default pale blue, alpha 0.5); ``species`` maps registered species to their concentration,
-    /// amount per m³.
+    /// amount per m³. Ranges: ``speed`` [0, 100] m/s, ``flow_rate`` [0, 0.01] m³/s, each
+    /// concentration [0, 1e12].
     #[pyo3(
         signature = (
             position,
@@ -679,7 +680,7 @@ impl PyWorld {
         Ok(self.read(py, |w| w.tap(id).map(|t| t.params().open))??)
     }
 
-    /// Sets what ``tap`` emits, m³/s (finite, >= 0; 0 emits nothing).
+    /// Sets what ``tap`` emits, m³/s, in [0, 0.01] (0 emits nothing).
     fn set_tap_flow_rate(
         &self,
         py: Python<'_>,
@@ -725,7 +726,8 @@ impl PyWorld {
         self.set_tap_flow_rate(py, tap, flow_rate)
     }
 
-    /// Advances by ``dt`` seconds (any positive, finite length). Runs with the GIL released, so
+    /// Advances by ``dt`` seconds, in [1e-6, 1] (``ValueError`` naming ``dt`` outside; take a
+    /// longer gap as several steps). Runs with the GIL released, so
     /// other Python threads (and other worlds) run meanwhile; the colour function, if set, is
     /// called after, with the GIL.
     fn step(&self, py: Python<'_>, dt: &Bound<'_, PyAny>) -> Result<PyStepStats> {
@@ -869,7 +871,9 @@ impl PyWorld {
         Ok(convert::vec4_array(py, state.world.dense_particle_colors()))
     }
 
-    /// The envelope mesh of every segment of falling liquid: (segment id, mesh) pairs.
+    /// The envelope mesh of every segment of falling liquid: (segment id, mesh) pairs. ``sides``
+    /// in [3, 256], ``rings_between`` and ``cap_rings`` in [0, 64]; more than 2**23 vertices
+    /// raises ``MemoryError``.
     #[pyo3(
         signature = (sides = None, rings_between = None, cap_rings = None),
         text_signature = "($self, sides=12, rings_between=4, cap_rings=3)"
@@ -882,8 +886,10 @@ impl PyWorld {
         cap_rings: Opt<'_, '_>,
     ) -> Result<Vec<(u64, PyMesh)>> {
         let params = envelope_params(sides, rings_between, cap_rings)?;
-        params.validate()?;
-        let meshes = self.read(py, |w| pourkit::scene::world_envelopes(w, &params))?;
+        let meshes = self.read(py, |w| {
+            pourkit::scene::check_envelopes(w, &params)
+                .map(|()| pourkit::scene::world_envelopes(w, &params))
+        })??;
         Ok(meshes
             .into_iter()
             .map(|(id, m)| (id.0, PyMesh(m)))
@@ -902,14 +908,15 @@ impl PyWorld {
         cap_rings: Opt<'_, '_>,
     ) -> Result<PyMesh> {
         let params = envelope_params(sides, None, cap_rings)?;
-        params.validate()?;
+        self.read(py, |w| pourkit::scene::check_envelopes(w, &params))??;
         Ok(PyMesh(self.read(py, |w| {
             pourkit::scene::world_droplets(w, &params)
         })?))
     }
 
     /// The liquid held by `container` as a closed mesh in world coordinates (empty when it is
-    /// empty); its free surface is triangulated with edges about `surface_spacing` m.
+    /// empty); its free surface is triangulated with edges about `surface_spacing` m, in
+    /// [1e-4, 10].
     #[pyo3(
         signature = (container, surface_spacing = None),
         text_signature = "($self, container, surface_spacing=0.005)"
@@ -923,13 +930,13 @@ impl PyWorld {
         let id = self.container_id(container)?;
         let spacing = args::opt_real32(surface_spacing, "surface_spacing")?
             .unwrap_or(SceneParams::default().surface_spacing);
-        positive("surface_spacing", spacing)?;
+        pourkit::limits::SURFACE_SPACING.check32(spacing)?;
         let state = self.lock(py)?;
         let c = state.world.container(id)?;
         Ok(PyMesh(pourkit::meshing::container_liquid(c, spacing)))
     }
 
-    /// The glass of `container`: a closed wall `thickness` m thick around its cavity, in world
+    /// The glass of `container`: a closed wall `thickness` m (in [1e-5, 1]) thick around its cavity, in world
     /// coordinates (or the container's own frame with `local=True`); `color` is linear RGBA in
     /// [0, 1].
     #[pyo3(
@@ -947,7 +954,7 @@ impl PyWorld {
         let id = self.container_id(container)?;
         let d = SceneParams::default();
         let thickness = args::opt_real32(thickness, "thickness")?.unwrap_or(d.glass_thickness);
-        positive("thickness", thickness)?;
+        pourkit::limits::GLASS_THICKNESS.check32(thickness)?;
         let color = match color {
             Some(c) => args::rgba(c, "color")?,
             None => d.glass_color.to_array(),
@@ -1045,7 +1052,8 @@ impl PyWorld {
             .collect())
     }
 
-    /// Dense particles as small closed spheres of `radius` (m).
+    /// Dense particles as small closed spheres of `radius` (m, in [1e-5, 1]), icospheres of
+    /// `subdivisions` in [0, 6]; more than 2**23 vertices in all raises ``MemoryError``.
     #[pyo3(
         signature = (radius = None, subdivisions = None),
         text_signature = "($self, radius=0.00125, subdivisions=1)"
@@ -1058,24 +1066,15 @@ impl PyWorld {
     ) -> Result<PyMesh> {
         let radius =
             args::opt_real32(radius, "radius")?.unwrap_or(SceneParams::default().particle_radius);
-        positive("radius", radius)?;
         let subdivisions = args::opt_count(subdivisions, "subdivisions")?.unwrap_or(1);
-        let (positions, colors): (Vec<Vec3>, Vec<Vec4>) = self.read(py, |w| {
-            (
-                w.dense_particle_positions().collect(),
-                w.dense_particle_colors().collect(),
-            )
-        })?;
-        Ok(PyMesh(pourkit::envelope::spheres(
-            &positions,
-            &colors,
-            radius,
-            subdivisions,
-        )))
+        let mesh = self.read(py, |w| {
+            pourkit::scene::dense_particle_spheres(w, radius, subdivisions)
+        })??;
+        Ok(PyMesh(mesh))
     }
 
-    /// Dense particles as the seed's camera-facing squares of side `size` (m), facing
-    /// `camera` (x, y, z, m).
+    /// Dense particles as the seed's camera-facing squares of side `size` (m, in [1e-5, 1]),
+    /// facing `camera` (x, y, z, m, absolute); more than 2**23 vertices raises ``MemoryError``.
     #[pyo3(
         signature = (camera, size = None),
         text_signature = "($self, camera, size=0.0025)"
@@ -1087,21 +1086,11 @@ impl PyWorld {
         size: Opt<'_, '_>,
     ) -> Result<PyMesh> {
         let size = args::opt_real32(size, "size")?.unwrap_or(0.0025);
-        positive("size", size)?;
         let camera = DVec3::from_array(args::point(camera, "camera")?);
-        if !camera.is_finite() {
-            return Err(Error::value(format!("camera must be finite, got {camera}")));
-        }
-        let (camera, positions, colors): (Vec3, Vec<Vec3>, Vec<Vec4>) = self.read(py, |w| {
-            (
-                w.to_local(camera),
-                w.dense_particle_positions().collect(),
-                w.dense_particle_colors().collect(),
-            )
-        })?;
-        Ok(PyMesh(pourkit::envelope::billboards(
-            &positions, &colors, camera, size,
-        )))
+        let mesh = self.read(py, |w| {
+            pourkit::scene::dense_particle_billboards(w, w.to_local(camera), size)
+        })??;
+        Ok(PyMesh(mesh))
     }
 
     /// Where the world's liquid is, m³: initial + emitted = held + falling + spilled.

@@ -9,6 +9,7 @@ mod far;
 mod generation;
 mod hard_cases;
 mod ledger;
+mod limits;
 mod liquid_motion;
 mod plausible;
 mod pouring;
