@@ -45,7 +45,8 @@ _Array = NDArray[np.floating] | NDArray[np.integer] | list[list[float]] | list[l
 
 @final
 class ContainerId:
-    """A handle to a container of a world; valid until the container is removed."""
+    """A handle to a container of a world; valid in that world until the container is removed
+    (another world refuses it with ``KeyError``)."""
 
     def __eq__(self, value: object, /) -> bool: ...
     def __hash__(self) -> int: ...
@@ -117,7 +118,8 @@ class OneEuroFilter:
 
 @final
 class TapId:
-    """A handle to a tap of a world; valid until the tap is removed."""
+    """A handle to a tap of a world; valid in that world until the tap is removed (another world
+    refuses it with ``KeyError``)."""
 
     def __eq__(self, value: object, /) -> bool: ...
     def __hash__(self) -> int: ...
@@ -366,9 +368,11 @@ class World:
     ) -> None:
         """Shows each container's liquid in ``function(concentrations)`` (r, g, b, a in [0, 1])
         instead of its RGB mix; called now and after each step for each container holding
-        liquid whose concentrations changed. Display only. If it raises (or returns a bad
-        colour), ``step`` raises that after the physics step completed, with no shown colour
-        changed; the next step asks again. ``None`` shows the RGB mix again."""
+        liquid whose concentrations changed, with the world free to read (``world.volume(c)``
+        inside works). Display only. ``function`` must be callable, or ``None`` to show the RGB
+        mix again; else ``TypeError`` and the old function stays. If it raises (or returns a
+        bad colour), ``step`` raises that after the physics step completed, with no shown
+        colour changed; the next step asks again."""
     @property
     def time(self) -> float:
         """Simulated time, s."""
@@ -424,7 +428,9 @@ class World:
         """Deprecated: ``set_tap_flow_rate(tap, flow_rate)``."""
     def step(self, dt: float) -> StepStats:
         """Advances by ``dt`` seconds, in [1e-6, 1] (``ValueError`` naming ``dt`` outside; take a
-        longer gap as several steps); returns what the step did."""
+        longer gap as several steps); returns what the step did. Runs with the GIL released, so
+        other Python threads (and other worlds) run meanwhile; the colour function, if set, is
+        called after, with the GIL."""
     @property
     def key_particle_count(self) -> int:
         """Key particles in flight in segments (splash droplets not counted)."""

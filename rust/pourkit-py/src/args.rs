@@ -305,7 +305,7 @@ fn as_wide<T: numpy::Element + Copy + Into<i128>>(
 fn index_entries(
     value: &Bound<'_, PyAny>,
     argument: &str,
-    what: &str,
+    (what, of): (&str, &str),
     bound: usize,
 ) -> Result<(Vec<u32>, Vec<usize>)> {
     let expected = format!("an array of integer {what} indices");
@@ -328,7 +328,7 @@ fn index_entries(
                 .filter(|&i| (i as usize) < bound)
                 .ok_or_else(|| {
                     Error::value(format!(
-                        "{argument} entry {k} names {what} {i}, but there are {bound} {what}s \
+                        "{argument} entry {k} names {what} {i}, but {of} has {bound} rows \
                          (indices 0 to {})",
                         bound.saturating_sub(1)
                     ))
@@ -344,7 +344,7 @@ pub(crate) fn triangles(
     argument: &str,
     vertices: usize,
 ) -> Result<Vec<[u32; 3]>> {
-    let (entries, shape) = index_entries(value, argument, "vertex", vertices)?;
+    let (entries, shape) = index_entries(value, argument, ("vertex", "vertices"), vertices)?;
     check_rows(&shape, argument, 3, "vertex indices of each triangle")?;
     Ok(entries
         .chunks_exact(3)
@@ -358,7 +358,7 @@ pub(crate) fn face_indices(
     argument: &str,
     faces: usize,
 ) -> Result<Vec<u32>> {
-    let (entries, shape) = index_entries(value, argument, "face", faces)?;
+    let (entries, shape) = index_entries(value, argument, ("face", "faces"), faces)?;
     if shape.len() != 1 {
         return Err(Error::value(format!(
             "{argument} must be a 1-D list of face indices, got shape {shape:?}"

@@ -85,7 +85,10 @@ pub(crate) fn render_image<'py>(
     let world = world.get();
     let (position, target) = {
         let state = world.lock(py)?;
-        (state.world.to_local(position), state.world.to_local(target))
+        (
+            state.world.checked_local("position", position)?,
+            state.world.checked_local("target", target)?,
+        )
     };
     let camera = Camera {
         position,

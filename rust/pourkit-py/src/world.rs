@@ -1021,7 +1021,9 @@ impl PyWorld {
         let ground_centre = match ground_centre {
             Some(c) => {
                 let [x, z] = args::reals::<2>(c, "ground_centre", "x, z")?;
-                let local = self.read(py, |w| w.to_local(DVec3::new(x, 0.0, z)))?;
+                let local = self.read(py, |w| {
+                    w.checked_local("ground_centre", DVec3::new(x, 0.0, z))
+                })??;
                 Vec2::new(local.x, local.z)
             }
             None => d.ground_centre,
@@ -1088,7 +1090,8 @@ impl PyWorld {
         let size = args::opt_real32(size, "size")?.unwrap_or(0.0025);
         let camera = DVec3::from_array(args::point(camera, "camera")?);
         let mesh = self.read(py, |w| {
-            pourkit::scene::dense_particle_billboards(w, w.to_local(camera), size)
+            w.checked_local("camera", camera)
+                .and_then(|camera| pourkit::scene::dense_particle_billboards(w, camera, size))
         })??;
         Ok(PyMesh(mesh))
     }
@@ -1205,7 +1208,10 @@ impl PyWorld {
     ) -> Result<()> {
         let id = self.container_id(container)?;
         let (p, q) = pose_of(Some(position), rotation)?;
-        Ok(self.write(py, |w| w.set_container_pose(id, w.to_local(p), q))??)
+        Ok(self.write(py, |w| {
+            w.checked_local("position", p)
+                .and_then(|p| w.set_container_pose(id, p, q))
+        })??)
     }
 
     /// Feeds one timestamped tracker sample (``time`` s, ``position`` m, ``rotation``
@@ -1225,7 +1231,10 @@ impl PyWorld {
         let id = self.container_id(container)?;
         let time = args::real(time, "time")?;
         let (p, q) = pose_of(Some(position), rotation)?;
-        Ok(self.write(py, |w| w.feed_container_pose(id, time, w.to_local(p), q))??)
+        Ok(self.write(py, |w| {
+            w.checked_local("position", p)
+                .and_then(|p| w.feed_container_pose(id, time, p, q))
+        })??)
     }
 
     /// Feeds a (T, 8) track: rows t, x, y, z, qx, qy, qz, qw (see pourkit.load_track_csv); any

@@ -58,11 +58,11 @@ pub enum PourError {
     #[error("unknown container {0}")]
     UnknownContainer(ContainerId),
     /// No species of this name (or index) is registered in this world.
-    #[error("unknown species {0:?}")]
+    #[error("no species named {0:?} is registered (World.add_species registers one)")]
     UnknownSpecies(String),
     /// A species could not be registered: its name is taken or empty, or the world already
     /// has [`MAX_SPECIES`](crate::MAX_SPECIES).
-    #[error("bad species {name:?}: {reason}")]
+    #[error("species name {name:?} refused: {reason}")]
     BadSpecies {
         /// The name asked for.
         name: String,
@@ -71,7 +71,7 @@ pub enum PourError {
     },
     /// A cavity mesh was refused: not watertight, inconsistently oriented, degenerate, or
     /// without an opening. `reason` says which and where (a vertex, edge or face index).
-    #[error("bad cavity mesh: {reason}")]
+    #[error("bad cavity mesh (vertices, faces): {reason}")]
     BadMesh {
         /// What is wrong, with the indices involved.
         reason: String,
@@ -104,6 +104,14 @@ pub enum PourError {
         asked: u64,
         /// The limit.
         limit: u64,
+    },
+    /// A hole of a container was refused (its index in `holes`); nothing was added.
+    #[error("holes[{index}]: {error}")]
+    InHole {
+        /// The 0-based index in `holes`.
+        index: usize,
+        /// Why it was refused.
+        error: Box<PourError>,
     },
     /// A row of a recorded track was refused; nothing of the track was applied.
     #[error("track row {row}: {error}")]

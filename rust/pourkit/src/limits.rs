@@ -77,6 +77,17 @@ impl Range {
         }
     }
 
+    /// As [`check`](Self::check) for each coordinate of an absolute point, naming `argument`.
+    ///
+    /// # Errors
+    /// [`PourError::NotFinite`] or [`PourError::OutOfRange`], naming `argument`.
+    pub fn check_point(&self, argument: &'static str, point: glam::DVec3) -> Result<(), PourError> {
+        for value in point.to_array() {
+            self.check_as(argument, value)?;
+        }
+        Ok(())
+    }
+
     /// As [`check`](Self::check) for a count.
     ///
     /// # Errors
@@ -359,9 +370,39 @@ pub const GROUND_SIZE: Range = Range {
     ..range("ground_size", (1e-3, 1e6), "m", "a tile to a plain")
 };
 
+/// Each coordinate of an absolute position (a tap, a container's pose, a tracker sample, the
+/// world's origin, a camera).
+pub const POSITION: Range = Range {
+    keywords: "each coordinate of a `position` (taps, containers, poses, track rows), `origin`, a camera",
+    ..range(
+        "position",
+        (-1e7, 1e7),
+        "m",
+        "anywhere within one and a half Earth radii of the world's zero",
+    )
+};
+/// Time of a fed tracker sample.
+pub const POSE_TIME: Range = Range {
+    keywords: "`time` (`feed_pose`), a track row's `t`",
+    ..range("time", (-1e9, 1e9), "s", "±31 years: any session's clock")
+};
+/// How long a late track is extrapolated.
+pub const MAX_EXTRAPOLATION: Range = Range {
+    keywords: "`max_extrapolation` (`add_container`)",
+    ..range(
+        "max_extrapolation",
+        (0.0, 10.0),
+        "s",
+        "none to a tracker gone for 10 s",
+    )
+};
+
 /// Every range, for the README's table (a test checks it lists each).
 pub const RANGES: &[Range] = &[
     DT,
+    POSITION,
+    POSE_TIME,
+    MAX_EXTRAPOLATION,
     GRAVITY,
     GROUND_HEIGHT,
     JOIN_DISTANCE,

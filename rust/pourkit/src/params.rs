@@ -103,9 +103,7 @@ impl WorldParams {
     pub fn validate(&self) -> Result<(), PourError> {
         error::finite_vec("gravity", &self.gravity.to_array())?;
         if let Some(origin) = self.origin {
-            for value in origin.to_array() {
-                error::finite("origin", value)?;
-            }
+            limits::POSITION.check_point("origin", origin)?;
         }
         let g = self.gravity.to_array().map(f64::from);
         limits::GRAVITY.check((g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt())?;

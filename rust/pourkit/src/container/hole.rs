@@ -33,9 +33,9 @@ impl Hole {
 
     /// The hole checked, its normal of unit length.
     pub(crate) fn validated(self) -> Result<Self, PourError> {
-        error::finite_vec("hole centre", &self.centre.to_array())?;
-        crate::limits::SIZE.check32_as("hole radius", self.radius)?;
-        let normal = crate::params::unit_direction("hole normal", self.normal)?;
+        error::finite_vec("centre", &self.centre.to_array())?;
+        crate::limits::SIZE.check32(self.radius)?;
+        let normal = crate::params::unit_direction("normal", self.normal)?;
         Ok(Self { normal, ..self })
     }
 

@@ -44,7 +44,7 @@ impl TrackParams {
         if let Some(filter) = &self.filter {
             filter.validate()?;
         }
-        error::non_negative("max_extrapolation", self.max_extrapolation)?;
+        crate::limits::MAX_EXTRAPOLATION.check(self.max_extrapolation)?;
         Ok(())
     }
 }
@@ -121,7 +121,7 @@ impl PoseTrack {
     /// [`PourError::ZeroQuaternion`]. Everything is checked first: an error leaves the track
     /// exactly as it was.
     pub fn push(&mut self, time: f64, position: Vec3, rotation: Quat) -> Result<(), PourError> {
-        error::finite("time", time)?;
+        crate::limits::POSE_TIME.check(time)?;
         self.check_after_last(time)?;
         let pose = Pose::try_new(position, rotation)?;
         self.apply(time, pose);
@@ -285,7 +285,7 @@ impl PoseTrack {
 
 /// A row `(t, x, y, z, qx, qy, qz, qw)` checked as a sample after `last` (s).
 fn sample_from_row(values: &[f64; 8], last: Option<f64>) -> Result<Sample, PourError> {
-    let time = error::finite("time", values[0])?;
+    let time = crate::limits::POSE_TIME.check(values[0])?;
     if let Some(last) = last.filter(|&last| time < last) {
         return Err(PourError::TimeBackwards { time, last });
     }

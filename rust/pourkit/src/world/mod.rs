@@ -218,8 +218,10 @@ impl World {
     /// placement fixes an origin not yet fixed (see [`WorldParams::origin`]).
     ///
     /// # Errors
-    /// As [`add_tap`](Self::add_tap) (a position not finite is `NotFinite`).
+    /// As [`add_tap`](Self::add_tap); a coordinate not finite is `NotFinite`, one outside
+    /// [`limits::POSITION`](crate::limits::POSITION) `OutOfRange`.
     pub fn add_tap_at(&mut self, position: DVec3, params: TapParams) -> Result<TapId, PourError> {
+        crate::limits::POSITION.check_point("position", position)?;
         let origin = self.origin.chosen_for(position);
         let position = origin.to_local(position);
         self.add_tap_in(origin, TapParams { position, ..params })
@@ -252,6 +254,21 @@ impl World {
     #[must_use]
     pub fn to_absolute(&self, local: Vec3) -> DVec3 {
         self.origin.to_absolute(local)
+    }
+
+    /// `absolute` (m) as a local position, checked first: what the bindings give
+    /// [`set_container_pose`](Self::set_container_pose) and the like.
+    ///
+    /// # Errors
+    /// [`PourError::NotFinite`] or [`PourError::OutOfRange`] naming `argument` for a coordinate
+    /// outside [`limits::POSITION`](crate::limits::POSITION).
+    pub fn checked_local(
+        &self,
+        argument: &'static str,
+        absolute: DVec3,
+    ) -> Result<Vec3, PourError> {
+        crate::limits::POSITION.check_point(argument, absolute)?;
+        Ok(self.to_local(absolute))
     }
 
     /// A local height (e.g. [`Container::level_height`]), absolute, m.
@@ -365,6 +382,7 @@ impl World {
         position: DVec3,
         params: ContainerParams,
     ) -> Result<ContainerId, PourError> {
+        crate::limits::POSITION.check_point("position", position)?;
         let origin = self.origin.chosen_for(position);
         let pose = Pose {
             position: origin.to_local(position),
@@ -524,6 +542,14 @@ impl World {
         id: ContainerId,
         rows: &[[f64; 8]],
     ) -> Result<(), PourError> {
+        for (row, r) in rows.iter().enumerate() {
+            crate::limits::POSITION
+                .check_point("position", DVec3::new(r[1], r[2], r[3]))
+                .map_err(|error| PourError::InTrack {
+                    row,
+                    error: Box::new(error),
+                })?;
+        }
         let o = self.origin.at();
         let rows = if o == DVec3::ZERO {
             Cow::Borrowed(rows)

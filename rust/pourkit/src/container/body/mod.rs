@@ -233,7 +233,13 @@ impl Container {
         let holes = params
             .holes
             .iter()
-            .map(|h| h.validated())
+            .enumerate()
+            .map(|(index, h)| {
+                h.validated().map_err(|error| PourError::InHole {
+                    index,
+                    error: Box::new(error),
+                })
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let container = Self {
             name: params.name,
