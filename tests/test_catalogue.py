@@ -11,6 +11,7 @@ honest (the README quotes the counts it prints with ``-s``).
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
@@ -399,7 +400,9 @@ def test_the_catalogue_is_large() -> None:
 def test_bad_input_is_refused_by_name_and_changes_nothing(bad: Bad) -> None:
     lab, twin = make_lab(), make_lab()
     before = snapshot(lab.world)
-    with pytest.raises(bad.error) as caught:
+    with pytest.raises(bad.error) as caught, warnings.catch_warnings():
+        # A unit warning (an allowed but unusual value on the way) is not what this checks.
+        warnings.simplefilter("ignore", pourkit.UnitWarning)
         bad.call(lab)
     message = str(caught.value)
     assert bad.names in message, message

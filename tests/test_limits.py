@@ -15,6 +15,10 @@ from conftest import snapshot
 import pourkit
 from pourkit.playback import MAX_FRAMES
 
+# These draw values across whole ranges, unusual ones included: a unit warning on the way is
+# what tests/test_conventions.py checks, not what these do.
+pytestmark = pytest.mark.filterwarnings("ignore::pourkit.UnitWarning")
+
 
 Model = Literal["key_particles", "dense_particles"]
 

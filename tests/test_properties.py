@@ -28,6 +28,10 @@ from hypothesis import strategies as st
 
 import pourkit
 
+# These draw values across whole ranges, unusual ones included: a unit warning on the way is
+# what tests/test_conventions.py checks, not what these do.
+pytestmark = pytest.mark.filterwarnings("ignore::pourkit.UnitWarning")
+
 NAN, INF = math.nan, math.inf
 Vec3 = tuple[float, float, float]
 Quat = tuple[float, float, float, float]

@@ -24,6 +24,7 @@ from pourkit._core import (
     OneEuroFilter,
     StepStats,
     TapId,
+    UnitWarning,
     World,
     __version__,
 )
@@ -50,6 +51,7 @@ __all__ = [
     "OneEuroFilter",
     "StepStats",
     "TapId",
+    "UnitWarning",
     "World",
     "__version__",
     "export_animation",

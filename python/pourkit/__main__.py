@@ -1,15 +1,22 @@
 """Command line: ``python -m pourkit demo`` runs the demo scene (see :mod:`pourkit.demo`)."""
 
+
 from __future__ import annotations
 
 import argparse
 import sys
 from pathlib import Path
 
+#: What ``--help`` prints above the commands: plain text, as a terminal shows it.
+DESCRIPTION = "pourkit: liquid poured by hand. Run a command; 'pourkit COMMAND --help' says more."
+
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="pourkit", description=__doc__)
-    commands = parser.add_subparsers(dest="command", required=True)
+    from pourkit import __version__
+
+    parser = argparse.ArgumentParser(prog="pourkit", description=DESCRIPTION)
+    parser.add_argument("--version", action="version", version=f"pourkit {__version__}")
+    commands = parser.add_subparsers(dest="command", required=True, title="commands")
     demo = commands.add_parser("demo", help="run the lab scene with both models and print the figures")
     demo.add_argument("--seconds", type=float, default=10.0, help="simulated time (default 10)")
     demo.add_argument("--hz", type=float, default=60.0, help="frames per second (default 60)")

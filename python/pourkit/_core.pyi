@@ -1,7 +1,7 @@
 """Type stub of the compiled core (checked against the module by mypy's stubtest)."""
 
 from collections.abc import Callable, Sequence
-from typing import Literal, final
+from typing import Any, Literal, Protocol, final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -15,6 +15,7 @@ __all__ = [
     "OneEuroFilter",
     "StepStats",
     "TapId",
+    "UnitWarning",
     "World",
     "__version__",
     "render_image",
@@ -39,7 +40,17 @@ def render_image(
 
 _Vec3 = tuple[float, float, float] | list[float] | NDArray[np.floating]
 _Rgba = tuple[float, float, float, float] | list[float] | NDArray[np.floating]
-_Quat = tuple[float, float, float, float] | list[float] | NDArray[np.floating]
+class _AsQuat(Protocol):
+    """A rotation object that gives its (x, y, z, w) quaternion, e.g. SciPy's ``Rotation``."""
+
+    def as_quat(self) -> Any: ...
+
+_Quat = tuple[float, float, float, float] | list[float] | NDArray[np.floating] | _AsQuat
+
+class UnitWarning(UserWarning):
+    """A value that is allowed but so unusual it is likely a unit mistake (mL/s given as m³/s,
+    cm as m, a scalar-first quaternion). Silence with
+    ``warnings.filterwarnings('ignore', category=pourkit.UnitWarning)``."""
 _Role = Literal["ground", "glass", "held_liquid", "stream", "droplets", "dense_particles"]
 _Array = NDArray[np.floating] | NDArray[np.integer] | list[list[float]] | list[list[int]]
 
@@ -491,7 +502,7 @@ class World:
         holes: Sequence[tuple[_Vec3, _Vec3, float]] | None = None,
     ) -> ContainerId:
         """Adds a container of ``cavity`` (a shape: ``pourkit.Cup(...)`` and the like) at
-        ``position`` (m) and ``rotation`` (quaternion x, y, z, w; default identity) holding
+        ``position`` (m) and ``rotation`` (quaternion x, y, z, w, scalar last; or a SciPy ``Rotation``; default identity) holding
         ``volume`` m³ of liquid of ``color``. ``filter`` smooths fed poses;
         ``max_extrapolation`` (s, default 0.05) is how long a late track is extrapolated.
         ``holes``: up to 4 round holes in its wall, each ``(centre, normal, radius)`` in the
@@ -501,11 +512,16 @@ class World:
     def containers(self) -> list[ContainerId]:
         """The containers of the world, in the order they were added."""
     def set_pose(self, container: ContainerId, position: _Vec3, rotation: _Quat = ...) -> None:
-        """Moves the container there during the next step (fed samples are dropped)."""
+        """Moves the container to ``position`` (m, absolute) and ``rotation`` (quaternion x, y,
+        z, w, scalar last, or a SciPy ``Rotation``) during the next step (fed samples are
+        dropped); ``pose()`` reads the new pose after that step."""
     def feed_pose(self, container: ContainerId, time: float, position: _Vec3, rotation: _Quat = ...) -> None:
-        """Feeds one timestamped tracker sample; the world interpolates to its step times."""
+        """Feeds one timestamped tracker sample (``time`` s, ``position`` m, ``rotation``
+        quaternion x, y, z, w or a SciPy ``Rotation``); the world interpolates to its step
+        times."""
     def feed_track(self, container: ContainerId, track: NDArray[np.float64]) -> None:
-        """Feeds a (T, 8) track: rows t, x, y, z, qx, qy, qz, qw (see pourkit.load_track_csv)."""
+        """Feeds a (T, 8) track: rows t, x, y, z, qx, qy, qz, qw (scalar last; see
+        pourkit.load_track_csv); any real dtype, a list of rows or a non-contiguous array."""
     def container(self, container: ContainerId) -> ContainerState:
         """``container`` now as one frozen ``ContainerState``: volume, level, capacity, mass, centre
         of mass, liquid force, surface normal, slosh frequency, swirl rate, colour, pose and

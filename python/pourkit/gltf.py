@@ -178,14 +178,34 @@ def _unique(name: str, taken: dict[str, Kind]) -> str:
     return candidate
 
 
+def _save(gltf: pygltflib.GLTF2, path: Path) -> None:
+    """Writes binary glTF for ``.glb``, glTF JSON with its buffer embedded (a data URI) for
+    ``.gltf``; any other suffix is refused before anything is written."""
+    suffix = path.suffix.lower()
+    if suffix == ".glb":
+        gltf.save_binary(str(path))
+    elif suffix == ".gltf":
+        gltf.convert_buffers(pygltflib.BufferFormat.DATAURI)
+        gltf.save_json(str(path))
+    else:
+        raise ValueError(f"path must end in .glb (binary glTF) or .gltf (glTF JSON), got {str(path)!r}")
+
+
+def _check_suffix(path: Path) -> None:
+    if path.suffix.lower() not in (".glb", ".gltf"):
+        raise ValueError(f"path must end in .glb (binary glTF) or .gltf (glTF JSON), got {str(path)!r}")
+
+
 def export_gltf(world: pourkit.World, path: str | PathLike[str], options: MeshOptions | None = None) -> Path:
     """Writes the scene now (the core's, as the renderer draws it: ground, glass, held liquid,
-    streams, droplets, particles) as GLB."""
+    streams, droplets, particles): binary glTF for a ``.glb`` path, glTF JSON (buffer
+    embedded) for ``.gltf``."""
     path = Path(path)
+    _check_suffix(path)
     glb, kinds = _scene(scene_meshes(world, options))
     gltf = _with_materials(glb, kinds)
     _at_origin(gltf, world.origin)
-    gltf.save_binary(str(path))
+    _save(gltf, path)
     return path
 
 
@@ -229,8 +249,10 @@ def export_animation(
     options: MeshOptions | None = None,
     progress: bool = True,
 ) -> Path:
-    """Steps ``world`` for ``seconds`` and writes the whole run as one GLB that plays."""
+    """Steps ``world`` for ``seconds`` and writes the whole run as one file that plays (GLB for
+    ``.glb``, glTF JSON for ``.gltf``)."""
     path = Path(path)
+    _check_suffix(path)
     containers = world.containers()
     glass_local = {c: world.glass_mesh(c, thickness=(options or MeshOptions()).glass_thickness, local=True) for c in containers}
     poses: dict[pourkit.ContainerId, list[tuple[NDArray[np.float32], NDArray[np.float32]]]] = {c: [] for c in containers}
@@ -253,7 +275,7 @@ def export_animation(
     gltf = _with_materials(glb, kinds)
     _animate(gltf, times, {f"{world.container_name(c)} glass": poses[c] for c in containers}, len(frames))
     _at_origin(gltf, world.origin)
-    gltf.save_binary(str(path))
+    _save(gltf, path)
     return path
 
 

@@ -7,6 +7,8 @@ lavapipe) and reused; :func:`adapter` says which one drew, so every figure can s
 
 from __future__ import annotations
 
+import os
+import tempfile
 from dataclasses import dataclass
 from os import PathLike
 from pathlib import Path
@@ -34,8 +36,17 @@ class Camera:
 WHITE = (1.0, 1.0, 1.0, 1.0)
 
 
+def _quiet_loader() -> None:
+    """Mesa's Vulkan loader prints ``error: XDG_RUNTIME_DIR is invalid or not set`` on every
+    device it makes when the variable is missing (a pip user's shell often has none): give it a
+    private folder of its own, as a login session would."""
+    if not os.environ.get("XDG_RUNTIME_DIR"):
+        os.environ["XDG_RUNTIME_DIR"] = tempfile.mkdtemp(prefix="pourkit-runtime-")
+
+
 def adapter() -> str:
     """The adapter that draws, e.g. ``llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)``."""
+    _quiet_loader()
     return _core.renderer_adapter()
 
 
@@ -49,6 +60,7 @@ def render_image(
     """The world now as an (height, width, 4) RGBA8 array (moved out of Rust, not copied)."""
     c = camera or Camera()
     width, height = size
+    _quiet_loader()
     return _core.render_image(world, c.position, c.target, c.fov_y_degrees, width, height, particle_size, background)
 
 

@@ -134,6 +134,37 @@ pub(crate) fn quat(value: &Bound<'_, PyAny>, argument: &str) -> Result<[f32; 4]>
     reals32::<4>(value, argument, "x, y, z, w")
 }
 
+/// A rotation: a quaternion (x, y, z, w: the scalar last, as glTF and SciPy write it) or a
+/// `scipy.spatial.transform.Rotation` (anything with `as_quat()`). The quaternion (1, 0, 0, 0)
+/// is a half turn about x here; written scalar-first (MuJoCo's order) it means no turn, so it
+/// warns with a [`UnitWarning`](crate::errors::UnitWarning).
+pub(crate) fn rotation(
+    py: Python<'_>,
+    value: &Bound<'_, PyAny>,
+    argument: &str,
+) -> Result<[f32; 4]> {
+    let q = if value.hasattr("as_quat")? && !value.is_instance_of::<PyString>() {
+        let q = value.call_method0("as_quat")?;
+        quat(&q, argument)?
+    } else {
+        quat(value, argument)?
+    };
+    if q[0].abs() == 1.0 && q[1] == 0.0 && q[2] == 0.0 && q[3] == 0.0 {
+        let message = format!(
+            "{argument} = {q:?} is a half turn about x: quaternions are (x, y, z, w), scalar \
+             last; no turn is (0, 0, 0, 1)"
+        );
+        let message = std::ffi::CString::new(message).map_err(|e| Error::value(e.to_string()))?;
+        PyErr::warn(
+            py,
+            &py.get_type::<crate::errors::UnitWarning>(),
+            &message,
+            1,
+        )?;
+    }
+    Ok(q)
+}
+
 /// A colour (r, g, b, a) as `f32`; whether it lies in [0, 1] is checked where it is used.
 pub(crate) fn rgba(value: &Bound<'_, PyAny>, argument: &str) -> Result<[f32; 4]> {
     reals32::<4>(value, argument, "r, g, b, a")

@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 
 use crate::args::{self, Opt};
 use crate::convert;
-use crate::errors::{Error, Result};
+use crate::errors::{Error, Result, warn_if_unusual};
 
 /// The shape of a container's cavity: a closed, watertight mesh in the container's frame
 /// (Y up when upright) whose top faces are the opening. Make one with a constructor, then give
@@ -44,6 +44,13 @@ impl PyCavity {
     }
 }
 
+/// A size of a primitive (m), warned of when unusually large (a cm-for-m mistake).
+fn size(py: Python<'_>, value: &Bound<'_, PyAny>, argument: &str) -> Result<f32> {
+    let size = args::real32(value, argument)?;
+    warn_if_unusual(py, argument, f64::from(size))?;
+    Ok(size)
+}
+
 /// The segment count of a round primitive (the core checks its range).
 fn segments_of(segments: Opt<'_, '_>) -> Result<u32> {
     Ok(args::opt_count(segments, "segments")?.unwrap_or(64))
@@ -56,14 +63,12 @@ impl PyCavity {
     #[staticmethod]
     #[pyo3(signature = (radius, height, segments = None), text_signature = "(radius, height, segments=64)")]
     fn cup(
+        py: Python<'_>,
         radius: &Bound<'_, PyAny>,
         height: &Bound<'_, PyAny>,
         segments: Opt<'_, '_>,
     ) -> Result<Self> {
-        let (radius, height) = (
-            args::real32(radius, "radius")?,
-            args::real32(height, "height")?,
-        );
+        let (radius, height) = (size(py, radius, "radius")?, size(py, height, "height")?);
         wrap(Cavity::cup(radius, height, segments_of(segments)?))
     }
 
@@ -74,15 +79,13 @@ impl PyCavity {
         text_signature = "(radius, height, spout_depth=0.005, segments=64)"
     )]
     fn beaker(
+        py: Python<'_>,
         radius: &Bound<'_, PyAny>,
         height: &Bound<'_, PyAny>,
         spout_depth: Opt<'_, '_>,
         segments: Opt<'_, '_>,
     ) -> Result<Self> {
-        let (radius, height) = (
-            args::real32(radius, "radius")?,
-            args::real32(height, "height")?,
-        );
+        let (radius, height) = (size(py, radius, "radius")?, size(py, height, "height")?);
         let spout_depth = args::opt_real32(spout_depth, "spout_depth")?.unwrap_or(0.005);
         wrap(Cavity::beaker(
             radius,
@@ -100,22 +103,26 @@ impl PyCavity {
         text_signature = "(bottom_radius, top_radius, height, segments=64)"
     )]
     fn cone(
+        py: Python<'_>,
         bottom_radius: &Bound<'_, PyAny>,
         top_radius: &Bound<'_, PyAny>,
         height: &Bound<'_, PyAny>,
         segments: Opt<'_, '_>,
     ) -> Result<Self> {
-        let bottom = args::real32(bottom_radius, "bottom_radius")?;
-        let top = args::real32(top_radius, "top_radius")?;
-        let height = args::real32(height, "height")?;
+        let bottom = size(py, bottom_radius, "bottom_radius")?;
+        let top = size(py, top_radius, "top_radius")?;
+        let height = size(py, height, "height")?;
         wrap(Cavity::cone(bottom, top, height, segments_of(segments)?))
     }
 
     /// An open box of `size` (m, each side in [1e-4, 10]), x and z centred, y from 0.
     #[staticmethod]
     #[pyo3(name = "box")]
-    fn cuboid(size: &Bound<'_, PyAny>) -> Result<Self> {
+    fn cuboid(py: Python<'_>, size: &Bound<'_, PyAny>) -> Result<Self> {
         let size = args::reals32::<3>(size, "size", "x, y, z")?;
+        for side in size {
+            warn_if_unusual(py, "size", f64::from(side))?;
+        }
         wrap(Cavity::cuboid(Vec3::from_array(size)))
     }
 

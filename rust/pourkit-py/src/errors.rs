@@ -4,8 +4,27 @@
 
 use pourkit::PourError;
 use pourkit_render::RenderError;
-use pyo3::PyErr;
 use pyo3::exceptions::{PyKeyError, PyMemoryError, PyRuntimeError, PyTypeError, PyValueError};
+use pyo3::prelude::*;
+
+pyo3::create_exception!(
+    pourkit,
+    UnitWarning,
+    pyo3::exceptions::PyUserWarning,
+    "A value that is allowed but so unusual it is likely a unit mistake (mL/s given as m³/s, \
+     cm as m). Silence with ``warnings.filterwarnings('ignore', category=pourkit.UnitWarning)``."
+);
+
+/// Warns with a [`UnitWarning`] when `value` of `argument` is unusual (the core's
+/// `limits::unusual` says when, and what was likely meant).
+pub(crate) fn warn_if_unusual(py: Python<'_>, argument: &str, value: f64) -> Result<()> {
+    if let Some(hint) = pourkit::limits::unusual(argument, value) {
+        let message = format!("{argument} = {value} is unusually large: {hint}");
+        let message = std::ffi::CString::new(message).map_err(|e| Error::value(e.to_string()))?;
+        PyErr::warn(py, &py.get_type::<UnitWarning>(), &message, 1)?;
+    }
+    Ok(())
+}
 
 /// What a binding can fail with.
 #[derive(Debug)]
@@ -68,6 +87,14 @@ impl From<Error> for PyErr {
                 | PourError::UnknownSpecies(_)),
             ) => PyKeyError::new_err(e.to_string()),
             Error::Core(e @ PourError::TooLarge { .. }) => PyMemoryError::new_err(e.to_string()),
+            Error::Core(
+                e @ PourError::OutOfRange {
+                    argument, value, ..
+                },
+            ) => match pourkit::limits::hint(argument, value) {
+                Some(hint) => PyValueError::new_err(format!("{e} ({hint})")),
+                None => PyValueError::new_err(e.to_string()),
+            },
             Error::Core(e) => PyValueError::new_err(e.to_string()),
             Error::Value(message) => PyValueError::new_err(message),
             Error::Type(message) => PyTypeError::new_err(message),

@@ -40,6 +40,10 @@ mod _core {
 
     #[pymodule_init]
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
+        m.add(
+            "UnitWarning",
+            m.py().get_type::<crate::errors::UnitWarning>(),
+        )?;
         m.add("__version__", env!("CARGO_PKG_VERSION"))
     }
 }

@@ -24,7 +24,7 @@ use crate::args::{self, Opt};
 use crate::color::{self, ColorFunction};
 use crate::container::{PyCavity, PyOneEuro};
 use crate::convert;
-use crate::errors::{Error, Result};
+use crate::errors::{Error, Result, warn_if_unusual};
 use crate::handles::{PyContainerId, PyTapId, new_world_tag};
 use crate::ledger::PyLedger;
 use crate::mesh::PyMesh;
@@ -155,13 +155,13 @@ fn by_name(world: &World, values: Concentrations) -> HashMap<String, f64> {
 }
 
 /// A container's pose arguments: the absolute position and the rotation.
-fn pose_of(position: Opt<'_, '_>, rotation: Opt<'_, '_>) -> Result<(DVec3, Quat)> {
+fn pose_of(py: Python<'_>, position: Opt<'_, '_>, rotation: Opt<'_, '_>) -> Result<(DVec3, Quat)> {
     let position = match position {
         Some(p) => DVec3::from_array(args::point(p, "position")?),
         None => DVec3::ZERO,
     };
     let rotation = match rotation {
-        Some(r) => Quat::from_array(args::quat(r, "rotation")?),
+        Some(r) => Quat::from_array(args::rotation(py, r, "rotation")?),
         None => Quat::IDENTITY,
     };
     Ok((position, rotation))
@@ -644,6 +644,8 @@ impl PyWorld {
             species: self.concentrations(py, &species)?,
             open: args::opt_flag(open, "open")?.unwrap_or(d.open),
         };
+        warn_if_unusual(py, "flow_rate", params.flow_rate)?;
+        warn_if_unusual(py, "speed", f64::from(params.speed))?;
         let id = self.write(py, |w| w.add_tap_at(position, params))??;
         Ok(self.tap_handle(id))
     }
@@ -689,6 +691,7 @@ impl PyWorld {
     ) -> Result<()> {
         let id = self.tap(tap)?;
         let flow_rate = args::real(flow_rate, "flow_rate")?;
+        warn_if_unusual(py, "flow_rate", flow_rate)?;
         Ok(self.write(py, |w| w.set_tap_flow_rate(id, flow_rate))??)
     }
 
@@ -1111,7 +1114,7 @@ impl PyWorld {
     }
 
     /// Adds a container of ``cavity`` (a shape: ``pourkit.Cup(...)`` and the like) at
-    /// ``position`` (m) and ``rotation`` (quaternion x, y, z, w; default identity) holding
+    /// ``position`` (m) and ``rotation`` (quaternion x, y, z, w, scalar last; or a SciPy ``Rotation``; default identity) holding
     /// ``volume`` m³ of liquid of ``color``. ``filter`` smooths fed poses;
     /// ``max_extrapolation`` (s, default 0.05) is how long a late track is extrapolated.
     /// ``holes``: up to 4 round holes in its wall, each ``(centre, normal, radius)`` in the
@@ -1150,18 +1153,19 @@ impl PyWorld {
         holes: Opt<'_, '_>,
     ) -> Result<PyContainerId> {
         let cavity = PyCavity::of(cavity, "cavity")?;
-        let (position, rotation) = pose_of(position, rotation)?;
+        let (position, rotation) = pose_of(py, position, rotation)?;
         let defaults = TrackParams::default();
         let species = args::species(species, "species")?;
         let name = name.map(|n| args::text(n, "name")).transpose()?;
         let filter = filter.map(|f| PyOneEuro::of(f, "filter")).transpose()?;
+        let volume = args::opt_real(volume, "volume")?.unwrap_or(0.0);
         let max_extrapolation = args::opt_real(max_extrapolation, "max_extrapolation")?
             .unwrap_or(defaults.max_extrapolation);
         let mut params = ContainerParams {
             name: String::new(),
             cavity,
             pose: pourkit::Pose::try_new(Vec3::ZERO, rotation)?,
-            volume: args::opt_real(volume, "volume")?.unwrap_or(0.0),
+            volume,
             color: match color {
                 Some(c) => Vec4::from_array(args::rgba(c, "color")?),
                 None => TapParams::default().color,
@@ -1193,7 +1197,8 @@ impl PyWorld {
         Ok(ids.into_iter().map(|id| self.handle(id)).collect())
     }
 
-    /// Moves the container to ``position`` (m) and ``rotation`` (quaternion x, y, z, w) during
+    /// Moves the container to ``position`` (m) and ``rotation`` (quaternion x, y, z, w, scalar
+    /// last, or a SciPy ``Rotation``) during
     /// the next step (fed samples are dropped); ``pose()`` reads the new pose after that step.
     #[pyo3(
         signature = (container, position, rotation = None),
@@ -1207,7 +1212,7 @@ impl PyWorld {
         rotation: Opt<'_, '_>,
     ) -> Result<()> {
         let id = self.container_id(container)?;
-        let (p, q) = pose_of(Some(position), rotation)?;
+        let (p, q) = pose_of(py, Some(position), rotation)?;
         Ok(self.write(py, |w| {
             w.checked_local("position", p)
                 .and_then(|p| w.set_container_pose(id, p, q))
@@ -1230,7 +1235,7 @@ impl PyWorld {
     ) -> Result<()> {
         let id = self.container_id(container)?;
         let time = args::real(time, "time")?;
-        let (p, q) = pose_of(Some(position), rotation)?;
+        let (p, q) = pose_of(py, Some(position), rotation)?;
         Ok(self.write(py, |w| {
             w.checked_local("position", p)
                 .and_then(|p| w.feed_container_pose(id, time, p, q))

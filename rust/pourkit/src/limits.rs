@@ -469,3 +469,80 @@ mod tests {
         assert!(mesh_vertices("mesh", MAX_MESH_VERTICES + 1).is_err());
     }
 }
+
+/// A value inside its range but unusual enough to be a unit mistake (mL/s for m³/s, cm for m):
+/// above `above`, the bindings warn with `hint`, and a refusal past the range carries it too.
+/// (Volumes are not warned of: one too large for its container is refused, with the hint.)
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Unusual {
+    /// The argument, as the Python keyword spells it.
+    pub argument: &'static str,
+    /// Its range: past it the value is refused (with the hint), not warned of.
+    pub range: &'static Range,
+    /// Values above this are unusual.
+    pub above: f64,
+    /// What the user most likely meant.
+    pub hint: &'static str,
+}
+
+const SIZE_HINT: &str = "sizes are metres: a 4 cm cup is Cup(0.04, 0.1)";
+
+const fn size_hint(argument: &'static str, range: &'static Range) -> Unusual {
+    Unusual {
+        argument,
+        range,
+        above: 2.0,
+        hint: SIZE_HINT,
+    }
+}
+
+/// The unusual values of each argument: the one home of the unit-mistake hints.
+pub const UNUSUAL: &[Unusual] = &[
+    Unusual {
+        argument: "flow_rate",
+        range: &FLOW_RATE,
+        above: 1e-3,
+        hint: "flow rates are m³/s: 30 mL/s is 3e-5 (30 * pourkit.ML)",
+    },
+    Unusual {
+        argument: "speed",
+        range: &SPEED,
+        above: 20.0,
+        hint: "speeds are m/s: a tap's stream leaves at 0.1-2 m/s",
+    },
+    Unusual {
+        argument: "volume",
+        range: &VOLUME,
+        above: 0.1,
+        hint: "volumes are m³: 250 mL is 2.5e-4 (250 * pourkit.ML)",
+    },
+    size_hint("radius", &SIZE),
+    size_hint("height", &SIZE),
+    size_hint("top_radius", &SIZE),
+    size_hint("size", &SIZE),
+    size_hint("bottom_radius", &BOTTOM_RADIUS),
+];
+
+/// What `value` of `argument` likely meant when it is above the unusual mark, in its range or
+/// not (for a refusal's message).
+#[must_use]
+pub fn hint(argument: &str, value: f64) -> Option<&'static str> {
+    UNUSUAL
+        .iter()
+        .find(|u| u.argument == argument && value.abs() > u.above)
+        .map(|u| u.hint)
+}
+
+/// The hint for `value` of `argument` when it is accepted but unusual (see [`UNUSUAL`]): what
+/// the bindings warn with.
+#[must_use]
+pub fn unusual(argument: &str, value: f64) -> Option<&'static str> {
+    UNUSUAL
+        .iter()
+        .find(|u| {
+            u.argument == argument
+                && value.abs() > u.above
+                && (u.range.min..=u.range.max).contains(&value)
+        })
+        .map(|u| u.hint)
+}
