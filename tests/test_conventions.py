@@ -93,3 +93,4 @@ def test_a_render_prints_nothing_without_xdg_runtime_dir() -> None:
     code = "import pourkit; pourkit.render_image(pourkit.World(), size=(16, 12))"
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
     assert done.stderr == "" and done.stdout == ""
+

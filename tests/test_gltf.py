@@ -34,7 +34,15 @@ def test_scene_glb_round_trips_counts_and_names(tmp_path: Path) -> None:
     for name, geometry in loaded.geometry.items():
         assert (len(geometry.vertices), len(geometry.faces)) == written[name], name
     doc = pygltflib.GLTF2.load(str(path))
-    assert all(m.alphaMode == pygltflib.BLEND for m in doc.materials)
+    # Liquid and glass: alpha blend for any viewer, transmission and IOR for those that have
+    # them (liquid also a volume); the ground opaque; each material used.
+    see_through = [m for m in doc.materials if m.name != "pourkit ground"]
+    assert see_through and all(m.alphaMode == pygltflib.BLEND for m in see_through)
+    assert all({"KHR_materials_transmission", "KHR_materials_ior"} <= set(m.extensions) for m in see_through)
+    assert all("KHR_materials_volume" in m.extensions for m in see_through if m.name != "pourkit glass")
+    assert set(doc.extensionsUsed) == {"KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume"}
+    used = {p.material for me in doc.meshes for p in me.primitives}
+    assert used == set(range(len(doc.materials)))
     assert all(p.material is not None for me in doc.meshes for p in me.primitives)
     assert all(p.attributes.COLOR_0 is not None for me in doc.meshes for p in me.primitives)
 

@@ -128,8 +128,32 @@ def glass_meshes(world: pourkit.World, options: MeshOptions | None = None) -> li
     return scene_meshes(world, options, ground=False, liquid=False)
 
 
+#: The glTF extensions the liquid and glass materials use (viewers without them fall back to the
+#: material's alpha blend).
+TRANSPARENCY_EXTENSIONS = ("KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume")
+#: Index of refraction: water, and soda-lime glass.
+IOR = {"water": 1.333, "glass": 1.5}
+
+
 def _material(kind: Kind) -> pygltflib.Material:
+    """The kind's material: PBR, vertex colours as the base colour, alpha blend for viewers
+    without transmission, and transmission, index of refraction and volume (attenuation) for
+    those with it (Blender's Cycles and Eevee, three.js, Babylon.js, Filament). The ground is
+    plain and opaque."""
     glass = kind == "glass"
+    if kind == "ground":
+        return pygltflib.Material(
+            name="pourkit ground",
+            pbrMetallicRoughness=pygltflib.PbrMetallicRoughness(metallicFactor=0.0, roughnessFactor=0.9),
+        )
+    extensions: dict[str, object] = {
+        "KHR_materials_transmission": {"transmissionFactor": 1.0 if glass else 0.9},
+        "KHR_materials_ior": {"ior": IOR["glass" if glass else "water"]},
+    }
+    if not glass:
+        # A body of liquid: light through it is tinted by its thickness (the glass is a thin
+        # shell, so it keeps the thin-walled default).
+        extensions["KHR_materials_volume"] = {"thicknessFactor": 0.02, "attenuationDistance": 0.2}
     return pygltflib.Material(
         name=f"pourkit {kind}",
         pbrMetallicRoughness=pygltflib.PbrMetallicRoughness(
@@ -139,22 +163,26 @@ def _material(kind: Kind) -> pygltflib.Material:
         ),
         alphaMode=pygltflib.BLEND,
         doubleSided=glass,
+        extensions=extensions,
     )
 
 
 def _with_materials(glb: bytes, kinds: dict[str, Kind]) -> pygltflib.GLTF2:
-    """Loads trimesh's GLB and gives every primitive its kind's transparent material."""
+    """Loads trimesh's GLB and gives every primitive its kind's material; only the kinds the
+    scene has get one (no unused materials)."""
     gltf = pygltflib.GLTF2.load_from_bytes(glb)
-    order = list(KINDS)
-    gltf.materials = [_material(k) for k in order]
     by_mesh: dict[int, Kind] = {}
     for node in gltf.nodes:
         if node.mesh is not None and node.name in kinds:
             by_mesh[node.mesh] = kinds[node.name]
+    used = [k for k in KINDS if k in set(by_mesh.values()) | ({"held_liquid"} if len(by_mesh) < len(gltf.meshes) else set())]
+    gltf.materials = [_material(k) for k in used]
     for index, mesh in enumerate(gltf.meshes):
         kind = by_mesh.get(index, "held_liquid")
         for primitive in mesh.primitives:
-            primitive.material = order.index(kind)
+            primitive.material = used.index(kind)
+    extensions = sorted({e for m in gltf.materials for e in (m.extensions or {})})
+    gltf.extensionsUsed = sorted(set(gltf.extensionsUsed or []) | set(extensions))
     gltf.asset.generator = f"pourkit {pourkit.__version__} (trimesh + pygltflib)"
     return gltf
 
