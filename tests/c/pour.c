@@ -224,6 +224,40 @@ int main(void) {
     printf("scene %zu meshes, %zu vertices; cup liquid %zu vertices (hash %016llx)\n", meshes,
            total_vertices, info.vertex_count, (unsigned long long)mesh_hash);
 
+    /* Cavities from the other primitives and from a mesh: a closed cube (its top face the
+     * opening), and the same cube with a face left out, which is not watertight. */
+    PourkitCavity *shape = NULL;
+    OK(pourkit_cavity_beaker(0.04f, 0.1f, 0.01f, 64, &shape));
+    OK(pourkit_cavity_destroy(shape));
+    OK(pourkit_cavity_cone(0.0f, 0.05f, 0.1f, 64, &shape));
+    OK(pourkit_cavity_destroy(shape));
+    float size[3] = {0.1f, 0.1f, 0.1f};
+    OK(pourkit_cavity_box(size, &shape));
+    OK(pourkit_cavity_destroy(shape));
+    const float cube[8][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0},
+                              {0, 0, 1}, {1, 0, 1}, {0, 1, 1}, {1, 1, 1}};
+    const uint32_t faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+                                   {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+    double cube_volume = 0.0;
+    OK(pourkit_cavity_from_mesh(&cube[0][0], 8, &faces[0][0], 12, NULL, 0, &shape));
+    OK(pourkit_cavity_volume(shape, &cube_volume));
+    CHECK(fabs(cube_volume - 1.0) < 1e-12, "cube volume %.17g", cube_volume);
+    OK(pourkit_cavity_destroy(shape));
+    status = pourkit_cavity_volume(shape, &cube_volume);
+    CHECK(status == POURKIT_STATUS_UNKNOWN_HANDLE, "destroyed cavity: %s",
+          pourkit_status_name(status));
+    status = pourkit_cavity_from_mesh(&cube[0][0], 8, &faces[0][0], 11, NULL, 0, &shape);
+    CHECK(status == POURKIT_STATUS_BAD_ARGUMENT && strstr(last_error(), "mesh"),
+          "open cube: %s: %s", pourkit_status_name(status), last_error());
+    printf("open cube: %s: %s\n", pourkit_status_name(status), last_error());
+
+    /* Fed poses: one sample, then one earlier, refused. */
+    double at[3] = {0.0, 0.05, 0.0};
+    OK(pourkit_world_feed_pose(world, cup, 2.1, at, turn));
+    status = pourkit_world_feed_pose(world, cup, 2.0, at, turn);
+    CHECK(status == POURKIT_STATUS_BAD_ARGUMENT && strstr(last_error(), "time"),
+          "a sample back in time: %s: %s", pourkit_status_name(status), last_error());
+
     free(points);
     free(positions);
     free(colors);
