@@ -93,18 +93,23 @@ def wait_sim(page: Page, seconds: float) -> None:
     page.wait_for_function(f"window.pourkit.scene.world.time > {t + seconds}", timeout=120_000)
 
 
+def rgb(image: Image.Image, x: float, y: float) -> tuple[int, int, int]:
+    """The screenshot's pixel nearest (x, y), CSS pixels."""
+    c = image.getpixel((round(x), round(y)))
+    assert isinstance(c, tuple)
+    return int(c[0]), int(c[1]), int(c[2])
+
+
 def stream_is_drawn(page: Page) -> None:
     """The screenshot's pixels on the stream's line are blue, and white beside it."""
     image = Image.open(io.BytesIO(page.screenshot(scale="css"))).convert("RGB")
     for y in (0.31, 0.28):
         sx, sy = project(page, (TAP[0], y, TAP[2]))
-        on = [image.getpixel((round(sx) + dx, round(sy))) for dx in range(-2, 3)]
+        on = [rgb(image, sx + dx, sy) for dx in range(-2, 3)]
         bluest = max(on, key=lambda c: c[2] - c[0])
-        assert isinstance(bluest, tuple)
         assert bluest[2] - bluest[0] > 25, f"no stream at ({sx:.0f}, {sy:.0f}): {on}"
         bx, by = project(page, (TAP[0] + 0.05, y, TAP[2]))
-        beside = image.getpixel((round(bx), round(by)))
-        assert isinstance(beside, tuple)
+        beside = rgb(image, bx, by)
         assert min(beside) > 235, f"not the white background beside the stream at ({bx:.0f}, {by:.0f}): {beside}"
 
 
@@ -185,3 +190,36 @@ def test_pour_with_fingers_on_a_phone(playwright: Playwright, address: str) -> N
     assert errors == []
     context.close()
     browser.close()
+
+
+def figures(address: str, screenshot: Path | None) -> dict[str, Any]:
+    """The README's figures from the page at 1280×720 in headless Chromium: the cup under the
+    stream for 3 s (then the panel's smoothed step, meshes, draw and frame times, ms) and the
+    lab scene's step benchmark in wasm (``window.pourkit.bench()``, µs); optionally a
+    screenshot of that moment."""
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        page = browser.new_page(viewport={"width": 1280, "height": 720})
+        open_page(page, address)
+        page.mouse.move(*project(page, cup_centre(page)))
+        page.mouse.down()
+        page.mouse.move(*project(page, (UNDER_TAP[0], UNDER_TAP[1] + CUP_HEIGHT / 2, 0.0)), steps=12)
+        page.mouse.up()
+        wait_sim(page, 3.0)
+        out: dict[str, Any] = {"panel_ms": page.evaluate("() => ({...window.pourkit.times})")}
+        out["browser"] = browser.version
+        if screenshot is not None:
+            page.screenshot(path=str(screenshot))
+        out["bench"] = page.evaluate("() => window.pourkit.bench(600)")
+        browser.close()
+    return out
+
+
+if __name__ == "__main__":
+    import json
+    import sys
+
+    server = web.make_server(WEB, port=0)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    shot = Path(sys.argv[1]) if len(sys.argv) > 1 else None
+    print(json.dumps(figures(f"http://127.0.0.1:{server.server_address[1]}/", shot), indent=1))

@@ -99,7 +99,9 @@ function frame(now) {
 
 function resize() {
   const canvas = $("view");
-  const ratio = window.devicePixelRatio || 1;
+  // At most 1.5 pixels per CSS pixel: sharp enough on a phone, and half the fragments of
+  // its native 2.75 where WebGL runs in software.
+  const ratio = Math.min(window.devicePixelRatio || 1, 1.5);
   canvas.width = Math.round(canvas.clientWidth * ratio);
   canvas.height = Math.round(canvas.clientHeight * ratio);
 }

@@ -57,20 +57,19 @@ export function labWorld(pk, { model = "key_particles", cupPosition = [0.0, 0.15
   return { world, tap, cup, beaker };
 }
 
-// Steps the tracked lab scene `steps` times at 60 Hz; the mean step time, µs, with what the
-// cup and beaker hold at the end (the figures the README compares with native).
-export function benchLab(pk, tracks, { model = "key_particles", steps = 600, now = () => performance.now() } = {}) {
-  const { world, cup, beaker } = labWorld(pk, { model, tracks });
-  const t0 = now();
-  for (let i = 0; i < steps; i++) world.step(1 / 60).free();
-  const elapsed = now() - t0;
-  const out = {
-    model,
-    steps,
-    step_us: (1000 * elapsed) / steps,
-    cup: world.volume(cup),
-    beaker: world.volume(beaker),
-  };
-  world.free();
-  return out;
+// Steps the tracked lab scene `steps` times at 60 Hz, `repeat` times over; the best mean step
+// time, µs, with what the cup and beaker hold at the end (the figures the README compares
+// with native: rust/pourkit-wasm/examples/lab_bench.rs runs the same).
+export function benchLab(pk, tracks, { model = "key_particles", steps = 600, repeat = 5, now = () => performance.now() } = {}) {
+  let best = Infinity, cup = 0, beaker = 0;
+  for (let r = 0; r < repeat; r++) {
+    const lab = labWorld(pk, { model, tracks });
+    const t0 = now();
+    for (let i = 0; i < steps; i++) lab.world.step(1 / 60).free();
+    best = Math.min(best, (1000 * (now() - t0)) / steps);
+    cup = lab.world.volume(lab.cup);
+    beaker = lab.world.volume(lab.beaker);
+    lab.world.free();
+  }
+  return { model, steps, step_us: best, cup, beaker };
 }

@@ -10,7 +10,7 @@ from __future__ import annotations
 import json
 import sys
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -20,7 +20,7 @@ from pourkit.tracking import load_track_csv
 DATA = Path(__file__).resolve().parents[2] / "python" / "pourkit" / "data"
 
 
-def tap_into_cup(model: str) -> dict[str, Any]:
+def tap_into_cup(model: Literal["key_particles", "dense_particles"]) -> dict[str, Any]:
     """A tap into a cup for 2 s at 60 Hz, then the cup tipped 60° for 1 s, pouring."""
     world = pourkit.World(model=model)
     world.add_tap((0.0, 0.35, 0.0), speed=0.5, flow_rate=30e-6)

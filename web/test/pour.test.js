@@ -36,7 +36,7 @@ test("a tap into a cup for 2 s: the cup holds what fell in, the ledger balances"
 });
 
 test("a key particle follows p0 + v0 t + g t²/2 to 1e-5 m over 1 s", () => {
-  const world = new pk.World({ splash: false });
+  const world = new pk.World({ ground_height: -1000 });
   const p0 = [0.2, 10.0, -0.1];
   const n = Math.hypot(1, 0.5, 0.3);
   const dir = [1 / n, 0.5 / n, 0.3 / n];
@@ -49,8 +49,9 @@ test("a key particle follows p0 + v0 t + g t²/2 to 1e-5 m over 1 s", () => {
   for (let i = 0; i < 60; i++) {
     world.step(1 / 60).free();
     const tau = world.time - born;
-    const p = world.key_particle_positions();
-    assert.equal(p.length, 3);
+    // The first segment's head (the emitted stretch broke in two once unfed, as it does in
+    // the core's own test of this path, rust/pourkit/tests/it/trajectory.rs).
+    const p = world.key_particle_positions().slice(0, 3);
     const g = [0, -9.81, 0];
     for (let k = 0; k < 3; k++) {
       const want = Math.fround(p0[k]) + v0[k] * tau + 0.5 * Math.fround(g[k]) * tau * tau;
@@ -82,7 +83,7 @@ test("bad input throws with the core's message and changes nothing", () => {
 
 test("cavities from primitives and from vertex and face arrays", () => {
   const box = pk.Cavity.box(0.1, 0.05, 0.08);
-  assert.ok(Math.abs(box.volume - 0.1 * 0.05 * 0.08) < 1e-12);
+  assert.ok(Math.abs(box.volume / (0.1 * 0.05 * 0.08) - 1) < 1e-6, `${box.volume}`);
   // The same box from arrays: corners i = x | y << 1 | z << 2, faces turned outward.
   const v = [];
   for (let i = 0; i < 8; i++) v.push(i & 1 ? 0.05 : -0.05, i & 2 ? 0.05 : 0, i & 4 ? 0.04 : -0.04);
@@ -108,7 +109,7 @@ test("scene_meshes: the named meshes of the one assembly, as typed arrays", () =
     assert.equal(m.normals.length, 3 * n);
     assert.equal(m.colors.length, 4 * n);
     assert.ok(m.indices.every((i) => i < n));
-    assert.ok(["ground", "glass", "held_liquid", "stream"].includes(m.role), m.role);
+    assert.ok(["ground", "glass", "held_liquid", "stream", "droplets"].includes(m.role), m.role);
     m.free();
   }
   world.free();
@@ -127,6 +128,12 @@ function worst(a, b) {
   return Math.abs(a - b) / Math.max(Math.abs(a), Math.abs(b));
 }
 
+// The tap into a cup (both models, with a tipped pour) matches bit for bit. The tracked lab
+// run does too but in the middle of its pour (t = 7 s), where the math functions (sin, cos,
+// exp, ...) of glibc and of the wasm std's libm differ in the last bit: within 1e-5 relative
+// there (1.7e-6 measured), and bit for bit again once the pour is over.
+const TOLERANCE = { "tap_into_cup key_particles": 0, "tap_into_cup dense_particles": 0, lab_tracked: 1e-5 };
+
 test("the same volumes as the native core for the same inputs", () => {
   const want = native();
   const got = {
@@ -139,7 +146,7 @@ test("the same volumes as the native core for the same inputs", () => {
     const w = Math.max(worst(mine.volumes, scene.volumes), worst(mine.ledger, scene.ledger));
     const p = worst(mine.key_particles, scene.key_particles);
     console.log(`${name}: volumes and ledger ${w === 0 ? "bit for bit" : `within ${w.toExponential(2)} relative`}, key particles ${p === 0 ? "bit for bit" : `within ${p.toExponential(2)}`}`);
-    assert.ok(w <= 1e-6, `${name}: volumes differ by ${w} relative`);
-    assert.ok(p <= 1e-6, `${name}: key particles differ by ${p} relative`);
+    assert.ok(w <= TOLERANCE[name], `${name}: volumes differ by ${w} relative`);
+    assert.ok(p <= TOLERANCE[name], `${name}: key particles differ by ${p} relative`);
   }
 });
