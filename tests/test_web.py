@@ -222,4 +222,7 @@ if __name__ == "__main__":
     server = web.make_server(WEB, port=0)
     threading.Thread(target=server.serve_forever, daemon=True).start()
     shot = Path(sys.argv[1]) if len(sys.argv) > 1 else None
-    print(json.dumps(figures(f"http://127.0.0.1:{server.server_address[1]}/", shot), indent=1))
+    page_address = f"http://127.0.0.1:{server.server_address[1]}/"
+    # As drawn (4× MSAA), then without antialiasing (`?noaa`), which software WebGL draws faster.
+    drawn = {"msaa": figures(page_address, shot), "noaa": figures(page_address + "?noaa", None)}
+    print(json.dumps(drawn, indent=1))

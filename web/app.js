@@ -17,6 +17,7 @@ let model = "key_particles";
 let track = null; // { end } while a loaded track plays on the cup
 let renderer = null;
 let last = null;
+let paused = false; // while the step benchmark runs: no frames, so no drawing beside it
 const times = { step: 0, meshes: 0, draw: 0, frame: 0 };
 
 function rotation(tilt) {
@@ -49,8 +50,8 @@ function panel(stats) {
   show("falling", l.falling, `${(l.falling / ML).toFixed(1)} mL`);
   show("spilled", l.spilled, `${(l.spilled / ML).toFixed(1)} mL`);
   show("imbalance", l.relative_imbalance(), l.relative_imbalance().toExponential(1));
-  show("particles", stats.key_particles + stats.dense_particles,
-    `${stats.key_particles} key, ${stats.dense_particles} dense, ${stats.droplets} drops, ${stats.segments} segments`);
+  const flying = model === "dense_particles" ? `${stats.dense_particles} dense` : `${stats.key_particles} key`;
+  show("particles", stats.key_particles + stats.dense_particles, `${flying}, ${stats.droplets} drops`);
   show("time", w.time, `${w.time.toFixed(2)} s`);
   show("step-ms", times.step, `${times.step.toFixed(2)} ms`);
   show("meshes-ms", times.meshes, `${times.meshes.toFixed(2)} ms`);
@@ -65,6 +66,7 @@ function smooth(key, value) {
 }
 
 function frame(now) {
+  if (paused) return;
   const dt = last === null ? 1 / 60 : Math.min(Math.max((now - last) / 1000, 1 / 240), 1 / 20);
   if (last !== null) smooth("frame", now - last);
   last = now;
@@ -87,7 +89,7 @@ function frame(now) {
   });
   const t2 = performance.now();
   renderer.draw(meshes);
-  renderer.gl.finish();
+  renderer.sync();
   const t3 = performance.now();
   smooth("step", t1 - t0);
   smooth("meshes", t2 - t1);
@@ -208,10 +210,18 @@ async function main() {
     project: (p) => renderer.project(p),
     setModel: (m) => { model = m; build(); },
     play,
+    // The lab scene's step benchmark (web/lab.js), with the page's frames stopped (and a
+    // second for the software GL to finish) so that nothing draws beside it.
     bench: async (steps = 600) => {
       const get = async (name) => parseTrackCsv(await (await fetch(`data/${name}.csv`)).text());
       const tracks = { cup: await get("lab_cup"), beaker: await get("lab_beaker") };
-      return benchLab(pk, tracks, { steps });
+      paused = true;
+      await new Promise((resolve) => setTimeout(resolve, 1000));
+      const result = benchLab(pk, tracks, { steps });
+      paused = false;
+      last = null;
+      requestAnimationFrame(frame);
+      return result;
     },
     times,
     ready: true,

@@ -179,7 +179,7 @@ function bounds(positions) {
 
 export class Renderer {
   constructor(canvas) {
-    const gl = canvas.getContext("webgl2", { antialias: true, alpha: false, preserveDrawingBuffer: true });
+    const gl = canvas.getContext("webgl2", { antialias: !new URLSearchParams(location.search).has("noaa"), alpha: false, preserveDrawingBuffer: false });
     if (!gl) throw new Error("this browser has no WebGL2");
     this.gl = gl;
     this.canvas = canvas;
@@ -198,6 +198,7 @@ export class Renderer {
     this.slots = new Map(); // by mesh name: its vertex array and buffers, reused each frame
     this.camera = { position: [0.18, 0.36, 0.78], target: [0.18, 0.13, 0.0], fovY: 38 };
     this.viewProjection = null;
+    this.pixel = new Uint8Array(4);
   }
 
   // The view-projection of the camera for the canvas's current size.
@@ -246,6 +247,13 @@ export class Renderer {
       this.slots.set(name, s);
     }
     return s;
+  }
+
+  // Waits until the frame is drawn (reads one pixel back: glFinish does not wait in Chromium,
+  // whose GL runs in another process), so the panel's draw time is the drawing's.
+  sync() {
+    const gl = this.gl;
+    gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, this.pixel);
   }
 
   // Draws `meshes` (plain objects: name, role, positions, normals, colors, indices).
