@@ -762,7 +762,8 @@ mod tests {
             let argument = match err {
                 PourError::NotFinite { argument, .. }
                 | PourError::NotPositive { argument, .. }
-                | PourError::Negative { argument, .. } => argument,
+                | PourError::Negative { argument, .. }
+                | PourError::OutOfRange { argument, .. } => argument,
                 other => panic!("{name}: unexpected {other:?}"),
             };
             assert_eq!(argument, name);
