@@ -126,9 +126,10 @@ def shapes(draw: st.DrawFn) -> pourkit.Cavity:
 def scenes(draw: st.DrawFn) -> Scene:
     world = {
         "model": draw(st.sampled_from(["key_particles", "dense_particles"])),
-        "join_distance": math.exp(draw(coordinate(math.log(1e-4), 0.0))),
+        # exp(log(x)) can land a rounding past a range's end: clamped back onto it.
+        "join_distance": min(max(math.exp(draw(coordinate(math.log(1e-4), 0.0))), 1e-4), 1.0),
         "gravity": draw(gravities),
-        "density": math.exp(draw(coordinate(0.0, math.log(1e5)))),
+        "density": min(max(math.exp(draw(coordinate(0.0, math.log(1e5)))), 1.0), 1e5),
         "delivery": draw(st.sampled_from(["continuous", "lumped"])),
         "particles_per_ml": draw(coordinate(0.5, 20.0)),
         "spread": draw(st.one_of(st.just(0.0), coordinate(0.0, 0.5))),

@@ -98,7 +98,14 @@ pub(crate) struct PyWorld {
 impl PyWorld {
     /// The world, locked: waits with the GIL released, so a thread stepping it can finish.
     pub(crate) fn lock(&self, py: Python<'_>) -> Result<MutexGuard<'_, State>> {
-        self.state.lock_py_attached(py).map_err(|_| Error::Poisoned)
+        // Free (the usual case): take it at once, keeping the GIL; else wait without it.
+        match self.state.try_lock() {
+            Ok(state) => Ok(state),
+            Err(std::sync::TryLockError::WouldBlock) => {
+                self.state.lock_py_attached(py).map_err(|_| Error::Poisoned)
+            }
+            Err(std::sync::TryLockError::Poisoned(_)) => Err(Error::Poisoned),
+        }
     }
 
     /// `f` of the locked core world.
@@ -735,11 +742,14 @@ impl PyWorld {
     /// called after, with the GIL.
     fn step(&self, py: Python<'_>, dt: &Bound<'_, PyAny>) -> Result<PyStepStats> {
         let dt = args::real(dt, "dt")?;
-        let stats = py.detach(|| -> Result<_> {
+        let (stats, colored) = py.detach(|| -> Result<_> {
             let mut state = self.state.lock().map_err(|_| Error::Poisoned)?;
-            Ok(state.world.step(dt)?)
+            Ok((state.world.step(dt)?, state.color.is_set()))
         })?;
-        color::apply(self, py)?;
+        // Without a colour function the GIL is taken back once a step, not twice.
+        if colored {
+            color::apply(self, py)?;
+        }
         Ok(PyStepStats(stats))
     }
 
