@@ -175,10 +175,10 @@ def _with_materials(glb: bytes, kinds: dict[str, Kind]) -> pygltflib.GLTF2:
     for node in gltf.nodes:
         if node.mesh is not None and node.name in kinds:
             by_mesh[node.mesh] = kinds[node.name]
-    used = [k for k in KINDS if k in set(by_mesh.values()) | ({"held_liquid"} if len(by_mesh) < len(gltf.meshes) else set())]
+    mesh_kinds = [by_mesh.get(index, "held_liquid") for index in range(len(gltf.meshes))]
+    used = [k for k in KINDS if k in mesh_kinds]
     gltf.materials = [_material(k) for k in used]
-    for index, mesh in enumerate(gltf.meshes):
-        kind = by_mesh.get(index, "held_liquid")
+    for mesh, kind in zip(gltf.meshes, mesh_kinds, strict=True):
         for primitive in mesh.primitives:
             primitive.material = used.index(kind)
     extensions = sorted({e for m in gltf.materials for e in (m.extensions or {})})
@@ -207,19 +207,17 @@ def _unique(name: str, taken: dict[str, Kind]) -> str:
 
 
 def _save(gltf: pygltflib.GLTF2, path: Path) -> None:
-    """Writes binary glTF for ``.glb``, glTF JSON with its buffer embedded (a data URI) for
-    ``.gltf``; any other suffix is refused before anything is written."""
-    suffix = path.suffix.lower()
-    if suffix == ".glb":
-        gltf.save_binary(str(path))
-    elif suffix == ".gltf":
+    """Writes glTF JSON with its buffer embedded (a data URI) for ``.gltf``, binary glTF
+    otherwise (``.glb``: the suffix was checked by :func:`_check_suffix` before any work)."""
+    if path.suffix.lower() == ".gltf":
         gltf.convert_buffers(pygltflib.BufferFormat.DATAURI)
         gltf.save_json(str(path))
     else:
-        raise ValueError(f"path must end in .glb (binary glTF) or .gltf (glTF JSON), got {str(path)!r}")
+        gltf.save_binary(str(path))
 
 
 def _check_suffix(path: Path) -> None:
+    """Refuses a path that is neither ``.glb`` nor ``.gltf``, before anything is written."""
     if path.suffix.lower() not in (".glb", ".gltf"):
         raise ValueError(f"path must end in .glb (binary glTF) or .gltf (glTF JSON), got {str(path)!r}")
 

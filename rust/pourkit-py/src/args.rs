@@ -16,12 +16,17 @@ use crate::errors::{Error, Result};
 /// An optional argument: `None` in Python is left out.
 pub(crate) type Opt<'a, 'py> = Option<&'a Bound<'py, PyAny>>;
 
-/// What a value is, for messages: its type and a short repr (`str '2cm'`).
-fn describe(value: &Bound<'_, PyAny>) -> String {
-    let kind = value
+/// The name of `value`'s type, for messages (`str`).
+pub(crate) fn type_name(value: &Bound<'_, PyAny>) -> String {
+    value
         .get_type()
         .name()
-        .map_or_else(|_| "object".to_owned(), |n| n.to_string());
+        .map_or_else(|_| "object".to_owned(), |n| n.to_string())
+}
+
+/// What a value is, for messages: its type and a short repr (`str '2cm'`).
+fn describe(value: &Bound<'_, PyAny>) -> String {
+    let kind = type_name(value);
     let mut shown = value
         .repr()
         .map_or_else(|_| "?".to_owned(), |r| r.to_string());
@@ -154,13 +159,7 @@ pub(crate) fn rotation(
             "{argument} = {q:?} is a half turn about x: quaternions are (x, y, z, w), scalar \
              last; no turn is (0, 0, 0, 1)"
         );
-        let message = std::ffi::CString::new(message).map_err(|e| Error::value(e.to_string()))?;
-        PyErr::warn(
-            py,
-            &py.get_type::<crate::errors::UnitWarning>(),
-            &message,
-            1,
-        )?;
+        crate::errors::unit_warning(py, message)?;
     }
     Ok(q)
 }

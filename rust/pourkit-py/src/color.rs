@@ -29,10 +29,7 @@ pub(crate) fn checked(function: &Bound<'_, PyAny>) -> Result<ColorFunction> {
     if !function.is_callable() {
         return Err(Error::Type(format!(
             "function must be callable (a dict of concentrations -> (r, g, b, a)) or None, got {}",
-            function
-                .get_type()
-                .name()
-                .map_or_else(|_| "object".to_owned(), |n| n.to_string())
+            args::type_name(function)
         )));
     }
     Ok(ColorFunction {
@@ -80,9 +77,8 @@ pub(crate) fn apply(world: &PyWorld, py: Python<'_>) -> Result<()> {
             argument.set_item(name, value)?;
         }
         let returned = function.call1(py, (argument,))?;
-        let rgba = args::rgba(returned.bind(py), "the colour function's result").and_then(|c| {
-            Ok(pourkit::unit_interval("the colour function's result", &c).map(|()| c)?)
-        })?;
+        let rgba = args::rgba(returned.bind(py), "the colour function's result")?;
+        pourkit::unit_interval("the colour function's result", &rgba)?;
         shown.push((id, species, Vec4::from_array(rgba)));
     }
     let mut state = world.lock(py)?;

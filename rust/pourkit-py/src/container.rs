@@ -22,14 +22,6 @@ fn wrap(cavity: std::result::Result<Cavity, pourkit::PourError>) -> Result<PyCav
     Ok(cavity.map(|c| PyCavity(Arc::new(c)))?)
 }
 
-/// The name of `value`'s type, for messages.
-fn type_name(value: &Bound<'_, PyAny>) -> String {
-    value
-        .get_type()
-        .name()
-        .map_or_else(|_| "object".to_owned(), |n| n.to_string())
-}
-
 impl PyCavity {
     /// The shape `value` holds (a `Cavity`, as `pourkit.Cup(...)` and the like return).
     pub(crate) fn of(value: &Bound<'_, PyAny>, argument: &str) -> Result<Arc<Cavity>> {
@@ -37,7 +29,7 @@ impl PyCavity {
             Error::Type(format!(
                 "{argument} must be a Cavity (pourkit.Cup(...), Beaker, Cone, Box or \
                  Cavity.from_mesh), got {}",
-                type_name(value)
+                args::type_name(value)
             ))
         })?;
         Ok(Arc::clone(&cavity.get().0))
@@ -156,7 +148,7 @@ impl PyCavity {
             mesh.getattr(name).map_err(|_| {
                 Error::Type(format!(
                     "mesh must be a trimesh.Trimesh (with vertices and faces), got {}",
-                    type_name(mesh)
+                    args::type_name(mesh)
                 ))
             })
         };
@@ -218,7 +210,7 @@ impl PyOneEuro {
         let filter = value.cast::<PyOneEuro>().map_err(|_| {
             Error::Type(format!(
                 "{argument} must be a pourkit.OneEuroFilter or None, got {}",
-                type_name(value)
+                args::type_name(value)
             ))
         })?;
         Ok(filter.get().0)

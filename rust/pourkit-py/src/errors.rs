@@ -19,10 +19,18 @@ pyo3::create_exception!(
 /// `limits::unusual` says when, and what was likely meant).
 pub(crate) fn warn_if_unusual(py: Python<'_>, argument: &str, value: f64) -> Result<()> {
     if let Some(hint) = pourkit::limits::unusual(argument, value) {
-        let message = format!("{argument} = {value} is unusually large: {hint}");
-        let message = std::ffi::CString::new(message).map_err(|e| Error::value(e.to_string()))?;
-        PyErr::warn(py, &py.get_type::<UnitWarning>(), &message, 1)?;
+        unit_warning(
+            py,
+            format!("{argument} = {value} is unusually large: {hint}"),
+        )?;
     }
+    Ok(())
+}
+
+/// Warns with a [`UnitWarning`] saying `message`, at the caller's line.
+pub(crate) fn unit_warning(py: Python<'_>, message: String) -> Result<()> {
+    let message = std::ffi::CString::new(message).map_err(|e| Error::value(e.to_string()))?;
+    PyErr::warn(py, &py.get_type::<UnitWarning>(), &message, 1)?;
     Ok(())
 }
 

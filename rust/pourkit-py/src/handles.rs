@@ -49,10 +49,7 @@ macro_rules! py_handle {
                         "{argument} must be a {} (as {} returns), got {}",
                         $name,
                         $made_by,
-                        value
-                            .get_type()
-                            .name()
-                            .map_or_else(|_| "object".to_owned(), |n| n.to_string())
+                        crate::args::type_name(value)
                     ))
                 })?;
                 let handle = handle.get();
