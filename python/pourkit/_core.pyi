@@ -150,6 +150,8 @@ class Ledger:
     @property
     def spilled(self) -> float: ...
     @property
+    def reacted(self) -> float: ...
+    @property
     def imbalance(self) -> float: ...
     @property
     def relative_imbalance(self) -> float: ...
@@ -351,6 +353,24 @@ class World:
         """Speed of the mixing, m/s: the time constant is the mean depth over it."""
     def add_species(self, name: str) -> int:
         """Registers a species (at most 8, names unique); returns its index."""
+    def add_reaction(
+        self,
+        reactants: dict[str, float],
+        products: dict[str, float],
+        rate_constant: float,
+        orders: dict[str, float] | None = None,
+    ) -> int:
+        """Adds a reaction among registered species, run from the next step on in every
+        container's held liquid by mass-action kinetics; returns its index (at most 8).
+
+        ``reactants`` and ``products`` map species names to stoichiometric coefficients
+        ([0, 100]); the rate is ``rate_constant * prod(c[s] ** orders[s])`` over the reactants,
+        amount per m³ per s, with ``orders`` (each [0, 4], at most 4 in all) by default the
+        reactants' coefficients. ``rate_constant`` is in (m³/amount)^(order - 1)/s, [0, 1e12]:
+        for concentrations in mol/m³, 1 L/(mol·s) is 1e-3. Example: ``world.add_reaction(
+        {"acid": 1, "base": 1}, {"salt": 1}, rate_constant=1e-3)``. Raises ``KeyError`` for a
+        species not registered, ``ValueError`` for a value outside its range or a reaction
+        with no reactant or an order for a species that is not one; the world is unchanged."""
     @property
     def species(self) -> list[str]:
         """The registered species, in index order."""

@@ -45,12 +45,18 @@ impl PyLedger {
     fn spilled(&self) -> f64 {
         self.totals.spilled
     }
-    /// (initial + emitted) - (held + falling + spilled), m³: zero to rounding.
+    /// Made (positive) or used up (negative) by reactions since the start: a species' ledger
+    /// only, always 0 in the volume ledger.
+    #[getter]
+    fn reacted(&self) -> f64 {
+        self.totals.reacted
+    }
+    /// (initial + emitted + reacted) - (held + falling + spilled): zero to rounding.
     #[getter]
     fn imbalance(&self) -> f64 {
         self.totals.imbalance()
     }
-    /// |imbalance| / (initial + emitted).
+    /// |imbalance| / (initial + emitted + |reacted|).
     #[getter]
     fn relative_imbalance(&self) -> f64 {
         self.totals.relative_imbalance()
@@ -63,8 +69,8 @@ impl PyLedger {
     fn __repr__(&self) -> String {
         let l = &self.totals;
         format!(
-            "Ledger(initial={:e}, emitted={:e}, held={:e}, falling={:e}, spilled={:e})",
-            l.initial, l.emitted, l.held, l.falling, l.spilled
+            "Ledger(initial={:e}, emitted={:e}, held={:e}, falling={:e}, spilled={:e}, reacted={:e})",
+            l.initial, l.emitted, l.held, l.falling, l.spilled, l.reacted
         )
     }
 }

@@ -13,7 +13,8 @@ use pourkit::container::ContainerParams;
 use pourkit::glam::{DVec3, Quat, Vec2, Vec3, Vec4};
 use pourkit::{
     BreakUpParams, Composition, Concentrations, ContainerId, Delivery, FallingModel, LiquidParams,
-    MAX_SPECIES, SceneParams, SplashParams, TapId, TapParams, TrackParams, World, WorldParams,
+    MAX_SPECIES, PourError, Reaction, SceneParams, SplashParams, TapId, TapParams, TrackParams,
+    World, WorldParams,
 };
 use pyo3::prelude::*;
 use pyo3::sync::MutexExt;
@@ -403,6 +404,49 @@ impl PyWorld {
     fn add_species(&self, py: Python<'_>, name: &Bound<'_, PyAny>) -> Result<usize> {
         let name = args::text(name, "name")?;
         Ok(self.write(py, |w| w.add_species(&name))??)
+    }
+
+    /// Adds a reaction among registered species, run from the next step on in every container's
+    /// held liquid by mass-action kinetics; returns its index (at most 8).
+    ///
+    /// ``reactants`` and ``products`` map species names to stoichiometric coefficients
+    /// ([0, 100]); the rate is ``rate_constant * prod(c[s] ** orders[s])`` over the reactants,
+    /// amount per m³ per s, with ``orders`` (each [0, 4], at most 4 in all) by default the
+    /// reactants' coefficients. ``rate_constant`` is in (m³/amount)^(order - 1)/s, [0, 1e12]:
+    /// for concentrations in mol/m³, 1 L/(mol·s) is 1e-3. Example: ``world.add_reaction(
+    /// {"acid": 1, "base": 1}, {"salt": 1}, rate_constant=1e-3)``. Raises ``KeyError`` for a
+    /// species not registered, ``ValueError`` for a value outside its range or a reaction
+    /// with no reactant or an order for a species that is not one; the world is unchanged.
+    #[pyo3(signature = (reactants, products, rate_constant, orders = None))]
+    fn add_reaction(
+        &self,
+        py: Python<'_>,
+        reactants: &Bound<'_, PyAny>,
+        products: &Bound<'_, PyAny>,
+        rate_constant: &Bound<'_, PyAny>,
+        orders: Opt<'_, '_>,
+    ) -> Result<usize> {
+        let reactants = args::species(Some(reactants), "reactants")?;
+        let products = args::species(Some(products), "products")?;
+        let orders = orders
+            .map(|o| args::species(Some(o), "orders"))
+            .transpose()?;
+        let rate_constant = args::real(rate_constant, "rate_constant")?;
+        Ok(self.write(py, |w| {
+            let indexed = |by_name: HashMap<String, f64>| {
+                by_name
+                    .into_iter()
+                    .map(|(name, value)| Ok((w.species_index(&name)?, value)))
+                    .collect::<std::result::Result<Vec<_>, PourError>>()
+            };
+            let reaction = Reaction {
+                reactants: indexed(reactants)?,
+                products: indexed(products)?,
+                rate_constant,
+                orders: orders.map(indexed).transpose()?,
+            };
+            w.add_reaction(reaction)
+        })??)
     }
 
     /// The registered species, in index order.

@@ -126,6 +126,8 @@ impl Ledger {
             held: self.held,
             falling: self.falling,
             spilled: self.spilled,
+            // The volume ledger: reactions do not change volumes.
+            reacted: 0.0,
         }
     }
 }

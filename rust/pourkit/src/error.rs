@@ -69,6 +69,11 @@ pub enum PourError {
         /// Why it was refused.
         reason: &'static str,
     },
+    /// A reaction was refused: no reactant, a species twice on one side, an order for a
+    /// species that is not a reactant, a total order past 4, or the world already holds
+    /// [`MAX_REACTIONS`](crate::MAX_REACTIONS).
+    #[error("reaction refused: {0}")]
+    BadReaction(&'static str),
     /// A cavity mesh was refused: not watertight, inconsistently oriented, degenerate, or
     /// without an opening. `reason` says which and where (a vertex, edge or face index).
     #[error("bad cavity mesh (vertices, faces): {reason}")]

@@ -16,19 +16,24 @@ pub struct Ledger {
     pub falling: f64,
     /// Reached the ground (or left the scene) since the start.
     pub spilled: f64,
+    /// Made (positive) or used up (negative) by reactions since the start: a species' ledger
+    /// only (see [`Reaction`](crate::Reaction)); always 0 in the volume ledger, since
+    /// reactions do not change volumes.
+    pub reacted: f64,
 }
 
 impl Ledger {
-    /// `(initial + emitted) - (held + falling + spilled)`: zero to rounding.
+    /// `(initial + emitted + reacted) - (held + falling + spilled)`: zero to rounding.
     #[must_use]
     pub fn imbalance(&self) -> f64 {
-        (self.initial + self.emitted) - (self.held + self.falling + self.spilled)
+        (self.initial + self.emitted + self.reacted) - (self.held + self.falling + self.spilled)
     }
 
-    /// [`Ledger::imbalance`] over the volume that entered the world (0 when none did).
+    /// [`Ledger::imbalance`] over what entered the world (and what reactions made or used
+    /// up); the imbalance itself when nothing did.
     #[must_use]
     pub fn relative_imbalance(&self) -> f64 {
-        let total = self.initial + self.emitted;
+        let total = self.initial + self.emitted + self.reacted.abs();
         if total > 0.0 {
             self.imbalance().abs() / total
         } else {

@@ -55,6 +55,7 @@ pub mod origin;
 mod outlet;
 mod params;
 pub mod pose;
+mod react;
 pub mod scene;
 mod species;
 pub mod spread;
@@ -74,6 +75,7 @@ pub use params::{
     BreakUpParams, Delivery, FallingModel, LiquidParams, SplashParams, TapParams, WorldParams,
 };
 pub use pose::{OneEuroParams, Pose, PoseTrack, TrackParams};
+pub use react::{MAX_REACTIONS, MAX_TOTAL_ORDER, Reaction};
 pub use scene::{Role, SceneMesh, SceneParams};
 pub use stream::{KeyParticle, Segment};
 pub use tap::Tap;

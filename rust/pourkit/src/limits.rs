@@ -269,6 +269,36 @@ pub const CONCENTRATION: Range = Range {
         "water is 5.5e4 mol/m³ or 1e6 g/m³: any unit of any real mix fits",
     )
 };
+/// Rate constant of a reaction.
+pub const RATE_CONSTANT: Range = Range {
+    keywords: "`rate_constant` (`add_reaction`)",
+    ..range(
+        "rate_constant",
+        (0.0, 1e12),
+        "(m³/amount)^(order-1)/s",
+        "from none to acid + base in water (1e8 L/(mol·s) = 1e5 m³/(mol·s)) with a wide margin",
+    )
+};
+/// A stoichiometric coefficient of a reaction.
+pub const STOICHIOMETRY: Range = Range {
+    keywords: "`reactants` and `products` values (`add_reaction`)",
+    ..range(
+        "reactants",
+        (0.0, 100.0),
+        "1",
+        "real equations use small whole numbers (combustion of octane: 25)",
+    )
+};
+/// A reactant's order in a reaction's rate (the orders add up to at most 4).
+pub const ORDER: Range = Range {
+    keywords: "`orders` values (`add_reaction`)",
+    ..range(
+        "orders",
+        (0.0, 4.0),
+        "1",
+        "rate laws of real reactions have orders 0 to 3, some fractional",
+    )
+};
 /// Sizes of the ready-made cavities (radii, heights, box sides) and a sphere's radius.
 pub const SIZE: Range = Range {
     keywords: "`radius`, `height`, `top_radius` (`Cup`, `Beaker`, `Cone`), `Box` sides, a hole's radius",
@@ -422,6 +452,9 @@ pub const RANGES: &[Range] = &[
     SPEED,
     FLOW_RATE,
     CONCENTRATION,
+    RATE_CONSTANT,
+    STOICHIOMETRY,
+    ORDER,
     SIZE,
     BOTTOM_RADIUS,
     SEGMENTS,

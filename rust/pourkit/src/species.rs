@@ -9,6 +9,7 @@
 use crate::error::PourError;
 use crate::ledger::Total;
 use crate::mix::{Composition, Concentrations, MAX_SPECIES};
+use crate::react::{MAX_REACTIONS, Reaction, Rule};
 
 /// The species of a world and where their amounts came from or went.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -20,6 +21,10 @@ pub(crate) struct Registry {
     pub emitted: [Total; MAX_SPECIES],
     /// Reached the ground or left the scene, per species.
     pub spilled: [Total; MAX_SPECIES],
+    /// Made (positive) or used up (negative) by reactions, per species.
+    pub reacted: [Total; MAX_SPECIES],
+    /// The reactions among them, in the order they were added.
+    rules: Vec<Rule>,
 }
 
 /// Which running total an amount goes to.
@@ -48,6 +53,31 @@ impl Registry {
         }
         self.names.push(name.to_owned());
         Ok(self.names.len() - 1)
+    }
+
+    /// Adds `reaction` among the registered species; returns its index.
+    pub fn add_reaction(&mut self, reaction: &Reaction) -> Result<usize, PourError> {
+        let rule = Rule::new(reaction, self.names.len())?;
+        if self.rules.len() >= MAX_REACTIONS {
+            return Err(PourError::BadReaction("a world holds at most 8 reactions"));
+        }
+        self.rules.push(rule);
+        Ok(self.rules.len() - 1)
+    }
+
+    /// The reactions, as the integrator takes them.
+    pub fn rules(&self) -> &[Rule] {
+        &self.rules
+    }
+
+    /// Books amounts made (or used up, negative) by reactions.
+    pub fn book_reacted(&mut self, amounts: &Concentrations) {
+        let n = self.names.len();
+        for (total, &a) in self.reacted[..n].iter_mut().zip(amounts) {
+            if a != 0.0 {
+                total.add(a);
+            }
+        }
     }
 
     pub fn names(&self) -> &[String] {

@@ -22,6 +22,7 @@ use crate::stream::{Emission, KeyParticle, Segment, Streams};
 use crate::tap::Tap;
 
 mod pipeline;
+mod species;
 
 /// The step length assumed before the first step, s. Any positive value gives the same
 /// trajectories (particles are launched consistently with it); 1/60 s is the usual frame.
@@ -636,78 +637,6 @@ impl World {
         self.dense.particles.iter().map(|p| p.composition.color)
     }
 
-    /// Registers a species that liquids can carry (e.g. "acid"); returns its index into every
-    /// [`Concentrations`] array (taps', containers', particles'). Indices run 0, 1, ... in the
-    /// order of registration.
-    ///
-    /// ```
-    /// use pourkit::{TapParams, World, WorldParams};
-    /// let mut world = World::new(WorldParams::default())?;
-    /// let acid = world.add_species("acid")?;
-    /// let mut tap = TapParams::default();
-    /// tap.species[acid] = 100.0;                       // mol/m³, i.e. 0.1 mol/L
-    /// world.add_tap(tap)?;
-    /// world.step(1.0)?;
-    /// let acid = world.species_ledger(acid)?;
-    /// assert!((acid.emitted - 100.0 * 30e-6).abs() < 1e-15 && acid.relative_imbalance() < 1e-12);
-    /// # Ok::<(), pourkit::PourError>(())
-    /// ```
-    ///
-    /// # Errors
-    /// `BadSpecies`: an empty or taken name, or [`MAX_SPECIES`](crate::MAX_SPECIES) already.
-    pub fn add_species(&mut self, name: &str) -> Result<usize, PourError> {
-        self.species.add(name)
-    }
-
-    /// The registered species' names, by index.
-    #[must_use]
-    pub fn species_names(&self) -> &[String] {
-        self.species.names()
-    }
-
-    /// The index of species `name`.
-    ///
-    /// # Errors
-    /// `UnknownSpecies`.
-    pub fn species_index(&self, name: &str) -> Result<usize, PourError> {
-        self.species.index(name)
-    }
-
-    /// Where the world's amount of species `index` is, in the species' amount unit: the
-    /// [`Ledger`] of `concentration × volume` (initial: put in containers at set-up or by
-    /// [`add_liquid`](Self::add_liquid)). It balances to rounding at every step.
-    ///
-    /// # Errors
-    /// `UnknownSpecies` for an index not registered.
-    pub fn species_ledger(&self, index: usize) -> Result<Ledger, PourError> {
-        if index >= self.species.names().len() {
-            return Err(PourError::UnknownSpecies(format!("#{index}")));
-        }
-        let amount = |volume: f64, liquid: &Composition| liquid.species[index] * volume;
-        let outlets = self.taps.values().map(|t| &t.outlet);
-        let lips = self.containers.values().flat_map(Container::outlets);
-        let pending = outlets
-            .chain(lips)
-            .map(|o| amount(o.pending, &o.pending_composition));
-        let keys = self
-            .streams
-            .particles()
-            .map(|p| amount(p.volume(), p.composition()));
-        let dense = self
-            .dense
-            .particles
-            .iter()
-            .map(|p| amount(p.volume, &p.composition));
-        let held = self.containers.values().map(|c| c.species_amounts()[index]);
-        Ok(Ledger {
-            initial: self.species.initial[index].value(),
-            emitted: self.species.emitted[index].value(),
-            held: ledger::sum(held),
-            falling: ledger::sum(keys.chain(dense).chain(pending)),
-            spilled: self.species.spilled[index].value(),
-        })
-    }
-
     /// Puts `volume` m³ of `liquid` straight into container `id` (a dose from a pipette or a
     /// bottle), at the middle of its surface; counted as the ledgers' `initial`. With colour
     /// spread on it shows there first, then mixes in.
@@ -785,6 +714,7 @@ impl World {
             held: ledger::sum(self.containers.values().map(Container::volume)),
             falling: self.streams.volume() + self.dense.volume() + pending,
             spilled: self.spilled.value(),
+            reacted: 0.0,
         }
     }
 }

@@ -61,6 +61,7 @@ impl World {
             // Particles placed along their first step's path: test that path too.
             landed.add(self.land((h, end), Some(placed)));
         }
+        self.react(dt);
         let break_ups = self.streams.break_up(&self.params.break_up);
         self.time = time;
         self.last_step = h;
@@ -77,6 +78,18 @@ impl World {
             splashed: landed.splashed,
             break_ups,
         })
+    }
+
+    /// Runs the reactions in every container's held liquid over `dt` seconds.
+    fn react(&mut self, dt: f64) {
+        let species = &mut self.species;
+        if species.rules().is_empty() {
+            return;
+        }
+        for c in self.containers.values_mut() {
+            let made = c.react(species.rules(), dt);
+            species.book_reacted(&made);
+        }
     }
 
     /// Moves every falling particle by one step of `h`.

@@ -14,6 +14,7 @@ mod liquid_motion;
 mod plausible;
 mod pouring;
 mod properties;
+mod reactions;
 mod regressions;
 mod splash;
 mod trajectory;

@@ -22,6 +22,7 @@ use crate::mix::{Composition, Concentrations, MAX_SPECIES};
 use crate::outlet::OutletState;
 use crate::params::LiquidParams;
 use crate::pose::{Pose, PoseTrack, TrackParams};
+use crate::react::Rule;
 
 mod pour;
 
@@ -599,6 +600,29 @@ impl Container {
             self.plume = Plume::default();
         }
         self.track.forget_before(time);
+    }
+
+    /// Runs `rules` in the held liquid for `dt` seconds; returns the amount of each species
+    /// they made (negative: used up), booked here exactly as returned.
+    pub(crate) fn react(&mut self, rules: &[Rule], dt: f64) -> Concentrations {
+        let volume = self.volume.value();
+        if volume <= 0.0 {
+            return [0.0; MAX_SPECIES];
+        }
+        let change = crate::react::change(rules, &self.composition.species, dt);
+        let made = change.map(|dc| dc * volume);
+        for ((amount, c), &m) in self
+            .amounts
+            .iter_mut()
+            .zip(&mut self.composition.species)
+            .zip(&made)
+        {
+            if m != 0.0 {
+                amount.add(m);
+                *c = amount.value() / volume;
+            }
+        }
+        made
     }
 
     /// Takes in `volume` of `liquid` arriving at `at` (world, m); with `spread`, it is fresh
