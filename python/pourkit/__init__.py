@@ -28,6 +28,7 @@ from pourkit._core import (
     World,
     __version__,
 )
+from pourkit.batch import batch, grid, pour_scenario
 from pourkit.gltf import export_animation, export_frames, export_gltf
 from pourkit.render import Camera, render_gif, render_image, render_png
 from pourkit.shapes import Beaker, Box, Cone, Cup
@@ -54,10 +55,13 @@ __all__ = [
     "UnitWarning",
     "World",
     "__version__",
+    "batch",
     "export_animation",
     "export_frames",
     "export_gltf",
+    "grid",
     "load_track_csv",
+    "pour_scenario",
     "render_gif",
     "render_image",
     "render_png",
