@@ -29,7 +29,8 @@ from pourkit._core import (
     __version__,
 )
 from pourkit.gltf import export_animation, export_frames, export_gltf
-from pourkit.render import Camera, render_gif, render_image, render_png
+from pourkit.render import Camera, render_gif, render_image, render_png, render_video
+from pourkit.scene_file import Scene, SceneError, load_scene
 from pourkit.shapes import Beaker, Box, Cone, Cup
 from pourkit.tracking import load_track_csv, save_track_csv
 
@@ -49,6 +50,8 @@ __all__ = [
     "Ledger",
     "Mesh",
     "OneEuroFilter",
+    "Scene",
+    "SceneError",
     "StepStats",
     "TapId",
     "UnitWarning",
@@ -57,10 +60,12 @@ __all__ = [
     "export_animation",
     "export_frames",
     "export_gltf",
+    "load_scene",
     "load_track_csv",
     "render_gif",
     "render_image",
     "render_png",
+    "render_video",
     "save_track_csv",
 ]
 

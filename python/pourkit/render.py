@@ -10,6 +10,8 @@ from __future__ import annotations
 import os
 import tempfile
 from dataclasses import dataclass
+from fractions import Fraction
+from itertools import chain
 from os import PathLike
 from pathlib import Path
 
@@ -20,7 +22,7 @@ from PIL import Image
 
 import pourkit
 from pourkit import _core
-from pourkit.playback import frame_times
+from pourkit.playback import frame_intervals
 
 
 @dataclass(frozen=True)
@@ -85,6 +87,20 @@ def side_by_side(left: NDArray[np.uint8], right: NDArray[np.uint8], gap: int = 8
     return np.concatenate([left, spacer, right], axis=1)
 
 
+#: The highest GIF frame rate: GIF delays are whole centiseconds, and viewers show a delay
+#: under 2 cs as 10 cs.
+GIF_MAX_FPS = 50.0
+
+
+def gif_delays(frames: int, fps: float) -> list[int]:
+    """Each frame's GIF delay in centiseconds (GIF's unit) for ``frames`` frames at ``fps``:
+    frame k ends at ``round((k + 1) * 100 / fps)`` cs, so no frame's end is more than 5 ms off
+    and the total is the video's length to the centisecond (at 15 fps: 7, 6, 7, 7, 6, 7, ...;
+    a delay of 1/15 s rounded to 6 cs each would play 11 % fast)."""
+    ends = [round((k + 1) * 100.0 / fps) for k in range(frames)]
+    return [end - start for start, end in zip([0, *ends], ends)]
+
+
 def render_gif(
     world: pourkit.World,
     path: str | PathLike[str],
@@ -96,10 +112,71 @@ def render_gif(
     size: tuple[int, int] = (640, 360),
     progress: bool = True,
 ) -> Path:
-    """Steps the world for ``seconds`` and writes an animated GIF of it at ``fps``."""
+    """Steps the world for ``seconds`` and writes an animated GIF of it at ``fps`` (at most
+    :data:`GIF_MAX_FPS`) that plays in real time: ``round(seconds * fps)`` frames, frame k
+    drawn at ``k / fps`` s after the start and shown for ``1 / fps`` s (per-frame delays in
+    whole centiseconds, :func:`gif_delays`), the world stepped by exactly ``1 / fps`` s after
+    each frame (sub-steps of at most ``dt``). Raises ``ValueError`` naming ``seconds``, ``fps``
+    or ``dt`` before the first step for a bad one."""
+    if not fps <= GIF_MAX_FPS:
+        raise ValueError(f"fps must be at most {GIF_MAX_FPS:g} for a GIF (delays are whole centiseconds), got {fps}")
     path = Path(path)
-    frames = []
-    for _ in frame_times(world, seconds, fps, dt, progress, "GIF"):
-        frames.append(render_image(world, camera, size)[:, :, :3])
-    iio.imwrite(path, np.stack(frames), duration=1000.0 / fps, loop=0)
+    frames = [render_image(world, camera, size)[:, :, :3] for _ in frame_intervals(world, seconds, fps, dt, progress, "GIF")]
+    # Whole centiseconds in ms: Pillow writes int(ms / 10), which would cut 66.7 ms to 6 cs.
+    delays_ms = [10 * d for d in gif_delays(len(frames), fps)]
+    iio.imwrite(path, np.stack(frames), duration=delays_ms, loop=0)
+    return path
+
+
+#: A video's frame rate when none is given.
+VIDEO_FPS = 30.0
+
+
+def render_video(
+    world: pourkit.World,
+    path: str | PathLike[str],
+    seconds: float,
+    fps: float = VIDEO_FPS,
+    *,
+    dt: float = 1.0 / 60.0,
+    camera: Camera | None = None,
+    size: tuple[int, int] = (1280, 720),
+    quality: float = 7.0,
+    progress: bool = True,
+) -> Path:
+    """Steps the world for ``seconds`` and writes it as an H.264 video (MP4, yuv420p) at
+    ``fps`` through imageio-ffmpeg (whose wheel ships ffmpeg), with a progress bar:
+    ``round(seconds * fps)`` frames, frame k drawn at ``k / fps`` s after the start, the world
+    stepped by exactly ``1 / fps`` s after each frame (sub-steps of at most ``dt``), so the
+    video plays in real time and the world ends ``round(seconds * fps) / fps`` s later. Frames
+    go to ffmpeg as they are drawn (none are kept).
+
+    ``size`` (width, height) must be even (yuv420p halves both); ``quality`` is imageio-ffmpeg's
+    1 (smallest) to 10 (best). Raises ``ValueError`` naming ``seconds``, ``fps``, ``dt``,
+    ``size`` or ``quality`` before the first step for a bad one."""
+    import imageio_ffmpeg
+
+    width, height = size
+    if width <= 0 or height <= 0 or width % 2 or height % 2:
+        raise ValueError(f"size must be an even width and height for a video (yuv420p), got {size}")
+    if not 1.0 <= quality <= 10.0:
+        raise ValueError(f"quality must be in [1, 10], got {quality}")
+    path = Path(path)
+    frames = frame_intervals(world, seconds, fps, dt, progress, "video")
+    first = next(frames)  # checks seconds, fps and dt before ffmpeg starts
+    writer = imageio_ffmpeg.write_frames(
+        str(path),
+        (width, height),
+        fps=Fraction(fps).limit_denominator(1_000_000),
+        codec="libx264",
+        quality=quality,
+        macro_block_size=2,
+        ffmpeg_log_level="error",
+    )
+    writer.send(None)  # starts ffmpeg
+    try:
+        for _ in chain([first], frames):
+            writer.send(np.ascontiguousarray(render_image(world, camera, size)[:, :, :3]))
+    finally:
+        writer.close()
     return path

@@ -1,5 +1,7 @@
 """The lab scene of the seed paper's experiment: a tap that runs forever, a cup held under it
 that catches the stream, is carried to a beaker and tipped to pour into it, then brought back.
+The scene itself is a scene file shipped with the package (``data/lab.toml``, read by
+:mod:`pourkit.scene_file`); this module builds it and makes its tracks.
 
 The two hands' paths are recorded tracker tracks shipped with the package
 (``data/lab_cup.csv``, ``data/lab_beaker.csv``, 90 Hz, with a hand's small tremor); they were
@@ -17,12 +19,12 @@ import numpy as np
 from numpy.typing import NDArray
 
 import pourkit
+from pourkit.scene_file import SceneSpec, parse_scene
 from pourkit.tracking import load_track_csv
 
-#: Where the tap is, m, and what it gives.
-TAP_POSITION = (0.0, 0.35, 0.0)
-TAP_FLOW_RATE = 30 * pourkit.ML
-TAP_SPEED = 0.3
+#: The lab scene as a scene file, shipped with the package: what :func:`lab_scene` builds.
+LAB_FILE = Path(__file__).parent / "data" / "lab.toml"
+
 #: Length of the scripted run, s.
 DURATION = 10.0
 #: Tracker sample rate of the shipped tracks, Hz.
@@ -94,45 +96,24 @@ class LabScene:
     beaker: pourkit.ContainerId
 
 
+def lab_spec() -> SceneSpec:
+    """The lab scene's file (:data:`LAB_FILE`), read and checked."""
+    return parse_scene(LAB_FILE)
+
+
 def lab_scene(model: str = "key_particles", **world_params: float) -> LabScene:
-    """The seed's experiment, ready to step for :data:`DURATION` seconds."""
+    """The seed's experiment (:data:`LAB_FILE`), ready to step for :data:`DURATION` seconds;
+    ``model`` and ``world_params`` are ``World()`` keywords over the file's."""
     return lab_scene_at((0.0, 0.0, 0.0), model, **world_params)
 
 
 def lab_scene_at(at: tuple[float, float, float], model: str = "key_particles", **world_params: float) -> LabScene:
     """:func:`lab_scene` with the whole lab moved by ``at`` (m), its ground too: the world's
     origin lands beside it, so it runs as the lab at zero does."""
-    if any(at):
-        world_params = {"ground_height": at[1], **world_params}
-    world = pourkit.World(model=model, **world_params)  # type: ignore[arg-type]
-
-    def moved(p: tuple[float, float, float]) -> tuple[float, float, float]:
-        return (p[0] + at[0], p[1] + at[1], p[2] + at[2]) if any(at) else p
-
-    def track(name: str) -> NDArray[np.float64]:
-        rows = shipped_track(name)
-        if any(at):
-            rows[:, 1:4] += at
-        return rows
-
-    tap = world.add_tap(moved(TAP_POSITION), speed=TAP_SPEED, flow_rate=TAP_FLOW_RATE)
-    tremor_filter = pourkit.OneEuroFilter()
-    cup = world.add_container(
-        pourkit.Cup(radius=0.035, height=0.09),
-        position=moved(CUP_KEYS[0][1]),
-        name="cup",
-        filter=tremor_filter,
+    scene = lab_spec().moved(at).build(model=model, **world_params)
+    return LabScene(
+        world=scene.world, tap=scene.taps["tap"], cup=scene.containers["cup"], beaker=scene.containers["beaker"]
     )
-    beaker = world.add_container(
-        pourkit.Beaker(radius=0.045, height=0.1, spout_depth=0.008),
-        position=moved(BEAKER_KEYS[0][1]),
-        name="beaker",
-        color=(0.9, 0.5, 0.3, 0.5),
-        filter=tremor_filter,
-    )
-    world.feed_track(cup, track("lab_cup"))
-    world.feed_track(beaker, track("lab_beaker"))
-    return LabScene(world=world, tap=tap, cup=cup, beaker=beaker)
 
 
 def write_tracks(folder: Path) -> None:
