@@ -5,6 +5,7 @@ named by their path and line, and ``python -m pourkit run``."""
 from __future__ import annotations
 
 import doctest
+import re
 from pathlib import Path
 from typing import Any
 
@@ -276,3 +277,32 @@ def test_python_m_pourkit_run_writes_what_it_is_asked(tmp_path: Path, capsys: py
     bad = write_scene(tmp_path, SCENE.replace("hz = 50", "hz = -1"))
     assert main(["run", str(bad)]) == 2
     assert f"{bad}:{line_of(SCENE, 'hz = 50')}: output.hz" in capsys.readouterr().err
+
+
+def test_the_page_s_copy_of_the_lab_scene_is_the_lab_file() -> None:
+    # web/lab.js builds the lab for the browser from constants of its own (it cannot read TOML
+    # without a parser): they must be the file's.
+    js = (Path(__file__).resolve().parents[1] / "web" / "lab.js").read_text()
+
+    def group(pattern: str) -> str:
+        found = re.search(pattern, js)
+        assert found, pattern
+        return found[1]
+
+    def constant(name: str) -> str:
+        return group(rf"export const {name} = (.*);")
+
+    def numbers(text: str) -> list[float]:
+        return [float(x) for x in re.findall(r"-?\d+(?:\.\d+)?(?:e-?\d+)?", text)]
+
+    spec = scene.lab_spec()
+    (tap,) = spec.taps
+    cup, beaker = spec.containers
+    assert numbers(constant("TAP_POSITION")) == list(tap.keywords["position"])
+    assert numbers(constant("TAP_SPEED")) == [tap.keywords["speed"]]
+    assert numbers(constant("TAP_FLOW_RATE")) == [tap.keywords["flow_rate"]]
+    assert numbers(constant("CUP")) == [cup.shape_args["radius"], cup.shape_args["height"]]
+    assert numbers(constant("BEAKER")) == [*beaker.shape_args.values(), *beaker.keywords["position"]]
+    assert numbers(group(r"cupPosition = (\[[^\]]*\])")) == list(cup.keywords["position"])
+    assert numbers(group(r'name: "beaker",\s*color: (\[[^\]]*\])')) == list(beaker.keywords["color"])
+    assert (cup.filter, beaker.filter) == ({}, {}) and "{ filter: true }" in js

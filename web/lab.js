@@ -1,4 +1,5 @@
-// The lab scene of the seed's experiment (python/pourkit/scene.py's lab_scene), for the page,
+// The lab scene of the seed's experiment (python/pourkit/data/lab.toml, which python's lab_scene
+// builds; tests/test_scene_file.py checks these constants against it), for the page,
 // the node tests and the step benchmark: a tap that runs forever, a cup and a beaker, and, for
 // the benchmark, the recorded hand tracks (python/pourkit/data/lab_*.csv).
 
