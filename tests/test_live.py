@@ -186,6 +186,7 @@ def test_receivers_stop_at_once_and_refuse_a_second_start() -> None:
     with pytest.raises(RuntimeError, match="already started"):
         receiver.start()
     receiver.stop()
+    receiver.stop()  # a second stop does nothing
     assert receiver._thread is not None and not receiver._thread.is_alive()
     with pytest.raises(ValueError, match="transport"):
         live.JsonPoseReceiver(world, transport="sctp")  # type: ignore[arg-type]

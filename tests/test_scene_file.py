@@ -100,7 +100,7 @@ volume = 40e-6
 species = { acid = 50.0 }
 holes = [{ center = [0.0, 0.02, 0.0499], normal = [0.0, 0.0, 1.0], radius = 0.001 }]
 
-[[containers]]
+[[containers]]                  # the tub
 name = "tub"
 shape = "box"
 size = [0.2, 0.05, 0.2]
@@ -219,6 +219,7 @@ WRONG = [
     ("top_radius = 0.02", "top_radius = -0.02", "containers[0].top_radius", "top_radius = -0.02", "top_radius"),
     ("top_radius = 0.02", 'top_radius = "2cm"', "containers[0].top_radius", "top_radius", "TypeError"),
     ('shape = "box"', 'shape = "bowl"', "containers[1].shape", 'shape = "bowl"', "must be one of"),
+    ('shape = "box"', 'kind = "box"', "containers[1].shape", "# the tub", "missing"),
     ("size = [0.2, 0.05, 0.2]", "radius = 0.2", "containers[1].radius", "radius = 0.2", "unknown key"),
     ('file = "jar.stl"', 'file = "nope.stl"', "containers[2].file", "nope.stl", "no such file"),
     ('track = "jar.csv"', 'track = "jar.stl"', "containers[2].track", "track =", "jar.stl"),
@@ -260,7 +261,9 @@ def test_the_module_docs_example_runs() -> None:
 
 def test_key_lines_follows_tables_arrays_of_tables_and_dotted_keys() -> None:
     text = '[world]\nseed = 1\n[[a]]\nx.y = 2\n[[a]]\n"x" = 3\ns = """\nz = 4\n"""\n[[a.b]]\nq = 5\n[c.d]\nr = 6\n'
+    text += "[[a.a]]\nt = 7\n"
     lines = scene_file.key_lines(text)
+    assert lines[("a", 1, "a", 0, "t")] == 15
     assert lines[("world", "seed")] == 2 and lines[("a", 0, "x", "y")] == 4 and lines[("a", 1, "x")] == 6
     assert ("a", 1, "z") not in lines  # inside a multi-line string
     assert lines[("a", 1, "b", 0, "q")] == 11 and lines[("c", "d", "r")] == 13

@@ -174,7 +174,9 @@ class PoseReceiver:
         return self
 
     def stop(self, timeout: float = 5.0) -> None:
-        """Stops the thread (waking it at once) and closes the sockets."""
+        """Stops the thread (waking it at once) and closes the sockets; again, does nothing."""
+        if self._stopping:
+            return
         self._stopping = True
         if self._thread is not None:
             self._wake_write.send(b"x")
@@ -319,7 +321,7 @@ class OpenTrackReceiver(PoseReceiver):
 class JsonPoseReceiver(PoseReceiver):
     """Receives pourkit's JSON lines (see the module's docs) over ``transport`` (``'udp'`` or
     ``'tcp'``) and feeds each pose to the container its ``id`` names in ``targets`` (default:
-    the world's containers by their names), stamped with its arrival time ``clock()``, or with
+    the world's containers by their names, as they are when the receiver is made), stamped with its arrival time ``clock()``, or with
     its own ``time`` if ``sender_time``."""
 
     def __init__(

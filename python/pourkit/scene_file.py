@@ -147,9 +147,9 @@ def key_lines(text: str) -> dict[KeyPath, int]:
         if header := _HEADER.match(line):
             names = _dotted(header["array"] or header["table"])
             path: KeyPath = ()
-            for name in names:
+            for k, name in enumerate(names):
                 path += (name,)
-                if path in arrays and (name is not names[-1] or not header["array"]):
+                if path in arrays and (k < len(names) - 1 or not header["array"]):
                     path += (arrays[path] - 1,)
             if header["array"]:
                 arrays[path] = arrays.get(path, 0) + 1
@@ -475,6 +475,8 @@ def _tap(src: _Source, i: int, value: object) -> TapSpec:
 def _container(src: _Source, i: int, value: object) -> ContainerSpec:
     path: KeyPath = ("containers", i)
     raw = _check(src, path, value, dict, "a table")
+    if "shape" not in raw:
+        raise src.error(path + ("shape",), f"missing: one of {', '.join(SHAPE_KEYS)}")
     shape = _check(src, path + ("shape",), raw.get("shape"), str, f"one of {', '.join(SHAPE_KEYS)}")
     if shape not in SHAPE_KEYS:
         raise src.error(path + ("shape",), f"must be one of {', '.join(SHAPE_KEYS)}, got {shape!r}")
