@@ -309,3 +309,4 @@ def test_the_page_s_copy_of_the_lab_scene_is_the_lab_file() -> None:
     assert numbers(group(r"cupPosition = (\[[^\]]*\])")) == list(cup.keywords["position"])
     assert numbers(group(r'name: "beaker",\s*color: (\[[^\]]*\])')) == list(beaker.keywords["color"])
     assert (cup.filter, beaker.filter) == ({}, {}) and "{ filter: true }" in js
+    assert spec.output.seconds == scene.DURATION  # the run the shipped tracks were made for
