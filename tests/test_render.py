@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import subprocess
 from pathlib import Path
 
 import imageio_ffmpeg
@@ -109,12 +110,18 @@ def test_video_reads_back_with_its_frame_count_and_fps(tmp_path: Path) -> None:
     lab = scene.lab_scene("key_particles")
     path = render.render_video(lab.world, tmp_path / "run.mp4", 1.0, 30, size=(160, 90), progress=False)
     assert lab.world.time == pytest.approx(1.0, abs=1e-12)
-    frames = imageio_ffmpeg.read_frames(str(path))
-    meta = next(frames)
-    try:
-        decoded = [np.frombuffer(f, dtype=np.uint8).reshape(90, 160, 3) for f in frames]
-    finally:
-        frames.close()
+    reader = imageio_ffmpeg.read_frames(str(path))
+    meta = next(reader)
+    reader.close()  # at once, while ffmpeg still waits to hand over frames: its pipes close
+    # The frames decoded in full by the same ffmpeg (read_frames run to its end can leave a
+    # pipe open, which pytest -W error reports): raw RGB, 160 × 90 × 3 bytes each.
+    raw = subprocess.run(
+        [imageio_ffmpeg.get_ffmpeg_exe(), "-v", "error", "-i", str(path), "-f", "rawvideo", "-pix_fmt", "rgb24", "-"],
+        capture_output=True,
+        check=True,
+        timeout=60,
+    ).stdout
+    decoded = np.frombuffer(raw, dtype=np.uint8).reshape(-1, 90, 160, 3)
     assert meta["fps"] == 30 and meta["size"] == (160, 90) and meta["codec"] == "h264"
     assert meta["duration"] == pytest.approx(1.0, abs=0.01)
     assert len(decoded) == 30
