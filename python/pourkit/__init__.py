@@ -30,7 +30,8 @@ from pourkit._core import (
 )
 from pourkit.batch import batch, grid, pour_scenario
 from pourkit.gltf import export_animation, export_frames, export_gltf
-from pourkit.render import Camera, render_gif, render_image, render_png
+from pourkit.render import Camera, render_gif, render_image, render_png, render_video
+from pourkit.scene_file import Scene, SceneError, load_scene
 from pourkit.shapes import Beaker, Box, Cone, Cup
 from pourkit.tracking import load_track_csv, save_track_csv
 
@@ -50,6 +51,8 @@ __all__ = [
     "Ledger",
     "Mesh",
     "OneEuroFilter",
+    "Scene",
+    "SceneError",
     "StepStats",
     "TapId",
     "UnitWarning",
@@ -60,11 +63,13 @@ __all__ = [
     "export_frames",
     "export_gltf",
     "grid",
+    "load_scene",
     "load_track_csv",
     "pour_scenario",
     "render_gif",
     "render_image",
     "render_png",
+    "render_video",
     "save_track_csv",
 ]
 
