@@ -310,3 +310,53 @@ def test_the_page_s_copy_of_the_lab_scene_is_the_lab_file() -> None:
     assert numbers(group(r'name: "beaker",\s*color: (\[[^\]]*\])')) == list(beaker.keywords["color"])
     assert (cup.filter, beaker.filter) == ({}, {}) and "{ filter: true }" in js
     assert spec.output.seconds == scene.DURATION  # the run the shipped tracks were made for
+
+
+REACTING = """
+species = ["acid", "base", "salt"]
+
+[[reactions]]
+reactants = { acid = 1, base = 1 }
+products = { salt = 1 }
+rate_constant = 1e-2
+
+[[containers]]
+name = "beaker"
+shape = "beaker"
+radius = 0.045
+height = 0.1
+volume = 1e-4
+species = { acid = 100.0, base = 140.0 }
+"""
+
+
+def test_reactions_in_a_scene_file_run_as_built_in_python(tmp_path: Path) -> None:
+    path = tmp_path / "react.toml"
+    path.write_text(REACTING)
+    loaded = pourkit.load_scene(path)
+    twin = pourkit.World()
+    for name in ("acid", "base", "salt"):
+        twin.add_species(name)
+    twin.add_reaction({"acid": 1, "base": 1}, {"salt": 1}, rate_constant=1e-2)
+    beaker = twin.add_container(pourkit.Beaker(0.045, 0.1), volume=1e-4, species={"acid": 100.0, "base": 140.0})
+    for _ in range(60):
+        loaded.world.step(1 / 60)
+        twin.step(1 / 60)
+    got = loaded.world.species_concentrations(loaded.containers["beaker"])
+    assert got == twin.species_concentrations(beaker) and got["salt"] > 0
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "where"),
+    [
+        ("rate_constant = 1e-2", "rate_constant = -1.0", "reactions[0].rate_constant"),
+        ("rate_constant = 1e-2", "", "reactions[0].rate_constant"),
+        ("products = { salt = 1 }", "products = { lye = 1 }", "reactions[0]"),
+        ("products = { salt = 1 }", "products = 1", "reactions[0].products"),
+    ],
+)
+def test_a_wrong_reaction_names_its_path(tmp_path: Path, old: str, new: str, where: str) -> None:
+    path = tmp_path / "react.toml"
+    path.write_text(REACTING.replace(old, new))
+    with pytest.raises(pourkit.SceneError, match=re.escape(where)):
+        pourkit.load_scene(path)

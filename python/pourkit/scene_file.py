@@ -10,7 +10,12 @@ one TOML file, read with the standard library's ``tomllib``.
 The format, every key optional unless said (sizes m, times s, volumes m³, quaternions x, y, z,
 w; the names are the Python API's, and so are the defaults)::
 
-    species = ["acid", "base"]       # World.add_species, in order
+    species = ["acid", "base", "salt"]  # World.add_species, in order
+
+    [[reactions]]                    # World.add_reaction; one table per reaction, in order
+    reactants = { acid = 1, base = 1 }  # required, coefficients by species
+    products = { salt = 1 }
+    rate_constant = 1e-3             # required; and orders = { acid = 1, base = 1 }
 
     [world]                          # any World() keyword
     model = "key_particles"
@@ -274,6 +279,7 @@ class SceneSpec:
 
     world: dict[str, Any]
     species: list[str]
+    reactions: list[dict[str, Any]]
     taps: list[TapSpec]
     containers: list[ContainerSpec]
     output: OutputSpec
@@ -290,6 +296,9 @@ class SceneSpec:
         for i, name in enumerate(self.species):
             with src.refusing(("species", i), ()):
                 world.add_species(name)
+        for i, reaction in enumerate(self.reactions):
+            with src.refusing(("reactions", i), reaction):
+                world.add_reaction(**reaction)
         taps: dict[str, TapId] = {}
         for t in self.taps:
             with src.refusing(t.path, t.keywords):
@@ -418,9 +427,10 @@ def parse_scene(path: str | PathLike[str]) -> SceneSpec:
         at = re.search(r"at line (\d+)", str(e))  # Python 3.14 adds e.lineno; 3.11 has the message
         raise SceneError(file, int(at[1]) if at else None, "", f"not TOML: {e}") from None
     src = _Source(file, key_lines(text))
-    top = _table(src, (), data, ("world", "species", "taps", "containers", "output"))
+    top = _table(src, (), data, ("world", "species", "reactions", "taps", "containers", "output"))
     world = _table(src, ("world",), top.get("world", {}), list(World.defaults()))
     species = [_check(src, ("species", i), s, str, "a name (a string)") for i, s in enumerate(top.get("species", []))]
+    reactions = [_reaction(src, i, r) for i, r in enumerate(_tables(src, ("reactions",), top.get("reactions", [])))]
     taps = [_tap(src, i, t) for i, t in enumerate(_tables(src, ("taps",), top.get("taps", [])))]
     containers = [_container(src, i, c) for i, c in enumerate(_tables(src, ("containers",), top.get("containers", [])))]
     for what, items in (("taps", taps), ("containers", containers)):
@@ -430,7 +440,24 @@ def parse_scene(path: str | PathLike[str]) -> SceneSpec:
                 raise src.error(item.path + ("name",), f"a second {what[:-1]} named {item.name!r}")
             seen.add(item.name)
     output = _output(src, top.get("output", {}))
-    return SceneSpec(world=world, species=species, taps=taps, containers=containers, output=output, source=src)
+    return SceneSpec(
+        world=world, species=species, reactions=reactions, taps=taps, containers=containers, output=output, source=src
+    )
+
+
+def _reaction(src: _Source, i: int, value: object) -> dict[str, Any]:
+    """A ``[[reactions]]`` table as ``World.add_reaction`` keywords."""
+    path: KeyPath = ("reactions", i)
+    table = _table(src, path, value, ("reactants", "products", "rate_constant", "orders"))
+    for key in ("reactants", "rate_constant"):
+        if key not in table:
+            raise src.error(path + (key,), "missing: a reaction needs reactants and a rate_constant")
+    out: dict[str, Any] = {"products": {}}
+    for key in ("reactants", "products", "orders"):
+        if key in table:
+            out[key] = dict(_check(src, path + (key,), table[key], dict, "a table of numbers by species"))
+    out["rate_constant"] = _check(src, path + ("rate_constant",), table["rate_constant"], (int, float), "a number")
+    return out
 
 
 def _values(src: _Source, path: KeyPath, table: Mapping[str, Any], keys: Sequence[str]) -> dict[str, Any]:
