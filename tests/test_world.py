@@ -183,3 +183,30 @@ def test_old_names_still_work_and_say_what_replaces_them() -> None:
     with pytest.warns(DeprecationWarning, match="pourkit.Cavity"):
         shape = pourkit.Container
     assert shape is pourkit.Cavity
+
+
+def test_many_steps_in_one_call_end_where_the_steps_one_by_one_do() -> None:
+    def world() -> pourkit.World:
+        w = pourkit.World(seed=5)
+        w.add_tap((0.0, 0.4, 0.0), flow_rate=30 * pourkit.ML)
+        w.add_container(pourkit.Cup(0.04, 0.1), position=(0.0, 0.05, 0.0))
+        return w
+
+    one_by_one, at_once = world(), world()
+    emitted = sum(one_by_one.step(1 / 60).emitted for _ in range(60))
+    stats = at_once.step(1 / 60, steps=60)
+    assert at_once.time == one_by_one.time
+    assert at_once.key_particle_positions().tobytes() == one_by_one.key_particle_positions().tobytes()
+    a, b = at_once.ledger(), one_by_one.ledger()
+    assert (a.initial, a.emitted, a.held, a.falling, a.spilled) == (b.initial, b.emitted, b.held, b.falling, b.spilled)
+    assert stats.emitted == pytest.approx(emitted, rel=1e-12)
+    assert stats.key_particles == one_by_one.key_particle_count
+
+
+@pytest.mark.parametrize(("steps", "error"), [(0, ValueError), (1_000_001, ValueError), (1.5, TypeError), ("2", TypeError)])
+def test_a_bad_steps_is_refused_before_any_step(steps: object, error: type[Exception]) -> None:
+    w = pourkit.World()
+    w.add_tap((0.0, 0.4, 0.0))
+    with pytest.raises(error, match="steps"):
+        w.step(1 / 60, steps=steps)  # type: ignore[arg-type]
+    assert w.time == 0.0 and w.ledger().emitted == 0.0

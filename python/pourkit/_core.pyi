@@ -457,11 +457,13 @@ class World:
         """Deprecated: ``set_tap_open(tap, False)``."""
     def set_flow_rate(self, tap: TapId, flow_rate: float) -> None:
         """Deprecated: ``set_tap_flow_rate(tap, flow_rate)``."""
-    def step(self, dt: float) -> StepStats:
+    def step(self, dt: float, steps: int = 1) -> StepStats:
         """Advances by ``dt`` seconds, in [1e-6, 1] (``ValueError`` naming ``dt`` outside; take a
-        longer gap as several steps); returns what the step did. Runs with the GIL released, so
-        other Python threads (and other worlds) run meanwhile; the colour function, if set, is
-        called after, with the GIL."""
+        longer gap as several steps), ``steps`` times (default 1, at most 1e6): ``step(dt,
+        steps=n)`` ends bit for bit where n calls of ``step(dt)`` do, with no Python between
+        them. Returns what the steps did (volumes added up, counts after the last). Runs with the
+        GIL released, so other Python threads (and other worlds) run meanwhile; the colour
+        function, if set, is called after the last step, with the GIL."""
     @property
     def key_particle_count(self) -> int:
         """Key particles in flight in segments (splash droplets not counted)."""

@@ -781,14 +781,23 @@ impl PyWorld {
     }
 
     /// Advances by ``dt`` seconds, in [1e-6, 1] (``ValueError`` naming ``dt`` outside; take a
-    /// longer gap as several steps). Runs with the GIL released, so
-    /// other Python threads (and other worlds) run meanwhile; the colour function, if set, is
-    /// called after, with the GIL.
-    fn step(&self, py: Python<'_>, dt: &Bound<'_, PyAny>) -> Result<PyStepStats> {
+    /// longer gap as several steps), ``steps`` times (default 1, at most 1e6): ``step(dt,
+    /// steps=n)`` ends bit for bit where n calls of ``step(dt)`` do, with no Python between
+    /// them. Returns what the steps did (volumes added up, counts after the last). Runs with the
+    /// GIL released, so other Python threads (and other worlds) run meanwhile; the colour
+    /// function, if set, is called after the last step, with the GIL.
+    #[pyo3(signature = (dt, steps = None), text_signature = "($self, dt, steps=1)")]
+    fn step(
+        &self,
+        py: Python<'_>,
+        dt: &Bound<'_, PyAny>,
+        steps: Opt<'_, '_>,
+    ) -> Result<PyStepStats> {
         let dt = args::real(dt, "dt")?;
+        let steps = args::opt_count(steps, "steps")?.unwrap_or(1);
         let (stats, colored) = py.detach(|| -> Result<_> {
             let mut state = self.state.lock().map_err(|_| Error::Poisoned)?;
-            Ok((state.world.step(dt)?, state.color.is_set()))
+            Ok((state.world.step_many(dt, steps)?, state.color.is_set()))
         })?;
         // Without a colour function the GIL is taken back once a step, not twice.
         if colored {

@@ -269,6 +269,16 @@ pub const CONCENTRATION: Range = Range {
         "water is 5.5e4 mol/m³ or 1e6 g/m³: any unit of any real mix fits",
     )
 };
+/// Steps taken by one call of [`World::step_many`](crate::World::step_many).
+pub const STEPS: Range = Range {
+    keywords: "`steps` (`step`)",
+    ..range(
+        "steps",
+        (1.0, 1e6),
+        "steps",
+        "one frame to 4.6 hours of 60 Hz frames in one call",
+    )
+};
 /// Rate constant of a reaction.
 pub const RATE_CONSTANT: Range = Range {
     keywords: "`rate_constant` (`add_reaction`)",
@@ -430,6 +440,7 @@ pub const MAX_EXTRAPOLATION: Range = Range {
 /// Every range, for the README's table (a test checks it lists each).
 pub const RANGES: &[Range] = &[
     DT,
+    STEPS,
     POSITION,
     POSE_TIME,
     MAX_EXTRAPOLATION,

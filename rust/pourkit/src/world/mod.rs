@@ -55,6 +55,39 @@ pub struct StepStats {
     pub break_ups: usize,
 }
 
+impl StepStats {
+    /// This step's stats followed by `next`'s: volumes and events added, counts as after `next`.
+    #[must_use]
+    pub fn then(self, next: Self) -> Self {
+        let Self {
+            key_particles,
+            segments,
+            dense_particles,
+            emitted,
+            spilled,
+            caught,
+            poured,
+            droplets,
+            splashes,
+            splashed,
+            break_ups,
+        } = next;
+        Self {
+            key_particles,
+            segments,
+            dense_particles,
+            emitted: self.emitted + emitted,
+            spilled: self.spilled + spilled,
+            caught: self.caught + caught,
+            poured: self.poured + poured,
+            droplets,
+            splashes: self.splashes + splashes,
+            splashed: self.splashed + splashed,
+            break_ups: self.break_ups + break_ups,
+        }
+    }
+}
+
 /// A scene of liquid: taps, containers, falling liquid and the ground, advanced by
 /// [`World::step`].
 ///

@@ -80,6 +80,24 @@ impl World {
         })
     }
 
+    /// `steps` steps of `dt` in one call, for a caller that needs nothing between them (a
+    /// script, a dataset, a thread that should hold no lock between frames): the world ends
+    /// bit for bit as after `steps` calls of [`step`](Self::step). Returns the steps' stats
+    /// added up (volumes, splashes, break-ups), with the counts as after the last.
+    ///
+    /// # Errors
+    /// As [`step`](Self::step); `steps` outside [`limits::STEPS`](crate::limits::STEPS). Both
+    /// are checked before the first step.
+    pub fn step_many(&mut self, dt: f64, steps: u32) -> Result<StepStats, PourError> {
+        crate::limits::DT.check(dt)?;
+        crate::limits::STEPS.check(f64::from(steps))?;
+        let mut total = StepStats::default();
+        for _ in 0..steps {
+            total = total.then(self.step(dt)?);
+        }
+        Ok(total)
+    }
+
     /// Runs the reactions in every container's held liquid over `dt` seconds.
     fn react(&mut self, dt: f64) {
         let species = &mut self.species;

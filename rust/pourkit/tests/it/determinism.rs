@@ -64,3 +64,24 @@ fn a_different_seed_gives_a_different_spread() {
     };
     assert_ne!(run(1), run(2));
 }
+
+#[test]
+fn many_steps_in_one_call_are_the_same_steps_one_by_one() {
+    for model in [FallingModel::KeyParticles, FallingModel::DenseParticles] {
+        let (mut one_by_one, mut at_once) = (scripted(model), scripted(model));
+        let mut added = StepStats::default();
+        for _ in 0..90 {
+            added = added.then(one_by_one.step(1.0 / 90.0).expect("step"));
+        }
+        let stats = at_once.step_many(1.0 / 90.0, 90).expect("steps");
+        assert!(one_by_one == at_once, "{model:?}: the worlds differ");
+        assert_eq!(stats, added);
+        let emitted = one_by_one.ledger().emitted - scripted(model).ledger().emitted;
+        assert!(stats.emitted > 0.0 && (stats.emitted - emitted).abs() < 1e-12 * emitted);
+        // Refused before the first step: the world is as it was.
+        let before = at_once.clone();
+        assert!(at_once.step_many(1.0 / 90.0, 0).is_err());
+        assert!(at_once.step_many(f64::NAN, 10).is_err());
+        assert!(at_once == before);
+    }
+}

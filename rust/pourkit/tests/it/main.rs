@@ -21,7 +21,7 @@ mod trajectory;
 mod validation;
 
 use pourkit::glam::Vec3;
-use pourkit::{FallingModel, TapParams, World, WorldParams};
+use pourkit::{FallingModel, StepStats, TapParams, World, WorldParams};
 use rand::{Rng, SeedableRng};
 
 /// Gravity along y, m/s².
