@@ -36,11 +36,18 @@ def test_scene_glb_round_trips_counts_and_names(tmp_path: Path) -> None:
     doc = pygltflib.GLTF2.load(str(path))
     # Liquid and glass: alpha blend for any viewer, transmission and IOR for those that have
     # them (liquid also a volume); the ground opaque; each material used.
-    see_through = [m for m in doc.materials if m.name != "pourkit ground"]
+    see_through = [m for m in doc.materials if m.name not in ("pourkit ground", "pourkit tap")]
     assert see_through and all(m.alphaMode == pygltflib.BLEND for m in see_through)
     assert all({"KHR_materials_transmission", "KHR_materials_ior"} <= set(m.extensions) for m in see_through)
     assert all("KHR_materials_volume" in m.extensions for m in see_through if m.name != "pourkit glass")
-    assert set(doc.extensionsUsed) == {"KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume"}
+    assert set(doc.extensionsUsed) == {
+        "KHR_materials_transmission",
+        "KHR_materials_ior",
+        "KHR_materials_volume",
+        "KHR_lights_punctual",
+    }
+    tap = next(m for m in doc.materials if m.name == "pourkit tap")
+    assert tap.alphaMode in (None, pygltflib.OPAQUE) and tap.pbrMetallicRoughness.metallicFactor == 1.0
     used = {p.material for me in doc.meshes for p in me.primitives}
     assert used == set(range(len(doc.materials)))
     assert all(p.material is not None for me in doc.meshes for p in me.primitives)
@@ -60,7 +67,8 @@ def test_glb_export_writes_the_scene_the_renderer_draws(tmp_path: Path) -> None:
         world = poured_world(model)
         drawn = [(name, kind) for name, kind, _ in world.scene_meshes()]
         written = gltf.counts(gltf.export_gltf(world, tmp_path / f"{model}.glb"))
-        assert sorted(written) == sorted(name for name, _ in drawn)
+        # and a nozzle at the lab's one tap
+        assert sorted(written) == sorted([name for name, _ in drawn] + ["tap"])
         assert {"ground", "cup glass", "beaker glass", "beaker liquid"} <= set(written)
 
 
@@ -70,18 +78,71 @@ def test_a_run_is_one_glb_that_plays(tmp_path: Path) -> None:
     doc = pygltflib.GLTF2.load(str(path))
     assert len(doc.animations) == 1
     animation = doc.animations[0]
-    frames = [n for n in doc.nodes if n.name and n.name.startswith("frame ")]
-    assert frames, "per-frame liquid nodes"
-    targets = {(c.target.node, c.target.path) for c in animation.channels}
     names = [n.name for n in doc.nodes]
+    assert not any(n.startswith("frame ") for n in names), "no node per frame"
+    assert len(names) == len(set(names))
+    targets = {(c.target.node, c.target.path) for c in animation.channels}
     assert (names.index("cup glass"), "translation") in targets
     assert (names.index("cup glass"), "rotation") in targets
-    scale_samplers = [animation.samplers[c.sampler] for c in animation.channels if c.target.path == "scale"]
-    assert scale_samplers and all(s.interpolation == "STEP" for s in scale_samplers)
-    times = doc.accessors[scale_samplers[0].input]
+    assert (names.index("cup liquid"), "weights") in targets
+    weight_samplers = [animation.samplers[c.sampler] for c in animation.channels if c.target.path == "weights"]
+    assert weight_samplers and all(s.interpolation == "STEP" for s in weight_samplers)
+    times = doc.accessors[weight_samplers[0].input]
     assert times.count == 11 and times.max == pytest.approx([1.0], abs=1e-6)
-    # trimesh still reads it as a scene.
-    assert len(trimesh.load_scene(path).geometry) >= len(frames)
+
+
+def test_a_run_shows_each_frames_liquid_at_its_frame(tmp_path: Path) -> None:
+    """Morphed by its weights, a liquid node at frame k is frame k's mesh (the one a still of
+    that frame has), and it is nothing where the object is absent."""
+    lab = scene.lab_scene("key_particles")
+    expected = []
+    for _ in range(300):
+        lab.world.step(1 / 60)
+    run = scene.lab_scene("key_particles").world
+    for _ in range(300):
+        run.step(1 / 60)
+    for k in range(5):
+        if k:
+            for _ in range(6):
+                lab.world.step(1 / 60)
+        expected.append({m.name: m.mesh for m in gltf.liquid_meshes(lab.world)})
+    path = gltf.export_animation(run, tmp_path / "run.glb", seconds=0.4, fps=10, dt=1 / 60, progress=False)
+    doc = pygltflib.GLTF2.load(str(path))
+    blob = doc.binary_blob()
+    node = next(n for n in doc.nodes if n.name == "cup liquid")
+    primitive = doc.meshes[node.mesh].primitives[0]
+    channel = next(c for c in doc.animations[0].channels if c.target.node == doc.nodes.index(node))
+    weights = _read(doc, blob, doc.animations[0].samplers[channel.sampler].output).reshape(5, -1)
+    faces = _read(doc, blob, primitive.indices).reshape(-1, 3)
+    for k in range(5):
+        shown = np.zeros((doc.accessors[primitive.attributes.POSITION].count, 3), dtype=np.float32)
+        for j, target in enumerate(primitive.targets):
+            if weights[k, j]:
+                shown += weights[k, j] * _read_sparse(doc, blob, target["POSITION"])
+        visible = faces[np.ptp(shown[faces], axis=1).max(axis=1) > 0]
+        mesh = expected[k]["cup liquid"]
+        assert len(visible) == mesh.face_count, k
+        np.testing.assert_array_equal(np.sort(shown[np.unique(visible)], axis=0), np.sort(mesh.positions(), axis=0))
+
+
+def _read(doc: pygltflib.GLTF2, blob: bytes, index: int) -> np.ndarray:
+    accessor = doc.accessors[index]
+    view = doc.bufferViews[accessor.bufferView]
+    dtype = {pygltflib.FLOAT: np.float32, pygltflib.UNSIGNED_SHORT: np.uint16, pygltflib.UNSIGNED_INT: np.uint32}[accessor.componentType]
+    width = {"SCALAR": 1, "VEC3": 3, "VEC4": 4}[accessor.type]
+    start = view.byteOffset + (accessor.byteOffset or 0)
+    return np.frombuffer(blob, dtype=dtype, count=accessor.count * width, offset=start).reshape(accessor.count, width).squeeze()
+
+
+def _read_sparse(doc: pygltflib.GLTF2, blob: bytes, index: int) -> np.ndarray:
+    accessor = doc.accessors[index]
+    out = np.zeros((accessor.count, 3), dtype=np.float32)
+    sparse = accessor.sparse
+    iview, vview = doc.bufferViews[sparse.indices.bufferView], doc.bufferViews[sparse.values.bufferView]
+    itype = {pygltflib.UNSIGNED_SHORT: np.uint16, pygltflib.UNSIGNED_INT: np.uint32}[sparse.indices.componentType]
+    at = np.frombuffer(blob, dtype=itype, count=sparse.count, offset=iview.byteOffset)
+    out[at] = np.frombuffer(blob, dtype=np.float32, count=3 * sparse.count, offset=vview.byteOffset).reshape(-1, 3)
+    return out
 
 
 def test_numbered_frames(tmp_path: Path) -> None:

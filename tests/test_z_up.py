@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numpy.typing import NDArray
 import pytest
 from scipy.spatial.transform import Rotation
 
@@ -13,7 +14,10 @@ import pourkit
 from pourkit import z_up
 
 
-def _pouring(position: tuple[float, float, float], rotation: object, tap: tuple[float, float, float], down: tuple[float, float, float]) -> pourkit.World:
+Vec3 = tuple[float, float, float] | NDArray[np.float64]
+
+
+def _pouring(position: Vec3, rotation: Rotation | NDArray[np.float64], tap: Vec3, down: Vec3) -> pourkit.World:
     world = pourkit.World()
     world.add_tap(tap, direction=down, flow_rate=20 * pourkit.ML)
     cup = world.add_container(pourkit.Cup(0.035, 0.09), position=position, rotation=rotation, volume=200 * pourkit.ML, name="cup")
@@ -29,10 +33,10 @@ def test_a_cup_placed_and_tilted_z_up_pours_as_its_y_up_twin() -> None:
     # (which turns +z toward +x: its opening tips over toward +x); the tap 40 cm up, pointing down.
     tilt = Rotation.from_euler("y", 100, degrees=True)
     made = _pouring(
-        tuple(z_up.position((0.08, 0.0, 0.1))),  # type: ignore[arg-type]
+        z_up.position((0.08, 0.0, 0.1)),
         z_up.rotation(tilt),
-        tuple(z_up.position((0.0, 0.0, 0.4))),  # type: ignore[arg-type]
-        tuple(z_up.position((0.0, 0.0, -1.0))),  # type: ignore[arg-type]
+        z_up.position((0.0, 0.0, 0.4)),
+        z_up.position((0.0, 0.0, -1.0)),
     )
     # The same by hand in Y-up: Z-up (x, y, z) is (x, z, -y), so Z-up's y axis is Y-up's -z.
     twin = _pouring(

@@ -1,5 +1,7 @@
 """Type stub of the compiled core (checked against the module by mypy's stubtest)."""
 
+from __future__ import annotations  # pdoc executes the stub to read its types: forward references
+
 from collections.abc import Callable, Sequence
 from typing import Any, Literal, Protocol, final
 
@@ -211,6 +213,7 @@ class ContainerState:
     @property
     def fresh_volume(self) -> float:
         """Volume that arrived and has not mixed in yet, m³."""
+    def __eq__(self, value: object, /) -> bool: ...
 
 @final
 class StepStats:
@@ -427,6 +430,13 @@ class World:
     def set_tap_open(self, tap: TapId, open: bool) -> None:
         """Opens (``open=True``) or closes ``tap``: open, it emits ``flow_rate`` m³/s from the next
         step, starting a new segment; closed, what it emitted falls on."""
+    def tap_position(self, tap: TapId) -> NDArray[np.float64]:
+        """Where ``tap``'s mouth is: (3,) float64, m, absolute (where its stream starts)."""
+    def tap_direction(self, tap: TapId) -> NDArray[np.float32]:
+        """Which way ``tap`` points: (3,) float32, unit length, world frame (Y up)."""
+    def tap_mouth_radius(self, tap: TapId) -> float:
+        """Radius of ``tap``'s stream at its mouth, m, from continuity (pi r² speed = flow_rate,
+        the speed taken at least 0.1 m/s)."""
     def is_open(self, tap: TapId) -> bool:
         """Whether ``tap`` is open."""
     def set_tap_flow_rate(self, tap: TapId, flow_rate: float) -> None:

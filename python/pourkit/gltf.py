@@ -2,15 +2,21 @@
 
 Geometry goes through trimesh (one node per mesh, world metres, Y up). trimesh writes per-vertex
 colours without a material, and viewers then ignore alpha, so each primitive then gets a PBR
-material with ``alphaMode: BLEND`` through pygltflib: glass is a faint tint, liquid keeps its
-vertex colours (glTF multiplies them by the material's base colour, here white).
+material through pygltflib: liquid and glass with transmission, index of refraction and volume
+(KHR_materials_*) for viewers that have them and an alpha blend for those that do not, the
+ground and the taps opaque. Vertex colours are the base colour (glTF multiplies them by the
+material's, here white).
 
-A run is written as one GLB that plays: every frame's liquid (held bodies, streams, droplets, particles)
-is a node whose scale is animated with STEP interpolation (1 while its frame shows, 0 otherwise);
-containers are one node each, moved by translation and rotation channels. Morph targets would
-need the same vertex count in every frame, which a stream that grows, breaks and lands does not
-have; per-frame visibility works in every viewer. :func:`export_frames` writes numbered GLBs
-instead.
+Besides the core's scene (ground, glass, held liquid, streams, droplets, particles) a file has
+a nozzle at each tap (:func:`pourkit.gltf_parts.tap_nozzle`), the renderer's camera (a
+:class:`pourkit.Camera`, by default the one ``render_png`` uses) and its sun as a
+KHR_lights_punctual directional light, so it opens as the picture looks.
+
+A run is written as one GLB that plays (:mod:`pourkit.gltf_animation`): containers are one node
+each, moved by translation and rotation channels; the liquid is one node per object (each
+container's held liquid, each stream slot, the droplets, the particles) whose shape changes
+frame by frame through morph-target weights with STEP interpolation, not a node per frame.
+:func:`export_frames` writes numbered GLBs instead.
 
 Vertices are the world's, relative to its ``origin`` (float32 keeps micrometres near it); a world
 whose origin is not zero gets one root node, ``pourkit origin``, translated to it (a JSON
@@ -34,20 +40,27 @@ from numpy.typing import NDArray
 
 import pourkit
 from pourkit._core import Mesh
+from pourkit.gltf_animation import add_track, animate, tracks
+from pourkit.gltf_parts import KINDS, Kind, Part, SceneMesh, Writer, add_camera, add_light, tap_nozzle
 from pourkit.playback import frame_times
+from pourkit.render import Camera
 
-#: The roles of the core's scene (``World.scene_meshes``): how each mesh is drawn.
-Kind = Literal["ground", "glass", "held_liquid", "stream", "droplets", "dense_particles"]
-KINDS: tuple[Kind, ...] = ("ground", "glass", "held_liquid", "stream", "droplets", "dense_particles")
-
-
-@dataclass
-class SceneMesh:
-    """One mesh of a scene, with the node name and the kind of material it gets."""
-
-    name: str
-    kind: Kind
-    mesh: Mesh
+__all__ = [
+    "KINDS",
+    "Kind",
+    "MeshOptions",
+    "Part",
+    "SceneMesh",
+    "counts",
+    "export_animation",
+    "export_frames",
+    "export_gltf",
+    "glass_meshes",
+    "liquid_meshes",
+    "scene_meshes",
+    "tap_meshes",
+    "to_trimesh",
+]
 
 
 @dataclass
@@ -78,9 +91,11 @@ class MeshOptions:
                 raise ValueError(f"MeshOptions.{name} must be finite and greater than 0 (m), got {value}")
 
 
-def to_trimesh(mesh: Mesh) -> trimesh.Trimesh:
+def to_trimesh(mesh: Mesh | trimesh.Trimesh) -> trimesh.Trimesh:
     """A pourkit mesh as a ``trimesh.Trimesh`` with per-vertex RGBA colours (no copy of the
-    topology is merged or repaired: what pourkit made is what is written)."""
+    topology is merged or repaired: what pourkit made is what is written); a trimesh as it is."""
+    if isinstance(mesh, trimesh.Trimesh):
+        return mesh
     tm = trimesh.Trimesh(
         vertices=mesh.positions(),
         faces=mesh.faces(),
@@ -128,6 +143,20 @@ def glass_meshes(world: pourkit.World, options: MeshOptions | None = None) -> li
     return scene_meshes(world, options, ground=False, liquid=False)
 
 
+def tap_meshes(world: pourkit.World) -> list[Part]:
+    """A nozzle at each tap (``tap``, ``tap 2``...), its open end the tap's mouth, its bore
+    the stream's radius there, relative to the world's origin like every mesh."""
+    origin = np.asarray(world.origin, dtype=np.float64)
+    return [
+        Part(
+            "tap" if k == 0 else f"tap {k + 1}",
+            "tap",
+            tap_nozzle(world.tap_position(t) - origin, world.tap_direction(t), world.tap_mouth_radius(t)),
+        )
+        for k, t in enumerate(world.taps())
+    ]
+
+
 #: The glTF extensions the liquid and glass materials use (viewers without them fall back to the
 #: material's alpha blend).
 TRANSPARENCY_EXTENSIONS = ("KHR_materials_transmission", "KHR_materials_ior", "KHR_materials_volume")
@@ -139,12 +168,17 @@ def _material(kind: Kind) -> pygltflib.Material:
     """The kind's material: PBR, vertex colours as the base colour, alpha blend for viewers
     without transmission, and transmission, index of refraction and volume (attenuation) for
     those with it (Blender's Cycles and Eevee, three.js, Babylon.js, Filament). The ground is
-    plain and opaque."""
+    plain and opaque, a tap opaque metal."""
     glass = kind == "glass"
     if kind == "ground":
         return pygltflib.Material(
             name="pourkit ground",
             pbrMetallicRoughness=pygltflib.PbrMetallicRoughness(metallicFactor=0.0, roughnessFactor=0.9),
+        )
+    if kind == "tap":
+        return pygltflib.Material(
+            name="pourkit tap",
+            pbrMetallicRoughness=pygltflib.PbrMetallicRoughness(metallicFactor=1.0, roughnessFactor=0.3),
         )
     extensions: dict[str, object] = {
         "KHR_materials_transmission": {"transmissionFactor": 1.0 if glass else 0.9},
@@ -167,16 +201,17 @@ def _material(kind: Kind) -> pygltflib.Material:
     )
 
 
-def _with_materials(glb: bytes, kinds: dict[str, Kind]) -> pygltflib.GLTF2:
+def _with_materials(glb: bytes, kinds: dict[str, Kind], more: Sequence[Kind] = ()) -> tuple[pygltflib.GLTF2, list[Kind]]:
     """Loads trimesh's GLB and gives every primitive its kind's material; only the kinds the
-    scene has get one (no unused materials)."""
+    scene has, and ``more`` (of meshes to come), get one (no unused materials). Returns the
+    file and the kinds of its materials, in order."""
     gltf = pygltflib.GLTF2.load_from_bytes(glb)
     by_mesh: dict[int, Kind] = {}
     for node in gltf.nodes:
         if node.mesh is not None and node.name in kinds:
             by_mesh[node.mesh] = kinds[node.name]
     mesh_kinds = [by_mesh.get(index, "held_liquid") for index in range(len(gltf.meshes))]
-    used = [k for k in KINDS if k in mesh_kinds]
+    used = [k for k in KINDS if k in mesh_kinds or k in more]
     gltf.materials = [_material(k) for k in used]
     for mesh, kind in zip(gltf.meshes, mesh_kinds, strict=True):
         for primitive in mesh.primitives:
@@ -184,14 +219,29 @@ def _with_materials(glb: bytes, kinds: dict[str, Kind]) -> pygltflib.GLTF2:
     extensions = sorted({e for m in gltf.materials for e in (m.extensions or {})})
     gltf.extensionsUsed = sorted(set(gltf.extensionsUsed or []) | set(extensions))
     gltf.asset.generator = f"pourkit {pourkit.__version__} (trimesh + pygltflib)"
-    return gltf
+    return gltf, used
 
 
-def _scene(meshes: Sequence[SceneMesh]) -> tuple[bytes, dict[str, Kind]]:
+def _add_view(gltf: pygltflib.GLTF2, world: pourkit.World, camera: Camera | None) -> None:
+    """The camera (``camera``, or the renderer's default) and the sun, in the file's frame
+    (relative to the world's origin, as the meshes are)."""
+    c = camera or Camera()
+    origin = np.asarray(world.origin, dtype=np.float64)
+    position = tuple(float(x) for x in np.asarray(c.position, dtype=np.float64) - origin)
+    target = tuple(float(x) for x in np.asarray(c.target, dtype=np.float64) - origin)
+    add_camera(gltf, position, target, c.fov_y_degrees, ASPECT)  # type: ignore[arg-type]
+    add_light(gltf)
+
+
+#: Width over height of the exported camera: the renderer's default picture, 1280×720.
+ASPECT = 16 / 9
+
+
+def _scene(meshes: Sequence[SceneMesh | Part]) -> tuple[bytes, dict[str, Kind]]:
     scene = trimesh.Scene()
     kinds: dict[str, Kind] = {}
     for m in meshes:
-        if m.mesh.face_count == 0:
+        if (m.mesh.face_count if isinstance(m.mesh, Mesh) else len(m.mesh.faces)) == 0:
             continue
         name = _unique(m.name, kinds)
         scene.add_geometry(to_trimesh(m.mesh), node_name=name, geom_name=name)
@@ -222,14 +272,18 @@ def _check_suffix(path: Path) -> None:
         raise ValueError(f"path must end in .glb (binary glTF) or .gltf (glTF JSON), got {str(path)!r}")
 
 
-def export_gltf(world: pourkit.World, path: str | PathLike[str], options: MeshOptions | None = None) -> Path:
+def export_gltf(
+    world: pourkit.World, path: str | PathLike[str], options: MeshOptions | None = None, *, camera: Camera | None = None
+) -> Path:
     """Writes the scene now (the core's, as the renderer draws it: ground, glass, held liquid,
-    streams, droplets, particles): binary glTF for a ``.glb`` path, glTF JSON (buffer
-    embedded) for ``.gltf``."""
+    streams, droplets, particles; and a nozzle at each tap, ``camera`` (default the
+    renderer's) and the sun): binary glTF for a ``.glb`` path, glTF JSON (buffer embedded) for
+    ``.gltf``. Returns the path."""
     path = Path(path)
     _check_suffix(path)
-    glb, kinds = _scene(scene_meshes(world, options))
-    gltf = _with_materials(glb, kinds)
+    glb, kinds = _scene([*scene_meshes(world, options), *tap_meshes(world)])
+    gltf, _ = _with_materials(glb, kinds)
+    _add_view(gltf, world, camera)
     _at_origin(gltf, world.origin)
     _save(gltf, path)
     return path
@@ -255,13 +309,15 @@ def export_frames(
     dt: float = 1.0 / 60.0,
     options: MeshOptions | None = None,
     progress: bool = True,
+    camera: Camera | None = None,
 ) -> list[Path]:
-    """Steps ``world`` for ``seconds`` and writes ``frame_0000.glb``... every ``1/fps`` s."""
+    """Steps ``world`` for ``seconds`` and writes ``frame_0000.glb``... every ``1/fps`` s, each
+    as :func:`export_gltf` writes it."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     paths = []
     for k, _ in enumerate(frame_times(world, seconds, fps, dt, progress, "GLB frames")):
-        paths.append(export_gltf(world, folder / f"frame_{k:04d}.glb", options))
+        paths.append(export_gltf(world, folder / f"frame_{k:04d}.glb", options, camera=camera))
     return paths
 
 
@@ -274,95 +330,50 @@ def export_animation(
     dt: float = 1.0 / 60.0,
     options: MeshOptions | None = None,
     progress: bool = True,
+    camera: Camera | None = None,
 ) -> Path:
     """Steps ``world`` for ``seconds`` and writes the whole run as one file that plays (GLB for
-    ``.glb``, glTF JSON for ``.gltf``)."""
+    ``.glb``, glTF JSON for ``.gltf``): the ground, the taps, ``camera`` (default the
+    renderer's) and the sun still; each container's glass one node moved by its pose; the
+    liquid one node per object whose shape follows the frames at ``fps`` (morph-target weights,
+    STEP: see :mod:`pourkit.gltf_animation`). Returns the path."""
     path = Path(path)
     _check_suffix(path)
     containers = world.containers()
-    glass_local = {c: world.glass_mesh(c, thickness=(options or MeshOptions()).glass_thickness, local=True) for c in containers}
-    poses: dict[pourkit.ContainerId, list[tuple[NDArray[np.float32], NDArray[np.float32]]]] = {c: [] for c in containers}
+    thickness = (options or MeshOptions()).glass_thickness
+    glass = {c: world.glass_mesh(c, thickness=thickness, local=True) for c in containers}
+    poses: dict[pourkit.ContainerId, list[tuple[NDArray[np.float64], NDArray[np.float32]]]] = {c: [] for c in containers}
     frames: list[list[SceneMesh]] = []
     times: list[float] = []
     origin = np.asarray(world.origin, dtype=np.float64)
-    ground = scene_meshes(world, options, glass=False, liquid=False)
+    still: list[SceneMesh | Part] = [*scene_meshes(world, options, glass=False, liquid=False), *tap_meshes(world)]
     for t in frame_times(world, seconds, fps, dt, progress, "animation"):
         times.append(t - times[0] if times else 0.0)
         for c in containers:
             position, rotation = world.pose(c)
-            # Relative to the origin, like every vertex (float32 keeps micrometres there).
-            poses[c].append(((position - origin).astype(np.float32), rotation))
+            poses[c].append((position - origin, rotation))  # relative to the origin, like every vertex
         frames.append(liquid_meshes(world, options))
-    meshes = [SceneMesh(f"{world.container_name(c)} glass", "glass", glass_local[c]) for c in containers]
-    meshes += ground
-    for k, frame in enumerate(frames):
-        meshes += [SceneMesh(f"frame {k:04d} {m.name}", m.kind, m.mesh) for m in frame]
-    glb, kinds = _scene(meshes)
-    gltf = _with_materials(glb, kinds)
-    _animate(gltf, times, {f"{world.container_name(c)} glass": poses[c] for c in containers}, len(frames))
+    objects = tracks(frames)
+    still += [SceneMesh(f"{world.container_name(c)} glass", "glass", glass[c]) for c in containers]
+    glb, kinds = _scene(still)
+    gltf, used = _with_materials(glb, kinds, [o.kind for o in objects])
+    writer = Writer(gltf)
+    shapes = dict(add_track(gltf, writer, o, used.index(o.kind), len(frames)) for o in objects)
+    nodes = {n.name: i for i, n in enumerate(gltf.nodes)}
+    moving = {
+        nodes[f"{world.container_name(c)} glass"]: (
+            np.array([p for p, _ in poses[c]], dtype=np.float32),
+            np.array([q for _, q in poses[c]], dtype=np.float32),
+        )
+        for c in containers
+        if f"{world.container_name(c)} glass" in nodes
+    }
+    animate(gltf, writer, times, moving, shapes)
+    writer.finish()
+    _add_view(gltf, world, camera)
     _at_origin(gltf, world.origin)
     _save(gltf, path)
     return path
-
-
-def _animate(
-    gltf: pygltflib.GLTF2,
-    times: list[float],
-    moving: dict[str, list[tuple[NDArray[np.float32], NDArray[np.float32]]]],
-    frame_count: int,
-) -> None:
-    """Adds one animation: container nodes move (LINEAR), frame nodes show in turn (STEP)."""
-    blob = bytearray(gltf.binary_blob() or b"")
-    animation = pygltflib.Animation(name="pourkit run", samplers=[], channels=[])
-
-    def accessor(values: NDArray[np.float32], kind: str, with_bounds: bool = False) -> int:
-        while len(blob) % 4:
-            blob.append(0)
-        data = np.ascontiguousarray(values, dtype=np.float32).tobytes()
-        gltf.bufferViews.append(pygltflib.BufferView(buffer=0, byteOffset=len(blob), byteLength=len(data)))
-        blob.extend(data)
-        count = len(values)
-        acc = pygltflib.Accessor(
-            bufferView=len(gltf.bufferViews) - 1, componentType=pygltflib.FLOAT, count=count, type=kind
-        )
-        if with_bounds:
-            acc.min = [float(np.min(values))]
-            acc.max = [float(np.max(values))]
-        gltf.accessors.append(acc)
-        return len(gltf.accessors) - 1
-
-    def channel(node: int, path: str, input_: int, output: int, interpolation: str) -> None:
-        animation.samplers.append(pygltflib.AnimationSampler(input=input_, output=output, interpolation=interpolation))
-        animation.channels.append(
-            pygltflib.AnimationChannel(
-                sampler=len(animation.samplers) - 1, target=pygltflib.AnimationChannelTarget(node=node, path=path)
-            )
-        )
-
-    t = np.array(times, dtype=np.float32)
-    t_input = accessor(t, pygltflib.SCALAR, with_bounds=True)
-    names = {n.name: i for i, n in enumerate(gltf.nodes)}
-    for name, track in moving.items():
-        if name not in names:
-            continue
-        node = names[name]
-        translation = np.array([p for p, _ in track], dtype=np.float32)
-        rotation = np.array([q for _, q in track], dtype=np.float32)
-        channel(node, "translation", t_input, accessor(translation, pygltflib.VEC3), "LINEAR")
-        channel(node, "rotation", t_input, accessor(rotation, pygltflib.VEC4), "LINEAR")
-        gltf.nodes[node].translation = translation[0].tolist()
-        gltf.nodes[node].rotation = rotation[0].tolist()
-    for name, node in names.items():
-        if not name.startswith("frame "):
-            continue
-        k = int(name.split()[1])
-        scale = np.zeros((frame_count, 3), dtype=np.float32)
-        scale[k] = 1.0
-        channel(node, "scale", t_input, accessor(scale, pygltflib.VEC3), "STEP")
-        gltf.nodes[node].scale = [1.0, 1.0, 1.0] if k == 0 else [0.0, 0.0, 0.0]
-    gltf.animations.append(animation)
-    gltf.buffers[0].byteLength = len(blob)
-    gltf.set_binary_blob(bytes(blob))
 
 
 def counts(path: str | PathLike[str]) -> dict[str, tuple[int, int]]:

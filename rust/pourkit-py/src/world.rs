@@ -683,6 +683,37 @@ impl PyWorld {
         Ok(self.write(py, |w| w.set_tap_open(id, open))??)
     }
 
+    /// Where ``tap``'s mouth is: (3,) float64, m, absolute (where its stream starts).
+    fn tap_position<'py>(
+        &self,
+        py: Python<'py>,
+        tap: &Bound<'py, PyAny>,
+    ) -> Result<Bound<'py, PyArray1<f64>>> {
+        let id = self.tap(tap)?;
+        let at = self.read(py, |w| {
+            w.tap(id).map(|t| w.to_absolute(t.params().position))
+        })??;
+        Ok(convert::vector(py, at.to_array().to_vec()))
+    }
+
+    /// Which way ``tap`` points: (3,) float32, unit length, world frame (Y up).
+    fn tap_direction<'py>(
+        &self,
+        py: Python<'py>,
+        tap: &Bound<'py, PyAny>,
+    ) -> Result<Bound<'py, PyArray1<f32>>> {
+        let id = self.tap(tap)?;
+        let direction = self.read(py, |w| w.tap(id).map(|t| t.params().direction))??;
+        Ok(convert::vector(py, direction.to_array().to_vec()))
+    }
+
+    /// Radius of ``tap``'s stream at its mouth, m, from continuity (pi r² speed = flow_rate,
+    /// the speed taken at least 0.1 m/s).
+    fn tap_mouth_radius(&self, py: Python<'_>, tap: &Bound<'_, PyAny>) -> Result<f32> {
+        let id = self.tap(tap)?;
+        Ok(self.read(py, |w| w.tap(id).map(|t| t.mouth_radius()))??)
+    }
+
     /// Whether ``tap`` is open.
     fn is_open(&self, py: Python<'_>, tap: &Bound<'_, PyAny>) -> Result<bool> {
         let id = self.tap(tap)?;
