@@ -262,6 +262,9 @@ add_handles("set_tap_open", "tap", lambda lab, h: lab.world.set_tap_open(h, Fals
 add_handles("set_tap_flow_rate", "tap", lambda lab, h: lab.world.set_tap_flow_rate(h, 1e-6))
 add_handles("remove_tap", "tap", lambda lab, h: lab.world.remove_tap(h))
 add_handles("is_open", "tap", lambda lab, h: lab.world.is_open(h))
+add_handles("tap_position", "tap", lambda lab, h: lab.world.tap_position(h))
+add_handles("tap_direction", "tap", lambda lab, h: lab.world.tap_direction(h))
+add_handles("tap_mouth_radius", "tap", lambda lab, h: lab.world.tap_mouth_radius(h))
 
 # Containers.
 CUP = pourkit.Cup(0.04, 0.1)

@@ -7,16 +7,20 @@ transmission of the materials and one action per animated object."""
 from __future__ import annotations
 
 import json
+import math
 import re
 import shutil
 import subprocess
 from pathlib import Path
 
+import numpy as np
 import pygltflib
 import pytest
+import trimesh
+from scipy.spatial.transform import Rotation
 
 import pourkit
-from pourkit import gltf, scene
+from pourkit import gltf, gltf_parts, scene
 
 ROOT = Path(__file__).resolve().parents[1]
 BLENDER_SCRIPT = ROOT / "tests" / "blender" / "import_gltf.py"
@@ -190,3 +194,37 @@ def test_blender_imports_objects_transmission_and_one_action_per_animated_object
                     assert objects[o]["shape_keys"] == len(mesh.primitives[0].targets) + 1  # and the basis
         else:
             assert report["actions"] == []
+
+
+def test_the_nozzle_camera_and_sun_are_where_the_tap_and_the_renderer_are(files: dict[str, tuple[Path, pourkit.World]]) -> None:
+    """The nozzle's open end is the tap's mouth, its bore the stream's radius there; the camera
+    looks from the renderer's eye at its target; the sun shines as the renderer's light."""
+    for name in ("key_particles scene", "far scene"):
+        path, world = files[name]
+        tap = world.taps()[0]
+        mouth = world.tap_position(tap)
+        np.testing.assert_allclose(mouth, np.asarray(scene.TAP_POSITION) + ((1000.0, 2.0, -500.0) if name == "far scene" else 0.0))
+        np.testing.assert_allclose(world.tap_direction(tap), (0.0, -1.0, 0.0))
+        radius = world.tap_mouth_radius(tap)
+        assert radius == pytest.approx(math.sqrt(scene.TAP_FLOW_RATE / (math.pi * scene.TAP_SPEED)), rel=1e-6)
+        loaded = trimesh.load_scene(path)
+        # In the file's frame: the scene graph's transform (the origin's root node) applied.
+        nozzle = trimesh.transform_points(loaded.geometry["tap"].vertices, loaded.graph.get("tap")[0])
+        assert nozzle[:, 1].min() == pytest.approx(mouth[1], abs=1e-6)  # the open end is the mouth
+        assert nozzle[:, 1].max() == pytest.approx(mouth[1] + gltf_parts.NOZZLE_LENGTH, abs=1e-6)
+        across = np.hypot(nozzle[:, 0] - mouth[0], nozzle[:, 2] - mouth[2])
+        assert across.min() == pytest.approx(radius, rel=1e-3) and across.max() == pytest.approx(radius + 0.002, rel=1e-3)
+        doc = pygltflib.GLTF2.load(str(path))
+        nodes = {n.name: n for n in doc.nodes}
+        camera, sun = nodes["pourkit camera"], nodes["pourkit sun"]
+        view = pourkit.Camera()
+        root = np.asarray(nodes["pourkit origin"].translation) if "pourkit origin" in nodes else np.zeros(3)
+        np.testing.assert_allclose(np.asarray(camera.translation) + root, view.position, atol=1e-9)
+        looking = Rotation.from_quat(camera.rotation).apply((0.0, 0.0, -1.0))
+        wanted = np.subtract(view.target, view.position)
+        np.testing.assert_allclose(looking, wanted / np.linalg.norm(wanted), atol=1e-9)
+        assert doc.cameras[camera.camera].perspective.yfov == pytest.approx(math.radians(view.fov_y_degrees))
+        shining = Rotation.from_quat(sun.rotation).apply((0.0, 0.0, -1.0))
+        toward = np.asarray(gltf_parts.LIGHT_TOWARD) / np.linalg.norm(gltf_parts.LIGHT_TOWARD)
+        np.testing.assert_allclose(shining, -toward, atol=1e-9)
+        assert doc.extensions["KHR_lights_punctual"]["lights"][sun.extensions["KHR_lights_punctual"]["light"]]["type"] == "directional"

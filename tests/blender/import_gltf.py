@@ -11,9 +11,9 @@ import numpy as np
 
 # Debian's Blender 3.4 glTF add-on still uses np.bool, which numpy 1.24 removed.
 if not hasattr(np, "bool"):
-    np.bool = bool  # type: ignore[attr-defined]
+    setattr(np, "bool", bool)
 
-import bpy  # noqa: E402  (Blender's own module, after the shim)
+import bpy  # type: ignore[import-not-found]  # noqa: E402  (Blender's own module, after the shim)
 
 
 def report(path: str) -> dict[str, object]:
