@@ -48,6 +48,7 @@ def files(tmp_path_factory: pytest.TempPathFactory) -> dict[str, tuple[Path, pou
         made[f"{model} run"] = (path, run)
     world = _poured("key_particles")
     made["glTF JSON"] = (gltf.export_gltf(world, out / "scene.gltf"), world)
+    made["glTF JSON run"] = (gltf.export_animation(world, out / "run.gltf", seconds=0.5, fps=4, progress=False), world)
     far = _poured("key_particles", at=(1000.0, 2.0, -500.0))
     made["far scene"] = (gltf.export_gltf(far, out / "far.glb"), far)
     return made

@@ -51,7 +51,6 @@ def tracks(frames: list[list[SceneMesh]]) -> list[Track]:
         alive = {m.name for m in frame if m.kind == "stream"}
         slot_of = {name: slot for name, slot in slot_of.items() if name in alive}
         for m in frame:
-            assert isinstance(m.mesh, Mesh)
             if m.kind == "stream":
                 if m.name not in slot_of:
                     taken = set(slot_of.values())
