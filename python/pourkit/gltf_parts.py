@@ -27,9 +27,11 @@ KINDS: tuple[Kind, ...] = ("ground", "tap", "glass", "held_liquid", "stream", "d
 
 #: Direction toward the light, world frame: the renderer's (``pourkit-render``, ``LIGHT``).
 LIGHT_TOWARD = (0.4, 1.0, 0.6)
-#: The sun's illuminance, lux (KHR_lights_punctual's unit for a directional light): a bright
-#: room; Blender takes it as the sun's strength, three.js as the light's intensity.
-LIGHT_LUX = 3.0
+#: The sun's illuminance, lux (KHR_lights_punctual's unit for a directional light): 683 lux
+#: is 1 W/m² at 555 nm, what Blender's importer makes a sun of strength 1 (its default sun);
+#: a lit lab bench is some hundreds of lux. Viewers that take the number as a plain factor
+#: (three.js's legacy lighting) want it scaled down.
+LIGHT_LUX = 683.0
 #: Length of a tap's nozzle, m, and its wall, m (outside the stream's mouth radius).
 NOZZLE_LENGTH = 0.04
 NOZZLE_WALL = 0.002
