@@ -9,7 +9,7 @@ import pytest
 import trimesh
 
 import pourkit
-from pourkit import gltf, scene
+from pourkit import gltf, gltf_animation, playback, scene
 
 
 def poured_world(model: str = "key_particles") -> pourkit.World:
@@ -162,3 +162,31 @@ def test_meshes_are_closed_and_hold_their_volume() -> None:
         assert np.isfinite(stream.positions()).all() and np.isfinite(stream.normals()).all()
     glass = world.glass_mesh(beaker)
     assert glass.is_closed and glass.volume > 0
+
+
+def test_streams_share_slots_as_they_come_and_go() -> None:
+    """A stream keeps its slot for its life; a new one takes the lowest slot free then; a run
+    has as many stream slots as it ever had streams at once."""
+    world = pourkit.World()
+    cup = world.add_container(pourkit.Cup(0.04, 0.1))
+    mesh = world.glass_mesh(cup)
+
+    def frame(*streams: str) -> list[gltf.SceneMesh]:
+        return [gltf.SceneMesh("cup liquid", "held_liquid", mesh)] + [gltf.SceneMesh(s, "stream", mesh) for s in streams]
+
+    run = [frame("stream 1"), frame("stream 1", "stream 2"), frame("stream 2"), frame("stream 2", "stream 3"), frame("stream 4")]
+    made = {t.name: [k for k, _ in t.frames] for t in gltf_animation.tracks(run)}
+    # stream 1 in slot 0 (frames 0-1), stream 2 in slot 1 (1-3), stream 3 in slot 0 (3),
+    # stream 4 in slot 0 (4): two slots for at most two streams at once.
+    assert made == {"cup liquid": [0, 1, 2, 3, 4], "stream slot 0": [0, 1, 3, 4], "stream slot 1": [1, 2, 3]}
+
+
+def test_the_lab_run_has_as_many_stream_slots_as_streams_at_once(tmp_path: Path) -> None:
+    lab = scene.lab_scene("key_particles")
+    most = 0
+    twin = scene.lab_scene("key_particles").world
+    for _ in playback.frame_times(lab.world, 2.0, 10, 1 / 60, False, ""):
+        most = max(most, sum(1 for m in gltf.liquid_meshes(lab.world) if m.kind == "stream"))
+    path = gltf.export_animation(twin, tmp_path / "run.glb", seconds=2.0, fps=10, progress=False)
+    slots = [n.name for n in pygltflib.GLTF2.load(str(path)).nodes if n.name.startswith("stream slot ")]
+    assert most >= 1 and len(slots) == most
