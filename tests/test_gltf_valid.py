@@ -20,7 +20,7 @@ import trimesh
 from scipy.spatial.transform import Rotation
 
 import pourkit
-from pourkit import gltf, gltf_parts, scene
+from pourkit import gltf, gltf_parts, scene, scene_file
 
 ROOT = Path(__file__).resolve().parents[1]
 BLENDER_SCRIPT = ROOT / "tests" / "blender" / "import_gltf.py"
@@ -200,14 +200,16 @@ def test_blender_imports_objects_transmission_and_one_action_per_animated_object
 def test_the_nozzle_camera_and_sun_are_where_the_tap_and_the_renderer_are(files: dict[str, tuple[Path, pourkit.World]]) -> None:
     """The nozzle's open end is the tap's mouth, its bore the stream's radius there; the camera
     looks from the renderer's eye at its target; the sun shines as the renderer's light."""
+    lab_tap = scene_file.parse_scene(scene.LAB_FILE).taps[0].keywords
     for name in ("key_particles scene", "far scene"):
         path, world = files[name]
         tap = world.taps()[0]
         mouth = world.tap_position(tap)
-        np.testing.assert_allclose(mouth, np.asarray(scene.TAP_POSITION) + ((1000.0, 2.0, -500.0) if name == "far scene" else 0.0))
+        shift = np.asarray((1000.0, 2.0, -500.0) if name == "far scene" else (0.0, 0.0, 0.0))
+        np.testing.assert_allclose(mouth, np.asarray(lab_tap["position"], dtype=np.float64) + shift)
         np.testing.assert_allclose(world.tap_direction(tap), (0.0, -1.0, 0.0))
         radius = world.tap_mouth_radius(tap)
-        assert radius == pytest.approx(math.sqrt(scene.TAP_FLOW_RATE / (math.pi * scene.TAP_SPEED)), rel=1e-6)
+        assert radius == pytest.approx(math.sqrt(lab_tap["flow_rate"] / (math.pi * lab_tap["speed"])), rel=1e-6)
         loaded = trimesh.load_scene(path)
         # In the file's frame: the scene graph's transform (the origin's root node) applied.
         nozzle = trimesh.transform_points(loaded.geometry["tap"].vertices, loaded.graph.get("tap")[0])

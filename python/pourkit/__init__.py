@@ -28,7 +28,7 @@ from pourkit._core import (
     World,
     __version__,
 )
-from pourkit.batch import batch, grid, pour_scenario
+from pourkit.sweep import batch, grid, pour_scenario
 from pourkit.gltf import export_animation, export_frames, export_gltf
 from pourkit.render import Camera, render_gif, render_image, render_png, render_video
 from pourkit.scene_file import Scene, SceneError, load_scene
