@@ -26,7 +26,9 @@ def test_render_image_is_rgba_and_shows_liquid() -> None:
     assert image.flags.owndata or image.base is not None
     rgb = image[:, :, :3].astype(int)
     assert rgb.std() > 5, "not a uniform image"
-    bluish = (rgb[:, :, 2] > rgb[:, :, 0] + 30).sum()
+    # The pale blue water over the warm table and the white backdrop (the glass over them stays
+    # within 20 levels of blue over red).
+    bluish = (rgb[:, :, 2] > rgb[:, :, 0] + 20).sum()
     assert bluish > 100, f"{bluish} liquid-coloured pixels"
     assert "(" in render.adapter()
 

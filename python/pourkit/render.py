@@ -27,8 +27,8 @@ from pourkit.playback import frame_times
 class Camera:
     """Where the picture is taken from (m) and what it looks at; vertical field of view in degrees."""
 
-    position: tuple[float, float, float] = (0.18, 0.36, 0.78)
-    target: tuple[float, float, float] = (0.18, 0.13, 0.0)
+    position: tuple[float, float, float] = (0.18, 0.4, 0.85)
+    target: tuple[float, float, float] = (0.18, 0.17, 0.0)
     fov_y_degrees: float = 38.0
 
 

@@ -2,12 +2,15 @@
 //!
 //! [`world_meshes`] takes the core's one scene of a [`World`](pourkit::World)
 //! ([`pourkit::scene::assemble`]: ground, glass, held liquid, streams, droplets, dense
-//! particles) and gives each mesh a [`Material`]; a [`Renderer`] draws them
+//! particles), adds the taps and a soft shadow under each container, and gives each mesh a
+//! [`Material`]; a [`Renderer`] draws them
 //! seen by a [`Camera`] into an [`Image`]; [`Image::save_png`] writes it. The renderer uses a
 //! GPU when there is one and Mesa's lavapipe (software Vulkan) otherwise, and says which
 //! ([`Renderer::adapter_description`]).
 //!
-//! Drawing: the ground opaque, then glass, liquid and particles alpha-blended back to front;
+//! Drawing: the ground (a table top fading into the background) and the taps opaque, the
+//! shadows over them, then glass, liquid and particles alpha-blended back to front, each
+//! closed surface's far faces before its near ones;
 //! 4× MSAA resolved into an `Rgba8UnormSrgb` texture, so linear vertex colours come out as
 //! sRGB bytes. Lighting: a directional light plus ambient, Blinn-Phong highlights and a
 //! Schlick Fresnel term that makes glass and water brighter and more opaque at grazing angles.
@@ -38,9 +41,11 @@ mod image;
 mod pipeline;
 mod renderer;
 mod scene;
+mod shadow;
 
 pub use camera::{Camera, FAR, NEAR};
 pub use error::RenderError;
 pub use image::Image;
 pub use renderer::{Material, Renderer};
-pub use scene::{material, scene_params, world_meshes};
+pub use scene::{TABLE_COLOR, TAP_COLOR, material, scene_params, world_meshes};
+pub use shadow::contact_shadow;

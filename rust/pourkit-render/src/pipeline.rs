@@ -17,6 +17,8 @@ pub(crate) mod material_id {
     pub(crate) const GLASS_NEAR: u32 = 2;
     pub(crate) const LIQUID: u32 = 3;
     pub(crate) const PARTICLES: u32 = 4;
+    pub(crate) const SHADOW: u32 = 5;
+    pub(crate) const SOLID: u32 = 6;
 }
 
 /// One vertex as the shader reads it.
@@ -43,14 +45,25 @@ pub(crate) struct Globals {
     pub(crate) view_projection: [[f32; 4]; 4],
     pub(crate) eye: [f32; 4],
     pub(crate) light: [f32; 4],
+    /// The background colour, linear RGBA: the ground fades into it far from the target.
+    pub(crate) background: [f32; 4],
+    /// (x, z) of the camera's target, m, then the distances from it where the ground starts
+    /// and ends fading into the background, m.
+    pub(crate) fade: [f32; 4],
 }
 
 /// The pipelines and the uniform buffer they share.
 pub(crate) struct Pipelines {
-    /// Ground: depth test and write, no blending.
+    /// Ground and solids: depth test and write, no blending.
     pub(crate) opaque: wgpu::RenderPipeline,
-    /// Glass, liquid, particles: alpha blending, depth test on, depth write off.
+    /// Shadows and particles: alpha blending, depth test on, depth write off, both faces.
     pub(crate) transparent: wgpu::RenderPipeline,
+    /// Glass and liquid, first pass: [`Self::transparent`] drawing only the faces turned away
+    /// from the eye, so a closed surface's far side is under its near side whatever the order
+    /// of its triangles.
+    pub(crate) transparent_back: wgpu::RenderPipeline,
+    /// Glass and liquid, second pass: only the faces turned towards the eye.
+    pub(crate) transparent_front: wgpu::RenderPipeline,
     pub(crate) globals: wgpu::Buffer,
     pub(crate) bind_group: wgpu::BindGroup,
 }
@@ -93,7 +106,10 @@ impl Pipelines {
             bind_group_layouts: &[Some(&layout)],
             immediate_size: 0,
         });
-        let make = |label: &str, blend: Option<wgpu::BlendState>, depth_write: bool| {
+        let make = |label: &str,
+                    blend: Option<wgpu::BlendState>,
+                    depth_write: bool,
+                    cull_mode: Option<wgpu::Face>| {
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&pipeline_layout),
@@ -107,11 +123,12 @@ impl Pipelines {
                         attributes: &VERTEX_ATTRIBUTES,
                     })],
                 },
-                // No culling: the shader lights both sides (the inside of a glass is seen).
+                // Meshes are counter-clockwise seen from outside (MeshBuffers); the shader
+                // lights both sides (the inside of a glass is seen).
                 primitive: wgpu::PrimitiveState {
                     topology: wgpu::PrimitiveTopology::TriangleList,
                     front_face: wgpu::FrontFace::Ccw,
-                    cull_mode: None,
+                    cull_mode,
                     ..Default::default()
                 },
                 depth_stencil: Some(wgpu::DepthStencilState {
@@ -140,7 +157,7 @@ impl Pipelines {
                 cache: None,
             })
         };
-        let opaque = make("opaque", None, true);
+        let opaque = make("opaque", None, true, None);
         // Straight alpha over; the destination alpha accumulates coverage.
         let over = wgpu::BlendState {
             color: wgpu::BlendComponent {
@@ -154,10 +171,16 @@ impl Pipelines {
                 operation: wgpu::BlendOperation::Add,
             },
         };
-        let transparent = make("transparent", Some(over), false);
+        let transparent = make("transparent", Some(over), false, None);
+        let back = Some(wgpu::Face::Front);
+        let transparent_back = make("transparent, back faces", Some(over), false, back);
+        let front = Some(wgpu::Face::Back);
+        let transparent_front = make("transparent, front faces", Some(over), false, front);
         Pipelines {
             opaque,
             transparent,
+            transparent_back,
+            transparent_front,
             globals,
             bind_group,
         }

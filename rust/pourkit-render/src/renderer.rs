@@ -16,8 +16,14 @@ use crate::pipeline::{
 /// How a mesh is drawn.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Material {
-    /// Opaque and lit (the floor): drawn first, writes depth.
+    /// Opaque and lit (the floor, a table top): drawn first, writes depth; fades into the
+    /// background with distance from the camera's target, so there is no horizon.
     Ground,
+    /// Opaque, lit and polished (a tap): drawn with the ground, writes depth.
+    Solid,
+    /// A soft shadow on the ground: its colour and alpha, unlit, drawn over the ground before
+    /// anything see-through.
+    Shadow,
     /// A container's wall: mostly clear, bright at grazing angles (Fresnel), with highlights.
     Glass,
     /// Held or falling liquid: its colour and alpha, a Fresnel sheen and highlights.
@@ -27,7 +33,10 @@ pub enum Material {
 }
 
 /// Direction toward the light: from above, to the right and in front of a camera on +Z.
-const LIGHT: Vec3 = Vec3::new(0.4, 1.0, 0.6);
+pub(crate) const LIGHT: Vec3 = Vec3::new(0.4, 1.0, 0.6);
+
+/// Distances from the camera's target, m, over which the ground fades into the background.
+const FADE: (f32, f32) = (0.45, 1.6);
 
 /// The textures of one image size, kept while the size stays.
 struct Targets {
@@ -95,6 +104,20 @@ struct Draw {
     indices: std::ops::Range<u32>,
     /// Distance to the eye that orders transparent draws, m (farthest first).
     distance: f32,
+    /// A closed surface, drawn in two passes: the faces turned away from the eye, then those
+    /// turned towards it.
+    closed: bool,
+}
+
+/// The draws of a frame, in the order they are made.
+#[derive(Default)]
+struct Draws {
+    /// Ground and solids, in order.
+    opaque: Vec<Draw>,
+    /// Shadows on the ground, in order.
+    shadows: Vec<Draw>,
+    /// Glass, liquid and particles, farthest first.
+    transparent: Vec<Draw>,
 }
 
 /// An off-screen renderer: the device, pipelines and targets, reused between frames.
@@ -148,14 +171,18 @@ impl Renderer {
 
     /// Draws meshes (world coordinates) seen by `camera` into an RGBA8 image.
     ///
-    /// `background` is the clear colour, linear RGBA. Ground meshes are drawn first (opaque,
-    /// depth-tested and -written); then glass, liquid and particles back to front by the
-    /// distance of each mesh's vertex centroid to the eye, blended over what is there, depth
-    /// tested but not written. A glass is drawn in two halves, the one behind its centroid
-    /// first and the one in front of it last (sorted by its far and near bounding-sphere
-    /// distances), so liquid inside it and a stream in front of it blend in the right order.
-    /// Triangles with an index out of range are skipped; a missing normal is +Y and a
-    /// missing colour white.
+    /// `background` is the clear colour, linear RGBA; the ground fades into it between 0.45
+    /// and 1.6 m from the camera's target (no horizon). Ground and solid meshes are drawn first
+    /// (opaque, depth-tested and -written), then shadows over them; then glass, liquid and
+    /// particles back to front by the distance of each mesh's vertex centroid to the eye,
+    /// blended over what is there, depth tested but not written. Glass and liquid, closed
+    /// surfaces, are drawn in two passes, the faces turned away from the eye first, so a
+    /// surface's far side never covers its near side (a stream's rings overlap on screen
+    /// where it is seen from above or below, in whatever order its triangles come). A glass
+    /// is drawn in two halves, the one behind its centroid first and the one in front of it
+    /// last (sorted by its far and near bounding-sphere distances), so liquid inside it and a
+    /// stream in front of it blend in the right order. Triangles with an index out of range
+    /// are skipped; a missing normal is +Y and a missing colour white.
     ///
     /// # Errors
     /// [`RenderError::Device`] for a width or height of 0 or above the device's limit, or when
@@ -190,12 +217,14 @@ impl Renderer {
             view_projection: camera.view_projection().to_cols_array_2d(),
             eye: eye.extend(1.0).to_array(),
             light: LIGHT.normalize().extend(0.0).to_array(),
+            background,
+            fade: [camera.target.x, camera.target.z, FADE.0, FADE.1],
         };
         self.gpu
             .queue
             .write_buffer(&self.pipelines.globals, 0, bytemuck::bytes_of(&globals));
 
-        let (mut frame, opaque, transparent) = Frame::build(meshes, eye);
+        let (mut frame, draws) = Frame::build(meshes, eye);
 
         // A buffer may not be empty: one zero vertex and index pad an empty frame.
         if frame.vertices.is_empty() {
@@ -248,11 +277,21 @@ impl Renderer {
             pass.set_vertex_buffer(0, vertex_buffer.slice(..));
             pass.set_index_buffer(index_buffer.slice(..), wgpu::IndexFormat::Uint32);
             pass.set_pipeline(&self.pipelines.opaque);
-            for draw in &opaque {
+            for draw in &draws.opaque {
                 pass.draw_indexed(draw.indices.clone(), 0, 0..1);
             }
             pass.set_pipeline(&self.pipelines.transparent);
-            for draw in &transparent {
+            for draw in &draws.shadows {
+                pass.draw_indexed(draw.indices.clone(), 0, 0..1);
+            }
+            for draw in &draws.transparent {
+                if draw.closed {
+                    pass.set_pipeline(&self.pipelines.transparent_back);
+                    pass.draw_indexed(draw.indices.clone(), 0, 0..1);
+                    pass.set_pipeline(&self.pipelines.transparent_front);
+                } else {
+                    pass.set_pipeline(&self.pipelines.transparent);
+                }
                 pass.draw_indexed(draw.indices.clone(), 0, 0..1);
             }
         }
@@ -361,57 +400,56 @@ struct Frame {
 }
 
 impl Frame {
-    /// Every mesh in one pair of buffers, and the draws: opaque ones in order, transparent
-    /// ones farthest first (a glass as its far half, then later its near half).
-    fn build(meshes: &[(&MeshBuffers, Material)], eye: Vec3) -> (Frame, Vec<Draw>, Vec<Draw>) {
+    /// Every mesh in one pair of buffers, and the draws: opaque ones and shadows in order,
+    /// transparent ones farthest first (a glass as its far half, then later its near half).
+    fn build(meshes: &[(&MeshBuffers, Material)], eye: Vec3) -> (Frame, Draws) {
         let mut frame = Frame::default();
-        let mut opaque = Vec::new();
-        let mut transparent = Vec::new();
+        let mut draws = Draws::default();
         for &(mesh, material) in meshes {
             let Some(bounds) = Bounds::of(mesh) else {
                 continue;
             };
             let distance = bounds.centre.distance(eye);
+            let mut push =
+                |id, distance, closed| frame.push(mesh, id, bounds.centre, distance, closed);
             match material {
-                Material::Ground => {
-                    opaque.extend(frame.push(mesh, material_id::GROUND, bounds.centre, distance));
+                Material::Ground => draws
+                    .opaque
+                    .extend(push(material_id::GROUND, distance, false)),
+                Material::Solid => draws
+                    .opaque
+                    .extend(push(material_id::SOLID, distance, false)),
+                Material::Shadow => {
+                    draws
+                        .shadows
+                        .extend(push(material_id::SHADOW, distance, false))
                 }
                 Material::Liquid => {
-                    transparent.extend(frame.push(
-                        mesh,
-                        material_id::LIQUID,
-                        bounds.centre,
-                        distance,
-                    ));
+                    draws
+                        .transparent
+                        .extend(push(material_id::LIQUID, distance, true));
                 }
                 Material::Particles => {
-                    transparent.extend(frame.push(
-                        mesh,
-                        material_id::PARTICLES,
-                        bounds.centre,
-                        distance,
-                    ));
+                    draws
+                        .transparent
+                        .extend(push(material_id::PARTICLES, distance, false));
                 }
                 Material::Glass => {
                     let far = distance + bounds.radius;
                     let near = distance - bounds.radius;
-                    transparent.extend(frame.push(
-                        mesh,
-                        material_id::GLASS_FAR,
-                        bounds.centre,
-                        far,
-                    ));
-                    transparent.extend(frame.push(
-                        mesh,
-                        material_id::GLASS_NEAR,
-                        bounds.centre,
-                        near,
-                    ));
+                    draws
+                        .transparent
+                        .extend(push(material_id::GLASS_FAR, far, true));
+                    draws
+                        .transparent
+                        .extend(push(material_id::GLASS_NEAR, near, true));
                 }
             }
         }
-        transparent.sort_by(|a: &Draw, b: &Draw| b.distance.total_cmp(&a.distance));
-        (frame, opaque, transparent)
+        draws
+            .transparent
+            .sort_by(|a: &Draw, b: &Draw| b.distance.total_cmp(&a.distance));
+        (frame, draws)
     }
 
     /// Appends `mesh` with material id `material`; None when no triangle of it is valid.
@@ -421,6 +459,7 @@ impl Frame {
         material: u32,
         centre: Vec3,
         distance: f32,
+        closed: bool,
     ) -> Option<Draw> {
         let count = mesh.positions.len();
         let base = u32::try_from(self.vertices.len()).ok()?;
@@ -446,6 +485,7 @@ impl Frame {
         (end > start).then_some(Draw {
             indices: start..end,
             distance,
+            closed,
         })
     }
 }
@@ -485,11 +525,12 @@ mod tests {
             (&ground, Material::Ground),
             (&held, Material::Liquid),
         ];
-        let (frame, opaque, transparent) = Frame::build(&meshes, eye);
-        assert_eq!(materials(&frame, &opaque), [material_id::GROUND]);
+        let (frame, draws) = Frame::build(&meshes, eye);
+        let transparent = &draws.transparent;
+        assert_eq!(materials(&frame, &draws.opaque), [material_id::GROUND]);
         use material_id::{GLASS_FAR, GLASS_NEAR, LIQUID};
         assert_eq!(
-            materials(&frame, &transparent),
+            materials(&frame, transparent),
             [GLASS_FAR, LIQUID, GLASS_NEAR, LIQUID]
         );
         // The last liquid is the stream (its first vertex is the square's).
@@ -505,10 +546,14 @@ mod tests {
         broken.colors.clear();
         let empty = MeshBuffers::default();
         let meshes = [(&broken, Material::Particles), (&empty, Material::Glass)];
-        let (frame, opaque, transparent) = Frame::build(&meshes, Vec3::Z);
-        assert!(opaque.is_empty());
-        assert_eq!(transparent.len(), 1);
-        assert_eq!(transparent[0].indices, 0..6);
+        let (frame, draws) = Frame::build(&meshes, Vec3::Z);
+        assert!(draws.opaque.is_empty() && draws.shadows.is_empty());
+        assert_eq!(draws.transparent.len(), 1);
+        assert_eq!(draws.transparent[0].indices, 0..6);
+        assert!(
+            !draws.transparent[0].closed,
+            "particles are drawn in one pass"
+        );
         assert!(frame.vertices.iter().all(|v| v.color == [1.0; 4]));
     }
 }

@@ -1,19 +1,30 @@
 //! What the renderer draws of a [`World`]: the core's one scene ([`pourkit::scene::assemble`]),
-//! its ground centred under the camera's target, each mesh's role drawn as a [`Material`].
+//! its ground centred under the camera's target as a table top, each mesh's role drawn as a
+//! [`Material`]; and on top of it each tap ([`pourkit::meshing::tap_nozzle`]) and a soft
+//! shadow under each container ([`contact_shadow`]).
 
-use pourkit::glam::Vec2;
+use pourkit::glam::{Vec2, Vec4};
+use pourkit::meshing::tap_nozzle;
 use pourkit::scene::{Role, SceneParams, assemble};
 use pourkit::{MeshBuffers, World};
 
 use crate::camera::Camera;
 use crate::renderer::Material;
+use crate::shadow::contact_shadow;
+
+/// The table top's colour, linear RGBA: a pale oak.
+pub const TABLE_COLOR: Vec4 = Vec4::new(0.62, 0.5, 0.37, 1.0);
+/// The taps' colour, linear RGBA: steel.
+pub const TAP_COLOR: Vec4 = Vec4::new(0.62, 0.64, 0.68, 1.0);
 
 /// The scene the renderer draws for `camera`: the core's defaults, the ground centred under
-/// the camera's target, dense particles as spheres of diameter `particle_size`, m.
+/// the camera's target in the table's colour, dense particles as spheres of diameter
+/// `particle_size`, m.
 #[must_use]
 pub fn scene_params(camera: &Camera, particle_size: f32) -> SceneParams {
     SceneParams {
         ground_centre: Vec2::new(camera.target.x, camera.target.z),
+        ground_color: TABLE_COLOR,
         particle_radius: 0.5 * particle_size,
         ..SceneParams::default()
     }
@@ -31,7 +42,8 @@ pub fn material(role: Role) -> Material {
 }
 
 /// Everything of a world to draw, in world coordinates, with its material: the core's scene
-/// ([`assemble`]) with [`scene_params`]. Empty meshes are left out.
+/// ([`assemble`]) with [`scene_params`], then each tap ([`tap_nozzle`], [`TAP_COLOR`]) and
+/// the shadow of each container's glass ([`contact_shadow`]). Empty meshes are left out.
 ///
 /// # Errors
 /// `particle_size` not finite and positive (what [`SceneParams::validate`] refuses).
@@ -49,7 +61,10 @@ pub fn material(role: Role) -> Material {
 ///                       fov_y_degrees: 45.0, width: 320, height: 240 };
 /// let meshes = world_meshes(&world, &camera, 0.004)?;
 /// let materials: Vec<Material> = meshes.iter().map(|(_, m)| *m).collect();
-/// assert_eq!(materials, [Material::Ground, Material::Glass, Material::Liquid]);
+/// assert_eq!(
+///     materials,
+///     [Material::Ground, Material::Glass, Material::Liquid, Material::Shadow]
+/// );
 /// # Ok::<(), pourkit::PourError>(())
 /// ```
 pub fn world_meshes(
@@ -58,8 +73,19 @@ pub fn world_meshes(
     particle_size: f32,
 ) -> Result<Vec<(MeshBuffers, Material)>, pourkit::PourError> {
     let scene = assemble(world, &scene_params(camera, particle_size))?;
-    Ok(scene
+    let ground = world.ground_height();
+    let shadows: Vec<MeshBuffers> = scene
+        .iter()
+        .filter(|m| m.role == Role::Glass)
+        .filter_map(|m| contact_shadow(&m.mesh, ground))
+        .collect();
+    let mut meshes: Vec<(MeshBuffers, Material)> = scene
         .into_iter()
         .map(|m| (m.mesh, material(m.role)))
-        .collect())
+        .collect();
+    for (_, tap) in world.taps() {
+        meshes.push((tap_nozzle(tap, ground, TAP_COLOR), Material::Solid));
+    }
+    meshes.extend(shadows.into_iter().map(|s| (s, Material::Shadow)));
+    Ok(meshes)
 }

@@ -11,6 +11,11 @@ struct Globals {
     eye: vec4<f32>,
     // Unit direction toward the light (w unused).
     light: vec4<f32>,
+    // The background colour, linear RGBA.
+    background: vec4<f32>,
+    // (x, z) of the camera's target, m; the distances from it where the ground starts and
+    // ends fading into the background, m.
+    fade: vec4<f32>,
 };
 
 @group(0) @binding(0) var<uniform> globals: Globals;
@@ -21,6 +26,8 @@ const GLASS_FAR: u32 = 1u;
 const GLASS_NEAR: u32 = 2u;
 const LIQUID: u32 = 3u;
 const PARTICLES: u32 = 4u;
+const SHADOW: u32 = 5u;
+const SOLID: u32 = 6u;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -67,7 +74,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
             discard;
         }
     }
-    if in.material == PARTICLES {
+    if in.material == PARTICLES || in.material == SHADOW {
         return in.color;
     }
     let v = normalize(eye - in.world);
@@ -82,7 +89,19 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let n_dot_v = max(dot(n, v), 0.0);
     let ambient = 0.35;
     if in.material == GROUND {
-        return vec4<f32>(in.color.rgb * (ambient + 0.65 * diffuse), 1.0);
+        // A table top that fades into the background with distance: no horizon.
+        let lit = in.color.rgb * (ambient + 0.65 * diffuse);
+        let far = smoothstep(globals.fade.z, globals.fade.w, distance(in.world.xz, globals.fade.xy));
+        return vec4<f32>(mix(lit, globals.background.rgb, far), 1.0);
+    }
+    if in.material == SOLID {
+        // Brushed steel: the colour lit, a highlight, and the room reflected (bright above,
+        // dimmer below).
+        let r = reflect(-v, n);
+        let room = mix(0.4, 1.0, smoothstep(-0.4, 0.6, r.y));
+        let specular = pow(max(dot(n, h), 0.0), 40.0) * 0.6;
+        let rgb = in.color.rgb * (0.2 * ambient + 0.3 * diffuse + 0.6 * room) + vec3<f32>(specular);
+        return vec4<f32>(rgb, 1.0);
     }
     if in.material == LIQUID {
         let fresnel = schlick(0.02, n_dot_v);

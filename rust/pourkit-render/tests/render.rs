@@ -42,6 +42,18 @@ fn keep(image: &Image, name: &str) {
     }
 }
 
+/// `world` stepped `steps` frames of 1/60 s, then drawn by `camera` over `background`.
+fn step_and_draw(world: &mut World, steps: usize, camera: &Camera, background: [f32; 4]) -> Image {
+    for _ in 0..steps {
+        world.step(1.0 / 60.0).expect("the step succeeds");
+    }
+    let meshes = world_meshes(world, camera, 0.004).expect("a valid particle size");
+    let refs: Vec<(&MeshBuffers, Material)> = meshes.iter().map(|(m, k)| (m, *k)).collect();
+    renderer()
+        .render(camera, &refs, background)
+        .expect("the frame renders")
+}
+
 /// Whether two pixels differ by more than `tolerance` in a colour channel.
 fn differs(a: [u8; 4], b: [u8; 4], tolerance: u8) -> bool {
     (0..3).any(|k| a[k].abs_diff(b[k]) > tolerance)
@@ -338,5 +350,134 @@ fn the_renderer_draws_the_scene_glb_export_writes() {
     assert!(
         drawn.len() >= 4,
         "ground, glass, liquid and a stream: {drawn:?}"
+    );
+}
+
+/// Largest difference of a colour channel between two images of one size.
+fn largest_difference(a: &Image, b: &Image) -> u8 {
+    a.rgba
+        .chunks_exact(4)
+        .zip(b.rgba.chunks_exact(4))
+        .map(|(p, q)| (0..3).map(|k| p[k].abs_diff(q[k])).max().unwrap_or(0))
+        .max()
+        .unwrap_or(0)
+}
+
+#[test]
+fn issue_18_a_streams_far_side_never_covers_its_near_side() {
+    // A falling stream seen from above: its rings overlap on screen, and blended in the order
+    // of their triangles the far side of one ring covered the near side of the next (the dark
+    // teeth along one edge). Drawn far faces first, the picture no longer depends on that order.
+    let points: Vec<pourkit::StreamPoint> = (0..8)
+        .map(|i| pourkit::StreamPoint {
+            position: Vec3::new(0.01 * i as f32, 0.3 - 0.03 * i as f32, 0.0),
+            velocity: Vec3::new(0.3, -1.0 - 0.2 * i as f32, 0.0),
+            volume: 2e-6,
+            flux: 0.0,
+            emitted: 0.0,
+            color: BLUE,
+        })
+        .collect();
+    let stream =
+        pourkit::envelope::segment_envelope(&points, None, &pourkit::EnvelopeParams::default());
+    let mut reversed = stream.clone();
+    reversed.indices.reverse();
+    let camera = camera(
+        Vec3::new(0.05, 0.55, 0.25),
+        Vec3::new(0.04, 0.2, 0.0),
+        240,
+        240,
+    );
+    let mut renderer = renderer();
+    let forward = renderer
+        .render(&camera, &[(&stream, Material::Liquid)], GREY)
+        .expect("the frame renders");
+    let backward = renderer
+        .render(&camera, &[(&reversed, Material::Liquid)], GREY)
+        .expect("the frame renders");
+    keep(&forward, "stream_from_above");
+    assert!(drawn_box(&forward, forward.pixel(0, 0)).is_some());
+    let worst = largest_difference(&forward, &backward);
+    assert!(
+        worst <= 2,
+        "the triangles' order changes a pixel by {worst}"
+    );
+}
+
+#[test]
+fn the_ground_fades_into_the_background_with_no_horizon() {
+    let ground = ground_quad(Vec3::ZERO, 8.0, pourkit_render::TABLE_COLOR);
+    let camera = camera(Vec3::new(0.0, 0.3, 0.8), Vec3::new(0.0, 0.1, 0.0), 160, 240);
+    let mut renderer = renderer();
+    let image = renderer
+        .render(&camera, &[(&ground, Material::Ground)], WARM)
+        .expect("the frame renders");
+    let empty = renderer
+        .render(&camera, &[], WARM)
+        .expect("the frame renders");
+    keep(&image, "ground_fade");
+    let background = empty.pixel(80, 0);
+    assert!(
+        !differs(image.pixel(80, 0), background, 3),
+        "the far ground is not the background"
+    );
+    // Down the middle column: from the background to the table top, in small steps only.
+    let column: Vec<[u8; 4]> = (0..240).map(|y| image.pixel(80, y)).collect();
+    assert!(differs(column[239], background, 20), "the table is drawn");
+    let jump = column
+        .windows(2)
+        .map(|w| (0..3).map(|k| w[0][k].abs_diff(w[1][k])).max().unwrap_or(0))
+        .max()
+        .unwrap_or(0);
+    assert!(jump <= 4, "a step of {jump} between rows: a horizon");
+}
+
+#[test]
+fn a_tap_is_drawn_above_its_stream_and_a_standing_cup_casts_a_shadow() {
+    let mut world = World::new(WorldParams {
+        splash: pourkit::SplashParams {
+            enabled: false,
+            ..Default::default()
+        },
+        ..WorldParams::default()
+    })
+    .expect("default parameters are valid");
+    let tap = world.add_tap(TapParams::default()).expect("a valid tap");
+    let mut cup = ContainerParams::new(Arc::new(Cavity::cup(0.04, 0.1, 48).expect("a valid cup")));
+    cup.pose = Pose::try_new(Vec3::new(0.15, 0.0, 0.0), Quat::IDENTITY).expect("a valid pose");
+    world.add_container(cup).expect("a valid container");
+    let camera = camera(
+        Vec3::new(0.07, 0.3, 0.8),
+        Vec3::new(0.07, 0.18, 0.0),
+        320,
+        320,
+    );
+    let image = step_and_draw(&mut world, 10, &camera, WARM);
+    keep(&image, "tap_and_shadow");
+    // The nozzle: 2 cm above the mouth, a grey metal pixel where the sky would be.
+    let mouth = world.tap(tap).expect("the tap").params().position;
+    let (x, y, _) = camera.project(mouth + Vec3::Y * 0.02).expect("in front");
+    let [r, g, b, _] = image.pixel(x as u32, y as u32);
+    assert!(
+        differs([r, g, b, 255], image.pixel(0, 0), 20),
+        "no nozzle: {:?}",
+        [r, g, b]
+    );
+    assert!(
+        r.abs_diff(b) < 30 && r.abs_diff(g) < 30,
+        "not grey: {:?}",
+        [r, g, b]
+    );
+    // Just beside the cup's foot, towards the camera, the table is darker than further out.
+    let shade = |p: Vec3| {
+        let (x, y, _) = camera.project(p).expect("in front");
+        let [r, g, b, _] = image.pixel(x as u32, y as u32);
+        u32::from(r) + u32::from(g) + u32::from(b)
+    };
+    let near = shade(Vec3::new(0.15, 0.0, 0.045));
+    let far = shade(Vec3::new(0.15, 0.0, 0.2));
+    assert!(
+        near + 30 < far,
+        "no shadow at the foot: {near} against {far}"
     );
 }

@@ -53,6 +53,7 @@
 //! (bisection), on the surface in its plane ([`planar`], with the 2-D [`predicates`]);
 //! [`normals`]; [`liquid`] puts the body together; [`glass`] is the wall around a cavity. The
 //! mesher reads a container (its cavity's solid and its surface), never the world.
+//! [`nozzle`] is the tap itself, as drawn.
 
 mod clip;
 mod ear_clip;
@@ -61,9 +62,11 @@ mod lawson;
 pub mod liquid;
 mod loops;
 mod normals;
+pub mod nozzle;
 mod planar;
 mod predicates;
 mod refine;
 
 pub use glass::glass;
 pub use liquid::{container_liquid, liquid_body, liquid_under};
+pub use nozzle::tap_nozzle;
