@@ -198,7 +198,7 @@ def test_blender_imports_objects_transmission_and_one_action_per_animated_object
 
 
 def test_the_nozzle_camera_and_sun_are_where_the_tap_and_the_renderer_are(files: dict[str, tuple[Path, pourkit.World]]) -> None:
-    """The nozzle's open end is the tap's mouth, its bore the stream's radius there; the camera
+    """The tap's mouth is the tap's outlet, its bore the stream's radius there; the camera
     looks from the renderer's eye at its target; the sun shines as the renderer's light."""
     lab_tap = scene_file.parse_scene(scene.LAB_FILE).taps[0].keywords
     for name in ("key_particles scene", "far scene"):
@@ -213,10 +213,10 @@ def test_the_nozzle_camera_and_sun_are_where_the_tap_and_the_renderer_are(files:
         loaded = trimesh.load_scene(path)
         # In the file's frame: the scene graph's transform (the origin's root node) applied.
         nozzle = trimesh.transform_points(loaded.geometry["tap"].vertices, loaded.graph.get("tap")[0])
-        assert nozzle[:, 1].min() == pytest.approx(mouth[1], abs=1e-6)  # the open end is the mouth
-        assert nozzle[:, 1].max() == pytest.approx(mouth[1] + gltf_parts.NOZZLE_LENGTH, abs=1e-6)
-        across = np.hypot(nozzle[:, 0] - mouth[0], nozzle[:, 2] - mouth[2])
-        assert across.min() == pytest.approx(radius, rel=1e-3) and across.max() == pytest.approx(radius + 0.002, rel=1e-3)
+        # The tap is World.tap_mesh put where the world is: in the mouth's plane, the innermost
+        # vertices are the bore's rim, the stream's radius from the axis.
+        plane = nozzle[np.abs(nozzle[:, 1] - mouth[1]) < 1e-5]
+        assert np.hypot(plane[:, 0] - mouth[0], plane[:, 2] - mouth[2]).min() == pytest.approx(radius, abs=1e-5)
         doc = pygltflib.GLTF2.load(str(path))
         nodes = {n.name: n for n in doc.nodes}
         camera, sun = nodes["pourkit camera"], nodes["pourkit sun"]

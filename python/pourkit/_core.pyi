@@ -457,6 +457,11 @@ class World:
     def tap_mouth_radius(self, tap: TapId) -> float:
         """Radius of ``tap``'s stream at its mouth, m, from continuity (pi r² speed = flow_rate,
         the speed taken at least 0.1 m/s)."""
+    def tap_mesh(self, tap: TapId, color: _Rgba = ...) -> Mesh:
+        """``tap`` as it is drawn, local m (relative to ``origin``): a nozzle whose mouth is a short
+        bore of the stream's radius around the outlet, an arm back towards -z and a post down to
+        the ground, one ``color`` (linear RGBA in [0, 1]). The renderer's tap and the glTF
+        export's are this mesh."""
     def is_open(self, tap: TapId) -> bool:
         """Whether ``tap`` is open."""
     def set_tap_flow_rate(self, tap: TapId, flow_rate: float) -> None:

@@ -8,7 +8,7 @@ ground and the taps opaque. Vertex colours are the base colour (glTF multiplies 
 material's, here white).
 
 Besides the core's scene (ground, glass, held liquid, streams, droplets, particles) a file has
-a nozzle at each tap (:func:`pourkit.gltf_parts.tap_nozzle`), the renderer's camera (a
+each tap (``World.tap_mesh``), the renderer's camera (a
 :class:`pourkit.Camera`, by default the one ``render_png`` uses) and its sun as a
 KHR_lights_punctual directional light, so it opens as the picture looks.
 
@@ -41,7 +41,7 @@ from numpy.typing import NDArray
 import pourkit
 from pourkit._core import Mesh
 from pourkit.gltf_animation import add_track, animate, tracks
-from pourkit.gltf_parts import KINDS, Kind, Part, SceneMesh, Writer, add_camera, add_light, tap_nozzle
+from pourkit.gltf_parts import KINDS, Kind, Part, SceneMesh, Writer, add_camera, add_light
 from pourkit.playback import frame_times
 from pourkit.render import Camera
 
@@ -144,17 +144,10 @@ def glass_meshes(world: pourkit.World, options: MeshOptions | None = None) -> li
 
 
 def tap_meshes(world: pourkit.World) -> list[Part]:
-    """A nozzle at each tap (``tap``, ``tap 2``...), its open end the tap's mouth, its bore
-    the stream's radius there, relative to the world's origin like every mesh."""
-    origin = np.asarray(world.origin, dtype=np.float64)
-    return [
-        Part(
-            "tap" if k == 0 else f"tap {k + 1}",
-            "tap",
-            tap_nozzle(world.tap_position(t) - origin, world.tap_direction(t), world.tap_mouth_radius(t)),
-        )
-        for k, t in enumerate(world.taps())
-    ]
+    """Each tap as drawn (``tap``, ``tap 2``...; ``World.tap_mesh``, the renderer's tap too):
+    its mouth a bore of the stream's radius around the outlet, relative to the world's origin
+    like every mesh."""
+    return [Part("tap" if k == 0 else f"tap {k + 1}", "tap", to_trimesh(world.tap_mesh(t))) for k, t in enumerate(world.taps())]
 
 
 #: The glTF extensions the liquid and glass materials use (viewers without them fall back to the

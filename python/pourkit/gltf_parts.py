@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from pourkit._core import Mesh
 
 #: The roles of the core's scene (``World.scene_meshes``), and ``tap`` (a nozzle, from
-#: :func:`tap_nozzle`): how each mesh is drawn.
+#: ``World.tap_mesh``): how each mesh is drawn.
 Kind = Literal["ground", "tap", "glass", "held_liquid", "stream", "droplets", "dense_particles"]
 KINDS: tuple[Kind, ...] = ("ground", "tap", "glass", "held_liquid", "stream", "droplets", "dense_particles")
 
@@ -32,11 +32,6 @@ LIGHT_TOWARD = (0.4, 1.0, 0.6)
 #: a lit lab bench is some hundreds of lux. Viewers that take the number as a plain factor
 #: (three.js's legacy lighting) want it scaled down.
 LIGHT_LUX = 683.0
-#: Length of a tap's nozzle, m, and its wall, m (outside the stream's mouth radius).
-NOZZLE_LENGTH = 0.04
-NOZZLE_WALL = 0.002
-#: Linear RGBA of a nozzle: brushed steel.
-NOZZLE_COLOR = (0.62, 0.64, 0.66, 1.0)
 
 
 @dataclass
@@ -56,24 +51,6 @@ class Part:
     name: str
     kind: Kind
     mesh: trimesh.Trimesh
-
-
-def tap_nozzle(mouth: NDArray[np.float64], direction: NDArray[np.float32], mouth_radius: float) -> trimesh.Trimesh:
-    """A tap's nozzle: a pipe of :data:`NOZZLE_LENGTH` whose open end is the tap's mouth
-    (``mouth``, m, relative to the world's origin), its bore the stream's radius there
-    (``mouth_radius``, m) and its axis ``direction`` (unit, the way the tap points)."""
-    inner = float(mouth_radius)
-    pipe = trimesh.creation.annulus(r_min=inner, r_max=inner + NOZZLE_WALL, height=NOZZLE_LENGTH, sections=32)
-    # The annulus lies along +z, centred at 0: turn +z against the flow, so the pipe runs
-    # back from the mouth, and put its front end on the mouth.
-    axis = np.asarray(direction, dtype=np.float64)
-    turn = trimesh.geometry.align_vectors([0.0, 0.0, 1.0], -axis)  # type: ignore[no-untyped-call]
-    turn[:3, 3] = np.asarray(mouth, dtype=np.float64) - axis * (NOZZLE_LENGTH / 2)
-    pipe.apply_transform(turn)
-    colors = np.tile(np.round(np.array(NOZZLE_COLOR) * 255).astype(np.uint8), (len(pipe.vertices), 1))
-    pipe.visual = trimesh.visual.ColorVisuals(pipe, vertex_colors=colors)
-    assert isinstance(pipe, trimesh.Trimesh)
-    return pipe
 
 
 def _quaternion_turning_minus_z_to(forward: NDArray[np.float64]) -> list[float]:

@@ -758,6 +758,28 @@ impl PyWorld {
         Ok(self.read(py, |w| w.tap(id).map(|t| t.mouth_radius()))??)
     }
 
+    /// ``tap`` as it is drawn, local m (relative to ``origin``): a nozzle whose mouth is a short
+    /// bore of the stream's radius around the outlet, an arm back towards -z and a post down to
+    /// the ground, one ``color`` (linear RGBA in [0, 1]). The renderer's tap and the glTF
+    /// export's are this mesh.
+    #[pyo3(signature = (tap, color = None), text_signature = "($self, tap, color=(0.62, 0.64, 0.68, 1.0))")]
+    fn tap_mesh(
+        &self,
+        py: Python<'_>,
+        tap: &Bound<'_, PyAny>,
+        color: Opt<'_, '_>,
+    ) -> Result<PyMesh> {
+        let id = self.tap(tap)?;
+        let color = match color {
+            Some(c) => Vec4::from_array(args::rgba(c, "color")?),
+            None => pourkit_render::TAP_COLOR,
+        };
+        Ok(self.read(py, |w| {
+            w.tap(id)
+                .map(|t| PyMesh(pourkit::meshing::tap_nozzle(t, w.ground_height(), color)))
+        })??)
+    }
+
     /// Whether ``tap`` is open.
     fn is_open(&self, py: Python<'_>, tap: &Bound<'_, PyAny>) -> Result<bool> {
         let id = self.tap(tap)?;
