@@ -287,14 +287,25 @@ export class Renderer {
       else if (m.role === "glass") {
         transparent.push({ ...draw, material: 1, distance: distance + b.radius });
         transparent.push({ ...draw, material: 2, distance: distance - b.radius });
-      } else transparent.push(draw);
+      } else transparent.push({ ...draw, farFirst: true });
     }
     transparent.sort((a, b) => b.distance - a.distance);
     const issue = (d) => {
       gl.bindVertexArray(d.slot.vao);
       gl.uniform3fv(this.uniforms.centre, d.centre);
       gl.uniform1i(this.uniforms.material, d.material);
-      gl.drawElements(gl.TRIANGLES, d.count, gl.UNSIGNED_INT, 0);
+      if (d.farFirst) {
+        // A stream seen from above or below overlaps itself on screen: its far faces first, then
+        // its near ones, so no ring's far side is blended over the next ring's near side.
+        gl.enable(gl.CULL_FACE);
+        gl.cullFace(gl.FRONT);
+        gl.drawElements(gl.TRIANGLES, d.count, gl.UNSIGNED_INT, 0);
+        gl.cullFace(gl.BACK);
+        gl.drawElements(gl.TRIANGLES, d.count, gl.UNSIGNED_INT, 0);
+        gl.disable(gl.CULL_FACE);
+      } else {
+        gl.drawElements(gl.TRIANGLES, d.count, gl.UNSIGNED_INT, 0);
+      }
     };
     gl.disable(gl.BLEND);
     gl.depthMask(true);
