@@ -91,6 +91,11 @@ class Cavity:
     @property
     def volume(self) -> float:
         """Volume of the cavity, m³."""
+    def graduations(self, every: float) -> NDArray[np.float64]:
+        """Graduation marks every ``every`` m³ (in [1e-9, 10]; at most 100,000 marks, else
+        ``MemoryError``), upright: an (N, 2) float64 array of (volume m³, height m along +y in
+        the container's frame) for each multiple of ``every`` up to the volume, each the height
+        of the flat surface that holds it, exact for this shape."""
     def vertices(self) -> NDArray[np.float32]: ...
     def faces(self) -> NDArray[np.uint32]: ...
     def opening_faces(self) -> NDArray[np.uint32]: ...
@@ -457,6 +462,14 @@ class World:
     def tap_mouth_radius(self, tap: TapId) -> float:
         """Radius of ``tap``'s stream at its mouth, m, from continuity (pi r² speed = flow_rate,
         the speed taken at least 0.1 m/s)."""
+    def reading(self, container: ContainerId, capillary_length: float = 0.00273, contact_angle: float = 0.0) -> float:
+        """The volume a careful reader reads off ``container``'s graduations at eye level, m³: at
+        the flat middle of the surface, below a wetting liquid's meniscus at the wall, above a
+        non-wetting one's. It is the held volume less ``P * capillary_length**2 *
+        cos(contact_angle)``, P the surface's perimeter (exact for a flat wall; within 1.6 % of
+        the exact meniscus in a 20 mm cylinder, 0.01 % in a 40 mm one). ``capillary_length`` m in
+        [0, 0.01] (water 2.73e-3, mercury 1.9e-3); ``contact_angle`` degrees in [0, 180] (water
+        on clean glass 0, mercury about 140)."""
     def tap_mesh(self, tap: TapId, color: _Rgba = ...) -> Mesh:
         """``tap`` as it is drawn, local m (relative to ``origin``): a nozzle whose mouth is a short
         bore of the stream's radius around the outlet, an arm back towards -z and a post down to

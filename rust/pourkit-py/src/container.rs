@@ -161,6 +161,19 @@ impl PyCavity {
         self.0.volume()
     }
 
+    /// Graduation marks every ``every`` m³ (in [1e-9, 10]; at most 100,000 marks, else
+    /// ``MemoryError``), upright: an (N, 2) float64 array of (volume m³, height m along +y in
+    /// the container's frame) for each multiple of ``every`` up to the volume, each the height
+    /// of the flat surface that holds it, exact for this shape.
+    fn graduations<'py>(
+        &self,
+        py: Python<'py>,
+        every: &Bound<'_, PyAny>,
+    ) -> Result<Bound<'py, PyArray2<f64>>> {
+        let every = args::real(every, "every")?;
+        Ok(convert::pairs(py, &self.0.graduations(every)?))
+    }
+
     /// (N, 3) vertices, m, container frame.
     fn vertices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f32>> {
         convert::vec3_array(py, self.0.solid().vertices().iter().copied())

@@ -40,6 +40,14 @@ fn rows(py: Python<'_>, flat: Vec<f32>, n: usize, width: usize) -> Bound<'_, PyA
         .into_pyarray(py)
 }
 
+/// An (N, 2) float64 array of `pairs`.
+pub(crate) fn pairs<'py>(py: Python<'py>, pairs: &[(f64, f64)]) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = pairs.iter().flat_map(|&(a, b)| [a, b]).collect();
+    Array2::from_shape_vec((pairs.len(), 2), flat)
+        .expect("two values a pair")
+        .into_pyarray(py)
+}
+
 /// An (F, 3) uint32 array of triangles.
 pub(crate) fn triangles<'py>(py: Python<'py>, triangles: &[[u32; 3]]) -> Bound<'py, PyArray2<u32>> {
     let flat: Vec<u32> = triangles.iter().flatten().copied().collect();

@@ -780,6 +780,31 @@ impl PyWorld {
         })??)
     }
 
+    /// The volume a careful reader reads off ``container``'s graduations at eye level, m³: at
+    /// the flat middle of the surface, below a wetting liquid's meniscus at the wall, above a
+    /// non-wetting one's. It is the held volume less ``P * capillary_length**2 *
+    /// cos(contact_angle)``, P the surface's perimeter (exact for a flat wall; within 1.6 % of
+    /// the exact meniscus in a 20 mm cylinder, 0.01 % in a 40 mm one). ``capillary_length`` m in
+    /// [0, 0.01] (water 2.73e-3, mercury 1.9e-3); ``contact_angle`` degrees in [0, 180] (water
+    /// on clean glass 0, mercury about 140).
+    #[pyo3(
+        signature = (container, capillary_length = None, contact_angle = None),
+        text_signature = "($self, container, capillary_length=0.00273, contact_angle=0.0)"
+    )]
+    fn reading(
+        &self,
+        py: Python<'_>,
+        container: &Bound<'_, PyAny>,
+        capillary_length: Opt<'_, '_>,
+        contact_angle: Opt<'_, '_>,
+    ) -> Result<f64> {
+        let id = self.container_id(container)?;
+        let l = args::opt_real(capillary_length, "capillary_length")?
+            .unwrap_or(pourkit::container::WATER_CAPILLARY_LENGTH);
+        let theta = args::opt_real(contact_angle, "contact_angle")?.unwrap_or(0.0);
+        Ok(self.read(py, |w| w.container(id).and_then(|c| c.reading(l, theta)))??)
+    }
+
     /// Whether ``tap`` is open.
     fn is_open(&self, py: Python<'_>, tap: &Bound<'_, PyAny>) -> Result<bool> {
         let id = self.tap(tap)?;

@@ -279,6 +279,36 @@ pub const STEPS: Range = Range {
         "one frame to 4.6 hours of 60 Hz frames in one call",
     )
 };
+/// The volume between two graduation marks.
+pub const GRADUATION: Range = Range {
+    keywords: "`every` (`graduations`)",
+    ..range(
+        "every",
+        (1e-9, 10.0),
+        "m³",
+        "a microlitre syringe's marks to a 10 m³ tank's",
+    )
+};
+/// A liquid's capillary length `√(γ/(ρ g))`.
+pub const CAPILLARY_LENGTH: Range = Range {
+    keywords: "`capillary_length` (`reading`)",
+    ..range(
+        "capillary_length",
+        (0.0, 0.01),
+        "m",
+        "none to past water's 2.7 mm and mercury's 1.9 mm; wider only where gravity is weak",
+    )
+};
+/// A liquid's contact angle on the container's wall.
+pub const CONTACT_ANGLE: Range = Range {
+    keywords: "`contact_angle` (`reading`)",
+    ..range(
+        "contact_angle",
+        (0.0, 180.0),
+        "°",
+        "every angle: 0 wets fully (water on clean glass), 140 is mercury on glass",
+    )
+};
 /// Rate constant of a reaction.
 pub const RATE_CONSTANT: Range = Range {
     keywords: "`rate_constant` (`add_reaction`)",
@@ -463,6 +493,9 @@ pub const RANGES: &[Range] = &[
     SPEED,
     FLOW_RATE,
     CONCENTRATION,
+    GRADUATION,
+    CAPILLARY_LENGTH,
+    CONTACT_ANGLE,
     RATE_CONSTANT,
     STOICHIOMETRY,
     ORDER,

@@ -34,7 +34,7 @@ mod section;
 pub mod slosh;
 pub mod surface;
 
-pub use body::{Container, ContainerParams};
+pub use body::{Container, ContainerParams, MAX_MARKS, WATER_CAPILLARY_LENGTH};
 pub use cavity::{Cavity, Opening, Solid};
 pub use hole::{Hole, MAX_HOLES};
 pub use level::Level;

@@ -23,6 +23,8 @@ pub struct Section {
     pub centroid: Vec3,
     /// The mean over it of the squared distance from its centroid, m².
     pub mean_square_radius: f64,
+    /// Length of its boundary, m: where the plane meets the walls (held liquid's contact line).
+    pub perimeter: f64,
 }
 
 impl Solid {
@@ -51,6 +53,7 @@ impl Solid {
         let origin = self.centre + unit * (offset / length - unit.dot(self.centre));
         let side: Vec<f64> = self.points.iter().map(|p| n.dot(*p) - offset).collect();
         let (mut twice_area, mut moment, mut second) = (0.0_f64, Vec64::ZERO, 0.0_f64);
+        let mut perimeter = 0.0_f64;
         for corners in &self.corners {
             // Entering below the plane and leaving it, in the triangle's order.
             let (mut enter, mut leave) = (None, None);
@@ -72,6 +75,7 @@ impl Solid {
             // The section's boundary runs from where the triangle enters to where it leaves.
             let twice = unit.dot(a.cross(b));
             twice_area += twice;
+            perimeter += (b - a).length();
             moment = moment + (a + b) * (twice / 3.0);
             second += twice * (a.length_squared() + a.dot(b) + b.length_squared()) / 6.0;
         }
@@ -85,6 +89,7 @@ impl Solid {
             area: 0.5 * twice_area,
             centroid: narrow(origin + offset_of_centroid),
             mean_square_radius,
+            perimeter,
         })
     }
 
@@ -111,6 +116,7 @@ mod tests {
         assert!((s.area - 0.02).abs() < 1e-9);
         assert!((s.centroid - Vec3::new(0.0, 0.02, 0.0)).length() < 1e-7);
         assert!((s.mean_square_radius - (0.01 + 0.04) / 12.0).abs() < 1e-9);
+        assert!((s.perimeter - 0.6).abs() < 1e-9);
         // At the opening itself: the section just below (a full box's top).
         let top = b.solid().section(Vec3::Y, 0.05).expect("top");
         assert!((top.area - 0.02).abs() < 1e-9);

@@ -151,6 +151,7 @@ mod tests {
             area: surface.area,
             centroid: Vec3::new(0.0, 0.05, 0.0),
             mean_square_radius: 0.5 * r * r,
+            perimeter: std::f64::consts::TAU * r,
         };
         assert!(surface.may_bend(spin, g, Vec3::Y));
         let bend = surface.bend(spin, g, Vec3::Y, &section).expect("spinning");

@@ -15,6 +15,7 @@ mod plausible;
 mod pouring;
 mod properties;
 mod reactions;
+mod readings;
 mod regressions;
 mod splash;
 mod trajectory;

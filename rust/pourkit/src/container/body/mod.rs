@@ -25,6 +25,9 @@ use crate::pose::{Pose, PoseTrack, TrackParams};
 use crate::react::Rule;
 
 mod pour;
+mod reading;
+
+pub use reading::{MAX_MARKS, WATER_CAPILLARY_LENGTH};
 
 /// Liquid leaving a lip starts this far outside the rim, m, so its first path does not start on
 /// the container's own surface.
