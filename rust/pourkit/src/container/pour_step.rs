@@ -332,13 +332,32 @@ impl Step<'_> {
         let mut k1 = -dt * self.flow(0.0, v, &start, dt).rate;
         let mut ds = max_piece;
         let mut tries = 0;
+        // Whether the last sub-step ended where the outflow stops (see `stop`).
+        let mut stopped = false;
         while s < 1.0 && v > 0.0 {
-            if k1 == 0.0 && self.still_dry(s, v) {
+            if (k1 == 0.0 || stopped) && self.still_dry(s, v) {
                 // Below the rim and the holes from here to the step's end: nothing leaves.
                 start = Drains::default();
                 break;
             }
+            if k1 == 0.0 {
+                if let Some(onset) = self.onset(s, v).filter(|&t| t > s) {
+                    // Dry until a head reaches its outlet: nothing leaves before, and the
+                    // sub-steps start at the kink instead of refining toward it.
+                    s = onset;
+                    start = Drains {
+                        from: s,
+                        ..Drains::default()
+                    };
+                    k1 = -dt * self.flow(s, v, &start, dt).rate;
+                }
+            }
             ds = ds.min(1.0 - s).min(max_piece);
+            let stop = self.stop(s, v).filter(|&t| t > s && t < s + ds);
+            if let Some(stop) = stop {
+                // The outflow stops within: the sub-step ends where it does.
+                ds = stop - s;
+            }
             let mid = self.flow(s + 0.5 * ds, (v + 0.5 * ds * k1).max(0.0), &start, dt);
             let k2 = -dt * mid.rate;
             let third = (v + 0.75 * ds * k2).max(0.0);
@@ -369,6 +388,7 @@ impl Step<'_> {
                     flow: mid,
                     pose,
                 });
+                stopped = stop.is_some() && !give_up;
                 s += ds;
                 v = next;
                 k1 = k4;
@@ -391,26 +411,72 @@ impl Step<'_> {
         (v, start)
     }
 
-    /// Whether no rim point is under the surface at fraction `s`, nor at the step's end, with
-    /// `volume` held (heads move linearly, so then none is between).
-    fn still_dry(&self, s: f64, volume: f64) -> bool {
+    /// How far each outlet is from pouring at fraction `t` with `volume` held, m: each rim
+    /// point's head, the rim centre's, and each hole's over its top edge (head + radius), in that
+    /// order; liquid leaves through an outlet while its margin is positive. Each is linear in
+    /// `t` (the heads move linearly between the step's ends, and so does the lift).
+    fn margin(&self, index: usize, t: f64, volume: f64) -> f64 {
         let [a, b] = &self.ends;
-        let lift_at = |t: f64| (volume - self.volume) * (a.lift + (b.lift - a.lift) * t);
+        let lift = (volume - self.volume) * (a.lift + (b.lift - a.lift) * t);
         let [h0, h1] = self.heads;
-        let dry = |t: f64| {
-            let lift = lift_at(t);
-            h0.iter()
-                .zip(h1)
-                .all(|(x, y)| x + (y - x) * t + lift <= 0.0)
-        };
-        let holes_dry = |t: f64| {
-            let lift = lift_at(t);
-            self.holes.iter().enumerate().all(|(i, hole)| {
-                let (x, y) = (a.holes[i], b.holes[i]);
-                x + (y - x) * t + lift <= -f64::from(hole.radius)
-            })
-        };
-        dry(s) && dry(1.0) && holes_dry(s) && holes_dry(1.0)
+        let n = h0.len();
+        let lerp = |x: f64, y: f64| x + (y - x) * t;
+        if index < n {
+            lerp(h0[index], h1[index]) + lift
+        } else if index == n {
+            lerp(a.centre_head, b.centre_head) + lift
+        } else {
+            let i = index - n - 1;
+            lerp(a.holes[i], b.holes[i]) + lift + f64::from(self.holes[i].radius)
+        }
+    }
+
+    /// Each outlet's margin at fraction `s` and at the step's end, `volume` held.
+    fn margins(&self, s: f64, volume: f64) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let count = self.heads[0].len() + 1 + self.holes.len().min(MAX_HOLES);
+        (0..count).map(move |i| (self.margin(i, s, volume), self.margin(i, 1.0, volume)))
+    }
+
+    /// Whether no rim point is under the surface at fraction `s`, nor at the step's end, with
+    /// `volume` held, and every hole above it (margins move linearly, so then none is wet
+    /// between).
+    fn still_dry(&self, s: f64, volume: f64) -> bool {
+        self.margins(s, volume).all(|(x, y)| x <= 0.0 && y <= 0.0)
+    }
+
+    /// Where the outflow stops, `volume` held from fraction `s` on: where the last outlet wet
+    /// at `s` comes out of the liquid, when every outlet is dry at the step's end (`None` if one
+    /// is wet there). Liquid leaving only lowers the heads (each lift is positive), so the
+    /// outflow has stopped there at the latest: the integration ends a sub-step at it, an event
+    /// located in closed form, instead of rejecting sub-steps across the kink of the rate.
+    fn stop(&self, s: f64, volume: f64) -> Option<f64> {
+        let mut stop = s;
+        for (x, y) in self.margins(s, volume) {
+            if y > 0.0 {
+                return None;
+            }
+            if x > 0.0 {
+                stop = stop.max(s + (1.0 - s) * x / (x - y));
+            }
+        }
+        Some(stop.min(1.0))
+    }
+
+    /// Where the outflow starts, `volume` held from fraction `s` on, when every outlet is dry
+    /// at `s`: where the first comes under the liquid (`None` if one is wet at `s` or none
+    /// is by the step's end). Nothing leaves before it.
+    fn onset(&self, s: f64, volume: f64) -> Option<f64> {
+        let mut onset: Option<f64> = None;
+        for (x, y) in self.margins(s, volume) {
+            if x > 0.0 {
+                return None;
+            }
+            if y > 0.0 {
+                let t = s + (1.0 - s) * x / (x - y);
+                onset = Some(onset.map_or(t, |o| o.min(t)));
+            }
+        }
+        onset.map(|t| t.clamp(s, 1.0))
     }
 }
 
@@ -524,6 +590,69 @@ mod tests {
         assert!((part - 0.75).abs() < 1e-15);
         let integral = (1.0 / 3.0) + 0.25 * (1.0 / 3.0);
         assert!((part * mean - integral).abs() < 1e-15, "{mean}");
+    }
+
+    /// A step over which the surface, holding `volume` of a cup, falls from `from` m over
+    /// every rim point to `to` m: the rim's heads at both ends.
+    fn falling(cavity: &Cavity, from: f64, to: f64) -> ([End; 2], [Vec<f64>; 2]) {
+        let n = cavity.rim().len();
+        let end = |head: f64| End {
+            centre_head: head,
+            lift: 1.0 / (std::f64::consts::PI * 0.04 * 0.04),
+            area: std::f64::consts::PI * 0.04 * 0.04,
+            facing: 1.0,
+            pose: Pose::IDENTITY,
+            holes: [0.0; MAX_HOLES],
+            dry: head <= 0.0,
+        };
+        ([end(from), end(to)], [vec![from; n], vec![to; n]])
+    }
+
+    #[test]
+    fn the_stop_and_the_onset_are_located_where_the_heads_cross_the_rim() {
+        let cavity = Cavity::cup(0.04, 0.1, 16).expect("cup");
+        let rim = Rim::new(&cavity);
+        let (ends, heads) = falling(&cavity, 0.003, -0.001);
+        let step = Step {
+            ends,
+            drains: Drains::default(),
+            holes: &[],
+            heads: [&heads[0], &heads[1]],
+            rim: &rim,
+            points: cavity.rim(),
+            volume: 4e-4,
+            gravity: 9.81,
+        };
+        // The heads fall linearly from 3 mm to -1 mm: the rim dries at three quarters.
+        assert!((step.stop(0.0, 4e-4).expect("dry at the end") - 0.75).abs() < 1e-12);
+        // Less liquid held, the stop comes sooner; it is never before the fraction asked.
+        let less = step.stop(0.0, 4e-4 - 1e-7).expect("dry at the end");
+        assert!(less < 0.75 && less > 0.7, "{less}");
+        assert_eq!(step.stop(0.9, 4e-4), Some(0.9));
+        assert_eq!(step.onset(0.0, 4e-4), None, "wet at the start");
+        // Poured over the step, the volume left is the same as in eight fixed sub-steps, and
+        // the last piece ends where the rim dries.
+        let (mut one, mut eight) = (Pieces::default(), Pieces::default());
+        let (left, _) = step.integrate(1.0 / 60.0, tolerance(4e-4) * 1e-3, 1.0, &mut one);
+        let (fine, _) = step.integrate(1.0 / 60.0, tolerance(4e-4) * 1e-3, 0.125, &mut eight);
+        assert!(
+            (left - fine).abs() < 1e-3 * (4e-4 - fine),
+            "{left} vs {fine}"
+        );
+        let last = one.as_slice().last().expect("poured");
+        assert!(last.to <= 0.75 + 1e-12, "{}", last.to);
+        // Rising instead, the outflow starts a quarter in.
+        let (ends, heads) = falling(&cavity, -0.001, 0.003);
+        let rising = Step {
+            ends,
+            heads: [&heads[0], &heads[1]],
+            ..step
+        };
+        assert!((rising.onset(0.0, 4e-4).expect("wet later") - 0.25).abs() < 1e-12);
+        assert_eq!(rising.stop(0.0, 4e-4), None, "wet at the end");
+        let mut pieces = Pieces::default();
+        rising.integrate(1.0 / 60.0, tolerance(4e-4), 1.0, &mut pieces);
+        assert!(pieces.as_slice()[0].from >= 0.25 - 1e-12);
     }
 
     #[test]
