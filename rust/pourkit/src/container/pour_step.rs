@@ -18,6 +18,11 @@
 //!   pours), so the volume poured between two times is the
 //!   same at any frame size to the tolerance; a fixed pose gives the exact drain of the model
 //!   (e.g. Torricelli's `√h` falling linearly in time).
+//! - **Where it stops and starts.** The rate has a kink where the last wet outlet comes out of
+//!   the liquid (or the first goes under). Each outlet's margin (its head) is linear in the
+//!   step's fraction for a held volume, and liquid leaving only lowers it, so both are events
+//!   located in closed form: a sub-step ends at the stop, and the integration jumps to the onset,
+//!   instead of rejecting sub-steps until one fits beside the kink.
 //! - **Where it leaves.** Each accepted sub-step is one emission, at the lip's place at the
 //!   middle of that sub-step, with the flow's speed then; while the container turns or moves,
 //!   sub-steps are at most 1/8 of a step of 3° or 5 mm, so a frame-long pour is spread along
