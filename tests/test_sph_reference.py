@@ -58,9 +58,7 @@ def sph_measures(scene: str) -> dict[str, float]:
 # Cases today's pourkit misses, with what was measured (pourkit vs SPH at r = 1.5 mm, pourkit at
 # 240 Hz) when they were marked. When the lip/outflow model meets one, its xfail turns into a
 # failure (strict): delete the entry.
-KNOWN_MISSES: dict[tuple[str, str], str] = {
-    ("cup45", "landing"): "the stream lands short at 45 deg/s: pourkit x = 181.2 mm, SPH x = 191.3 mm (10.1 mm)",
-}
+KNOWN_MISSES: dict[tuple[str, str], str] = {}
 
 
 def cases(measures: tuple[str, ...]) -> list[object]:

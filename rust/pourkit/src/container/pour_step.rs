@@ -23,6 +23,9 @@
 //!   step's fraction for a held volume, and liquid leaving only lowers it, so both are events
 //!   located in closed form: a sub-step ends at the stop, and the integration jumps to the onset,
 //!   instead of rejecting sub-steps until one fits beside the kink.
+//! - **How fast it leaves.** A stream's volume lands where its speed throws it, so it is
+//!   launched at its mean speed by volume: over a crest or a window whose head varies, each
+//!   piece at the speed of its own head (see `Flow::spread` and the weir's sheet in `flow`).
 //! - **Where it leaves.** Each accepted sub-step is one emission, at the lip's place at the
 //!   middle of that sub-step, with the flow's speed then; while the container turns or moves,
 //!   sub-steps are at most 1/8 of a step of 3° or 5 mm, so a frame-long pour is spread along
@@ -153,6 +156,11 @@ pub(crate) struct Flow {
     pub lip: usize,
     /// The middle of the submerged part of the opening, cavity frame, m.
     pub window: Vec3,
+    /// The orifice jet's mean speed by volume over the speed at its mean head (≥ 1): each part
+    /// of the submerged window discharges at the speed of its own head, so the stream carries
+    /// `√(2g) ∫h dA / ∫√h dA`, not `√(2g h̄)` (over the opening's fan, each triangle at its mean
+    /// head). Multiplies the column's speed where the stream is launched, not the discharge.
+    pub spread: f64,
     /// Each hole's discharge (m³/s) and speed through it (m/s, the state as the opening's).
     pub holes: [(f64, f64); MAX_HOLES],
 }
@@ -217,6 +225,7 @@ impl Step<'_> {
         let n = h0.len();
         let centre_head = lerp(a.centre_head, b.centre_head) + lift;
         let (mut flux, mut depth, mut crest) = (0.0_f64, 0.0_f64, 0.0_f64);
+        let mut square = 0.0_f64;
         let (mut deepest, mut lip) = (0.0_f64, 0);
         let (mut wet, mut moment, mut flooded) = (0.0_f64, 0.0_f64, true);
         let (mut centroid, mut weights) = (Vec3::ZERO, 0.0_f64);
@@ -230,6 +239,7 @@ impl Step<'_> {
             flooded &= head_a > 0.0;
             if weight < 1.0 && (head_a > 0.0 || head_b > 0.0) {
                 let (f, d, l) = outflow::edge_integrals(head_a, head_b, self.rim.edges[i]);
+                square += square_integral(head_a, head_b, self.rim.edges[i]);
                 flux += f;
                 depth += d;
                 crest += l;
@@ -254,10 +264,18 @@ impl Step<'_> {
         let weir = if weir_rate > 0.0 && depth > 0.0 {
             // The sheet leaves at the crest's speed plus the speed at which the body of liquid
             // comes to the crest: the discharge over the crest's length times the mean depth
-            // (never more than the crest's own).
+            // (never more than the crest's own). The crest's speed is the mean by volume, as
+            // the stream carries it: each piece of crest discharges `q ∝ H^{3/2}` at its own
+            // speed `∝ √H`, so `∫H² ds / ∫H^{3/2} ds`, which is `∫H² ∫H / (∫H^{3/2})²` times
+            // the mean over the sheet's section, `Q / ∫(2/3)H ds` (≥ 1, Cauchy–Schwarz; 1 where
+            // the head is the same all along the crest).
             let speed = weir_rate / ((2.0 / 3.0) * depth);
             let approach = weir_rate / (crest * (volume / surface)).max(f64::MIN_POSITIVE);
-            (weir_rate * (1.0 - weight), speed + approach.min(speed))
+            let spread = (square * depth / (flux * flux)).max(1.0);
+            (
+                weir_rate * (1.0 - weight),
+                spread * speed + approach.min(speed),
+            )
         } else {
             (0.0, 0.0)
         };
@@ -277,7 +295,13 @@ impl Step<'_> {
             self.rim.centre
         };
         let (holes, through_holes) = self.holes_flow(s, lift, window.surface, drains, time);
+        let spread = if weights > 0.0 {
+            ((moment * wet).sqrt() / weights).max(1.0)
+        } else {
+            1.0
+        };
         Flow {
+            spread,
             rate: weir.0 + orifice.0 + through_holes,
             weir,
             orifice,
@@ -529,6 +553,17 @@ pub(crate) fn max_piece(from: &Pose, to: &Pose, centre: Vec3) -> f64 {
         .max(travel / TRAVEL_PER_PIECE)
         .ceil();
     1.0 / f64::from(pieces.clamp(1.0, MAX_PIECES as f32))
+}
+
+/// `∫ h² ds` over an edge of length `len` whose head goes linearly from `a` to `b`, where it is
+/// positive.
+fn square_integral(a: f64, b: f64, len: f64) -> f64 {
+    match (a > 0.0, b > 0.0) {
+        (true, true) => len * (a * a + a * b + b * b) / 3.0,
+        (true, false) => len * a / (a - b) * a * a / 3.0,
+        (false, true) => len * b / (b - a) * b * b / 3.0,
+        _ => 0.0,
+    }
 }
 
 /// The tolerance of one sub-step for a cavity of `volume` m³.

@@ -32,7 +32,10 @@ const SLACK: f32 = 1.1;
 /// A wall that stops a particle gives it the wall's normal speed and leaves its tangential one,
 /// which other walls or a lip may have given it: walls moving every way at once (random scenes
 /// teleport containers in 10 µs steps) can stack up to three normal speeds on the one it left
-/// with.
+/// with. A wall sets only the normal component to its own (`|v'|² ≤ |v|² + W²`), so it is each
+/// wall met and the lip left that adds up to one `W`. Tried at 2 (the lip and one wall), the
+/// property tests' random scenes broke it: liquid at 8.2e6 m/s where the fastest source moved
+/// at 2.7e6 (3.06 W, against the 3.3 W that 3 and the slack allow).
 const SOURCES: f32 = 3.0;
 
 /// What has been seen so far: the highest point, the fastest source, the scene's box.

@@ -286,7 +286,8 @@ impl Container {
     /// The liquid of volume `volume` that left in `piece` of a step of `dt`: over the lip
     /// horizontally away from the body of the container (its centroid; right past 90° of tilt
     /// too, where the direction from the rim's centre to the lip turns back toward the cup) at
-    /// the weir's speed, and out along the opening's normal at the jet's speed, each in
+    /// the weir's speed, and out along the opening's normal at the jet's speed (both means by
+    /// volume, see [`Flow::spread`](super::super::pour_step::Flow::spread)), each in
     /// proportion to its part of the flow, plus the container's own velocity there.
     fn leaving(&self, piece: &Piece, volume: f64, dt: f64) -> Poured {
         let (pose, flow) = (piece.pose, piece.flow);
@@ -306,7 +307,7 @@ impl Container {
         };
         let point = lip * w + window * o;
         let direction = (over * w + out * o).try_normalize().unwrap_or(over);
-        let own = over * (weir.1 as f32 * w) + out * (jet.1 as f32 * o);
+        let own = over * (weir.1 as f32 * w) + out * ((jet.1 * flow.spread) as f32 * o);
         let position = point + direction * LIP_MARGIN;
         Poured {
             position,
