@@ -696,6 +696,20 @@ mod tests {
     }
 
     #[test]
+    fn the_square_of_the_head_along_an_edge() {
+        // Level: h² times the length; from 1 to 0 over its wet half: ∫₀¹ s² ds = 1/3.
+        assert!((square_integral(0.5, 0.5, 2.0) - 0.5).abs() < 1e-15);
+        assert!((square_integral(1.0, -1.0, 2.0) - 1.0 / 3.0).abs() < 1e-15);
+        assert!((square_integral(-1.0, 1.0, 2.0) - 1.0 / 3.0).abs() < 1e-15);
+        assert_eq!(square_integral(-1.0, -0.5, 2.0), 0.0);
+        // A head rising from 0 to 1 along the crest: the mean speed by volume over the mean
+        // over the section, ∫h²∫h/(∫h^{3/2})² = (1/3)(1/2)/(2/5)² = 25/24.
+        let (flux, depth, _) = outflow::edge_integrals(0.0, 1.0, 1.0);
+        let ratio = square_integral(0.0, 1.0, 1.0) * depth / (flux * flux);
+        assert!((ratio - 25.0 / 24.0).abs() < 1e-12, "{ratio}");
+    }
+
+    #[test]
     fn the_orifice_takes_over_as_the_opening_turns_past_vertical() {
         assert_eq!(orifice_weight(1.0), 0.0);
         assert_eq!(orifice_weight(-1.0), 1.0);
