@@ -116,7 +116,7 @@ mod tests {
         assert!((s.area - 0.02).abs() < 1e-9);
         assert!((s.centroid - Vec3::new(0.0, 0.02, 0.0)).length() < 1e-7);
         assert!((s.mean_square_radius - (0.01 + 0.04) / 12.0).abs() < 1e-9);
-        assert!((s.perimeter - 0.6).abs() < 1e-9);
+        assert!((s.perimeter - 0.6).abs() < 1e-7, "{}", s.perimeter); // f32 sides
         // At the opening itself: the section just below (a full box's top).
         let top = b.solid().section(Vec3::Y, 0.05).expect("top");
         assert!((top.area - 0.02).abs() < 1e-9);
