@@ -25,7 +25,7 @@ use crate::mix::Composition;
 const WALL_MARGIN: f32 = 5e-4;
 
 /// What becomes of a falling particle this step.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub(crate) enum Fate {
     /// Still falling.
     #[default]
@@ -38,8 +38,18 @@ pub(crate) enum Fate {
     Spilled(f32),
 }
 
+impl Fate {
+    /// Whether the container it names, if any, is one that `known` knows.
+    pub fn names_known(&self, known: &dyn Fn(ContainerId) -> bool) -> bool {
+        match *self {
+            Fate::Joins(id, _) => known(id),
+            Fate::Falling | Fate::Spilled(_) => true,
+        }
+    }
+}
+
 /// Where a falling particle is with respect to the containers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Whereabouts {
     /// The container it fell into through the opening and has not yet joined.
     pub inside: Option<ContainerId>,
@@ -48,6 +58,11 @@ pub(crate) struct Whereabouts {
 }
 
 impl Whereabouts {
+    /// Whether every container it names is one that `known` knows.
+    pub fn names_known(&self, known: &dyn Fn(ContainerId) -> bool) -> bool {
+        self.inside.is_none_or(known) && self.source.is_none_or(known)
+    }
+
     /// Forgets a container that was removed.
     pub fn forget(&mut self, id: ContainerId) {
         if self.inside == Some(id) {

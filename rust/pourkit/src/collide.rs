@@ -50,11 +50,24 @@ fn pierces(a: &parry3d::shape::Triangle, b: &parry3d::shape::Triangle) -> bool {
         })
 }
 
-/// The ground: everything at or below `height` is spilled liquid.
-#[derive(Debug, Clone, PartialEq)]
+/// The ground: everything at or below `height` is spilled liquid. Saved as its height.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(from = "f32", into = "f32")]
 pub(crate) struct Ground {
     height: f32,
     shape: HalfSpace,
+}
+
+impl From<f32> for Ground {
+    fn from(height: f32) -> Self {
+        Self::new(height)
+    }
+}
+
+impl From<Ground> for f32 {
+    fn from(ground: Ground) -> Self {
+        ground.height
+    }
 }
 
 impl Ground {

@@ -113,6 +113,14 @@ pub enum PourError {
         /// Why it was refused.
         error: Box<PourError>,
     },
+    /// Bytes given to [`World::load`](crate::World::load) that are not a world it can load:
+    /// not a pourkit save, corrupted or cut short, written by another format version, or
+    /// describing a state no world can be in.
+    #[error("data is not a saved world this pourkit can load: {reason}")]
+    BadSave {
+        /// What is wrong with them.
+        reason: String,
+    },
     /// A row of a recorded track was refused; nothing of the track was applied.
     #[error("track row {row}: {error}")]
     InTrack {

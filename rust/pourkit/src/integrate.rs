@@ -10,7 +10,7 @@
 use glam::Vec3;
 
 /// The Verlet state of one falling particle.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Motion {
     /// Where it is now, m.
     pub position: Vec3,

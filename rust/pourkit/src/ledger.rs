@@ -39,7 +39,7 @@ impl Ledger {
 
 /// A running sum with Neumaier's compensation: the error stays at one rounding of the total
 /// instead of growing with the number of terms.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Total {
     sum: f64,
     compensation: f64,
@@ -55,6 +55,12 @@ impl From<f64> for Total {
 }
 
 impl Total {
+    /// Refuses a total read from a saved world that is negative (every total the world keeps
+    /// counts an amount); `what` names it.
+    pub fn check_loaded(&self, what: &'static str) -> Result<(), crate::PourError> {
+        crate::error::non_negative(what, self.value()).map(|_| ())
+    }
+
     pub fn add(&mut self, x: f64) {
         let t = self.sum + x;
         self.compensation += if self.sum.abs() >= x.abs() {

@@ -77,4 +77,4 @@ pub use pose::{OneEuroParams, Pose, PoseTrack, TrackParams};
 pub use scene::{Role, SceneMesh, SceneParams};
 pub use stream::{KeyParticle, Segment};
 pub use tap::Tap;
-pub use world::{StepStats, World};
+pub use world::{FORMAT_VERSION, StepStats, World};

@@ -13,7 +13,7 @@ pub type Concentrations = [f64; MAX_SPECIES];
 
 /// What a piece of liquid is: its colour and the concentrations of its species. Carried by
 /// taps, falling particles, containers and what they pour.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Composition {
     /// Linear RGBA in `[0, 1]`.
     pub color: Vec4,

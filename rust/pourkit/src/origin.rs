@@ -20,7 +20,7 @@ pub const NEAR_ZERO: f64 = 16.0;
 
 /// A world's origin: absolute, m. Not yet fixed, it counts as zero until the first tap or
 /// container is placed (see [`Origin::chosen_for`]).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Origin {
     at: DVec3,
     fixed: bool,

@@ -10,7 +10,7 @@ use crate::handles::SegmentId;
 use crate::mix::Composition;
 
 /// What an outlet remembers between frames for the generation rule.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub(crate) struct OutletState {
     /// Whether liquid left the outlet during the previous frame.
     pub flowed_last_step: bool,
@@ -30,6 +30,16 @@ pub(crate) struct OutletState {
 }
 
 impl OutletState {
+    /// Refuses an outlet read from a saved world with a negative pending volume or liquid no
+    /// mix makes.
+    pub(crate) fn check_loaded(
+        &self,
+        species: &crate::species::Registry,
+    ) -> Result<(), crate::PourError> {
+        crate::error::non_negative("pending volume", self.pending)?;
+        species.check_liquid(&self.pending_composition)
+    }
+
     /// Nothing left the outlet this frame: the segment it fed is no longer fed, and liquid
     /// that leaves it later starts a new segment. Dense volume still pending stays.
     pub(crate) fn stop(&mut self) {

@@ -8,7 +8,7 @@ use crate::limits;
 use crate::mix::{Concentrations, MAX_SPECIES};
 
 /// How falling liquid is represented. Both give the same ledger; they differ in cost and look.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum FallingModel {
     /// The seed's new model: a few key particles per segment, each carrying a volume.
     #[default]
@@ -18,7 +18,7 @@ pub enum FallingModel {
 }
 
 /// How key particles hand their volume over where a stream lands (key-particle model only).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Delivery {
     /// The volume lies along the stream between key particles; what crosses a surface in a
     /// step is the part of the stream that crossed it (the stream is cut there), so it arrives
@@ -30,7 +30,7 @@ pub enum Delivery {
 }
 
 /// Parameters of a [`World`](crate::World).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct WorldParams {
     /// Gravity, m/s². Default `(0, -9.81, 0)` (Y up).
     pub gravity: Vec3,
@@ -141,7 +141,7 @@ impl WorldParams {
 /// the container's acceleration) and swirls (a paraboloid when the liquid spins with its
 /// container). Both are on by default; turn them off for a surface that stays still in the
 /// world, as the closed forms of a level in a tilted cavity assume.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct LiquidParams {
     /// Whether the free surface sloshes. Default true.
     pub slosh: bool,
@@ -216,7 +216,7 @@ impl LiquidParams {
 }
 
 /// Parameters of a tap: a source that emits at a set rate, speed and direction, forever.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TapParams {
     /// Position of the outlet, m.
     pub position: Vec3,
@@ -304,7 +304,7 @@ pub(crate) fn unit_direction(argument: &'static str, value: Vec3) -> Result<Vec3
 /// README's model section says why.
 ///
 /// Error names are the Python keywords: `splash_` and the field.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SplashParams {
     /// Whether landing liquid splashes. Default true.
     pub enabled: bool,
@@ -371,7 +371,7 @@ impl SplashParams {
 /// particles `a`, `b` at distance `d` wherever the thread of liquid between them is longer than
 /// `length` times its radius `r = sqrt((V_a + V_b) / (2π d))`; volume only moves between
 /// segments.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct BreakUpParams {
     /// Whether unfed segments break into drops. Default true.
     pub enabled: bool,

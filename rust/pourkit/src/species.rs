@@ -11,7 +11,7 @@ use crate::ledger::Total;
 use crate::mix::{Composition, Concentrations, MAX_SPECIES};
 
 /// The species of a world and where their amounts came from or went.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Registry {
     names: Vec<String>,
     /// Put in containers at set-up or by `World::add_liquid`, per species.
@@ -59,6 +59,27 @@ impl Registry {
             .iter()
             .position(|n| n == name)
             .ok_or_else(|| PourError::UnknownSpecies(name.to_owned()))
+    }
+
+    /// Refuses a registry read from a saved world that [`add`](Self::add) would not have made
+    /// (an empty, repeated or surplus name) or whose totals are negative.
+    pub fn check_loaded(&self) -> Result<(), PourError> {
+        let mut made = Self::default();
+        for name in &self.names {
+            made.add(name)?;
+        }
+        for total in self.initial.iter().chain(&self.emitted).chain(&self.spilled) {
+            total.check_loaded("a species total")?;
+        }
+        Ok(())
+    }
+
+    /// Refuses liquid read from a saved world that no mix of valid liquids makes: a colour
+    /// outside `[0, 1]`, a bad concentration, one of a species not registered.
+    pub fn check_liquid(&self, liquid: &Composition) -> Result<(), PourError> {
+        crate::error::unit_interval("color", &liquid.color.to_array())?;
+        crate::params::concentrations(&liquid.species)?;
+        self.check(&liquid.species)
     }
 
     /// Refuses a non-zero concentration of a species that is not registered.

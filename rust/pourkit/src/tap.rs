@@ -11,7 +11,7 @@ use crate::params::{self, TapParams};
 const MIN_SPEED_FOR_RADIUS: f32 = 0.1;
 
 /// A tap as the world keeps it.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Tap {
     params: TapParams,
     pub(crate) outlet: OutletState,
@@ -26,6 +26,22 @@ impl Tap {
             params,
             outlet: OutletState::default(),
         })
+    }
+
+    /// Refuses a tap read from a saved world that [`new`](Self::new) would not have made.
+    pub(crate) fn check_loaded(
+        &self,
+        species: &crate::species::Registry,
+    ) -> Result<(), PourError> {
+        self.params.validate()?;
+        let direction = params::unit_direction("direction", self.params.direction)?;
+        if direction.dot(self.params.direction) < 1.0 - 1e-5 {
+            return Err(PourError::BadSave {
+                reason: format!("direction {} is not of unit length", self.params.direction),
+            });
+        }
+        species.check(&self.params.species)?;
+        self.outlet.check_loaded(species)
     }
 
     /// The tap's parameters (direction of unit length).

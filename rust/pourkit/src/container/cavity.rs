@@ -251,7 +251,7 @@ impl Solid {
 
 /// A 3-vector of f64, for the sums that need more than f32: this crate builds glam without its
 /// f64 types, and the few operations below are all the queries use.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Vec64 {
     pub(crate) x: f64,
     pub(crate) y: f64,

@@ -14,7 +14,7 @@ use crate::error::{self, PourError};
 pub const MAX_HOLES: usize = 4;
 
 /// A round hole in a container's wall, in the container's frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Hole {
     /// Centre of the hole on the wall, m.
     pub centre: Vec3,

@@ -33,7 +33,7 @@ use super::cavity::{Solid, Vec64, plane_normal};
 
 /// The plane `normal · x = offset` under which a solid holds a given volume, and the
 /// cross-section area there.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Level {
     /// Offset of the plane along the normal, m (in the solid's frame).
     pub offset: f64,

@@ -30,6 +30,7 @@ mod outflow;
 pub mod plume;
 mod pour_step;
 pub mod primitives;
+mod saved;
 mod section;
 pub mod slosh;
 pub mod surface;

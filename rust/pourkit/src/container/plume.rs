@@ -34,7 +34,7 @@ const MIN_DEPTH: f64 = 1e-3;
 const NEGLIGIBLE: f64 = 1e-9;
 
 /// The recently arrived liquid of a container, not yet mixed into its body (display only).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Plume {
     /// Its volume, m³.
     pub volume: f64,

@@ -51,7 +51,7 @@ const MAX_TRIES: usize = 200;
 
 /// The rim and the opening as the outflow measures them, in the cavity's frame: fixed for a
 /// cavity, so measured once per container.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct Rim {
     /// Length of the rim edge from point `i` to point `i + 1`, m.
     edges: Vec<f64>,
@@ -161,7 +161,7 @@ impl Flow {
 
 /// Where the draining columns stand at the start of a sub-step: its fraction of the step and
 /// the liquid's speed through the opening and through each hole, m/s.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Drains {
     pub from: f64,
     pub opening: f64,

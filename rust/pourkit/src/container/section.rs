@@ -15,7 +15,7 @@ use super::cavity::narrow;
 use super::cavity::{Solid, Vec64, plane_normal};
 
 /// A plane's cross-section of a solid.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Section {
     /// Its area, m².
     pub area: f64,

@@ -80,7 +80,7 @@ pub fn natural_frequency(area: f64, depth: f64, g: f64) -> f64 {
 pub const TURN_COUPLING: f64 = 1.0;
 
 /// The state of a container's slosh.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Slosh {
     /// Slope of the free surface along world x and z.
     slope: [f64; 2],

@@ -32,7 +32,7 @@ const UPRIGHT: f64 = 0.5;
 
 /// A swirl's bend of the free surface: the paraboloid `(curvature/2)(r² − mean_square_radius)`
 /// along the surface's normal, `r` the distance from the axis through `centre`.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Paraboloid {
     /// Where the axis meets the surface's plane, container frame, m.
     pub centre: Vec3,
@@ -57,7 +57,7 @@ impl Paraboloid {
 /// The free surface of a container's liquid, in its frame: the held volume lies under the plane
 /// `normal · x = offset` (exactly), and the surface drawn and poured over is that plane raised
 /// by the swirl's [`Paraboloid`], if any.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Surface {
     /// The plane's unit normal, container frame: world up tilted by the slosh.
     pub normal: Vec3,

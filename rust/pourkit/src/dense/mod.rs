@@ -15,7 +15,7 @@ use crate::spread::{self, WorldRng};
 use crate::stream::Emission;
 
 /// One dense particle.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct DenseParticle {
     pub motion: Motion,
     pub volume: f64,
@@ -24,7 +24,7 @@ pub(crate) struct DenseParticle {
 }
 
 /// Every dense particle of a world.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub(crate) struct DenseCloud {
     pub particles: Vec<DenseParticle>,
 }
@@ -38,6 +38,25 @@ pub(crate) struct Mouth {
 }
 
 impl DenseCloud {
+    /// Refuses dense particles read from a saved world of negative volume, of liquid no mix
+    /// makes, or naming a container that `known` does not know.
+    pub fn check_loaded(
+        &self,
+        known: &dyn Fn(crate::ContainerId) -> bool,
+        species: &crate::species::Registry,
+    ) -> Result<(), crate::PourError> {
+        for p in &self.particles {
+            crate::error::non_negative("a dense particle's volume", p.volume)?;
+            species.check_liquid(&p.composition)?;
+            if !p.at.names_known(known) {
+                return Err(crate::PourError::BadSave {
+                    reason: "a dense particle names a container the world has not".into(),
+                });
+            }
+        }
+        Ok(())
+    }
+
     pub fn len(&self) -> usize {
         self.particles.len()
     }

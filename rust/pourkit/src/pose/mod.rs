@@ -33,7 +33,7 @@ use crate::error::{self, PourError};
 ///
 /// The fields are public for reading; build poses with [`Pose::try_new`] so the rotation is
 /// checked and unit length (the methods assume a unit quaternion).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Pose {
     /// Where the container's origin is in the world, m.
     pub position: Vec3,
@@ -72,6 +72,18 @@ impl Pose {
         error::finite_vec("position", &position.to_array())?;
         let rotation = unit_quaternion("rotation", rotation)?;
         Ok(Pose { position, rotation })
+    }
+
+    /// Refuses a pose read from a saved world that [`try_new`](Self::try_new) would not have
+    /// made: a position not finite, a rotation not of unit length (to 1e-4).
+    pub(crate) fn check_loaded(&self) -> Result<(), PourError> {
+        let made = Pose::try_new(self.position, self.rotation)?;
+        if (made.rotation.dot(self.rotation) - 1.0).abs() > 1e-4 {
+            return Err(PourError::BadSave {
+                reason: format!("rotation {} is not a unit quaternion", self.rotation),
+            });
+        }
+        Ok(())
     }
 
     /// A point given in the container's frame, in world coordinates.

@@ -40,7 +40,7 @@ const ROTATION_LENGTH: f32 = 0.1;
 /// 7.2 mm at 0.5 m/s, and never more than `1/(2π beta)` = 8 mm at any speed. A rotation at
 /// ω rad/s is filtered as a speed of 0.1 m × ω, so a rim 0.1 m from the grip also trails by
 /// at most 8 mm (0.08 rad); at 1 rad/s the rotation trails by 0.053 rad.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct OneEuroParams {
     /// The cutoff at rest, Hz: lower removes more jitter and lags more when starting to move.
     /// Default 1.0.
@@ -77,7 +77,7 @@ impl OneEuroParams {
 }
 
 /// The filter's memory after one sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct OneEuroState {
     /// The sample's time, s.
     time: f64,

@@ -14,7 +14,7 @@ use super::{Pose, rotation, unit_quaternion};
 use crate::error::{self, PourError};
 
 /// How a track turns samples into poses at the world's step times.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TrackParams {
     /// `None`: samples are used as given (scripted poses). `Some`: the One Euro filter smooths
     /// position and rotation as samples arrive (a person's tracker). Default `None`.
@@ -50,7 +50,7 @@ impl TrackParams {
 }
 
 /// One stored (filtered) sample.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 struct Sample {
     /// When it was taken, s.
     time: f64,
@@ -73,7 +73,7 @@ struct Sample {
 /// assert!(pose.position.x < 0.001); // smoothed toward the first sample, then held
 /// # Ok::<(), pourkit::PourError>(())
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PoseTrack {
     params: TrackParams,
     /// Held while there are no samples.
@@ -103,6 +103,27 @@ impl PoseTrack {
             filter_after_last: None,
             filter_before_last: None,
         })
+    }
+
+    /// Checks a track read from a saved world as [`new`](Self::new) and [`push`](Self::push)
+    /// check theirs: its parameters, unit rotations, sample times in range and increasing.
+    pub(crate) fn check_loaded(&self) -> Result<(), PourError> {
+        self.params.validate()?;
+        let mut last = f64::NEG_INFINITY;
+        for pose in std::iter::once(&self.initial).chain(self.samples.iter().map(|s| &s.pose)) {
+            pose.check_loaded()?;
+        }
+        for sample in &self.samples {
+            crate::limits::POSE_TIME.check(sample.time)?;
+            if sample.time <= last {
+                return Err(PourError::TimeBackwards {
+                    time: sample.time,
+                    last,
+                });
+            }
+            last = sample.time;
+        }
+        Ok(())
     }
 
     /// The parameters it was made with.

@@ -34,7 +34,7 @@ use crate::integrate::Motion;
 /// next key particle towards the outlet: it lies along the stream behind it. A segment's last key
 /// particle, while an outlet feeds it, is the open end at the outlet and stands for nothing yet.
 /// A splash droplet's volume is the drop's.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct KeyParticle {
     pub(crate) motion: Motion,
     volume: f64,
@@ -107,7 +107,7 @@ impl KeyParticle {
 }
 
 /// One unbroken piece of falling liquid.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Segment {
     id: SegmentId,
     particles: Vec<KeyParticle>,
@@ -131,7 +131,7 @@ impl Segment {
 }
 
 /// Every segment of a world, in id order, and the splash droplets in flight.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Streams {
     segments: Vec<Segment>,
     next_id: u64,
@@ -209,6 +209,36 @@ impl Streams {
                 p.fate = obstacles.resolve(&mut p.motion, &mut p.at, false);
             }
         }
+    }
+
+    /// Refuses streams read from a saved world that no steps make: segments out of id order,
+    /// empty, or with ids the next one would repeat; a particle of negative volume, of liquid
+    /// no mix makes, or naming a container that `known` does not know.
+    pub fn check_loaded(
+        &self,
+        known: &dyn Fn(ContainerId) -> bool,
+        species: &crate::species::Registry,
+    ) -> Result<(), crate::PourError> {
+        let bad = |reason: String| crate::PourError::BadSave { reason };
+        let ids = self.segments.iter().map(|s| s.id.0);
+        if !ids.clone().zip(ids.skip(1)).all(|(a, b)| a < b) {
+            return Err(bad("segments out of id order".into()));
+        }
+        let last = self.segments.last().map_or(0, |s| s.id.0 + 1);
+        if self.next_id < last || self.next_id == u64::MAX {
+            return Err(bad(format!("next segment id {} is taken", self.next_id)));
+        }
+        if let Some(s) = self.segments.iter().find(|s| s.particles.is_empty()) {
+            return Err(bad(format!("segment {} has no particles", s.id.0)));
+        }
+        for p in self.particles() {
+            crate::error::non_negative("a key particle's volume", p.volume)?;
+            species.check_liquid(&p.composition)?;
+            if !(p.at.names_known(known) && p.fate.names_known(known)) {
+                return Err(bad("a key particle names a container the world has not".into()));
+            }
+        }
+        Ok(())
     }
 
     /// Whether some key particle was placed this step with a path still to be resolved.

@@ -21,7 +21,11 @@ use crate::spread::WorldRng;
 use crate::stream::{Emission, KeyParticle, Segment, Streams};
 use crate::tap::Tap;
 
+mod finite;
 mod pipeline;
+mod save;
+
+pub use save::FORMAT_VERSION;
 
 /// The step length assumed before the first step, s. Any positive value gives the same
 /// trajectories (particles are launched consistently with it); 1/60 s is the usual frame.
@@ -98,7 +102,7 @@ pub struct StepStats {
 /// assert!(ledger.falling > 0.0 && ledger.relative_imbalance() < 1e-12);
 /// # Ok::<(), pourkit::PourError>(())
 /// ```
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct World {
     params: WorldParams,
     /// Simulated time, s: the compensated sum of every step's `dt`, so it is their sum to one
@@ -108,7 +112,9 @@ pub struct World {
     last_step: f32,
     taps: SlotMap<TapId, Tap>,
     containers: SlotMap<ContainerId, Container>,
-    /// Which containers each path may meet, kept from step to step (a cache: not compared).
+    /// Which containers each path may meet, kept from step to step (a cache: not compared,
+    /// not saved).
+    #[serde(skip)]
     broadphase: Broadphase,
     streams: Streams,
     dense: DenseCloud,

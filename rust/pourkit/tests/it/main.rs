@@ -15,6 +15,7 @@ mod plausible;
 mod pouring;
 mod properties;
 mod regressions;
+mod save;
 mod splash;
 mod trajectory;
 mod validation;

@@ -24,6 +24,7 @@ use crate::params::LiquidParams;
 use crate::pose::{Pose, PoseTrack, TrackParams};
 
 mod pour;
+mod saved;
 
 /// Liquid leaving a lip starts this far outside the rim, m, so its first path does not start on
 /// the container's own surface.
@@ -75,7 +76,7 @@ impl ContainerParams {
 }
 
 /// A container in a world.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Container {
     name: String,
     cavity: Arc<Cavity>,
@@ -91,6 +92,7 @@ pub struct Container {
     normal: Vec3,
     /// Volume centroid of the cavity, container frame: the container's centre, whose
     /// acceleration drives the slosh, and a point of its axis.
+    #[serde(skip)]
     centroid: Vec3,
     /// Held volume, m³: a compensated sum, since thousands of small arrivals add to it.
     volume: Total,
@@ -120,6 +122,7 @@ pub struct Container {
     level_at: ([u32; 3], u64),
     pub(crate) outlet: OutletState,
     /// The rim and opening as the outflow measures them (from the cavity: not compared).
+    #[serde(skip)]
     rim: Rim,
     /// The liquid's speeds through the opening and the holes, m/s: the draining columns' state.
     drains: Drains,
@@ -128,11 +131,14 @@ pub struct Container {
     /// ... and the outlet each one's stream leaves from.
     pub(crate) hole_outlets: Vec<OutletState>,
     /// Each rim point's head at the start and the end of the step being poured (scratch).
+    #[serde(skip)]
     heads: [Vec<f64>; 2],
     /// The least `normal · p` over the rim for the normal (bit for bit) last asked (a cache).
+    #[serde(skip)]
     lowest_rim: Option<([u32; 3], f64)>,
     /// The capacity for the world up (bit for bit, container frame) last measured by a pour:
     /// the next step's start is that step's end (a cache).
+    #[serde(skip)]
     capacity_at: Option<([u32; 3], f64)>,
 }
 
@@ -250,11 +256,7 @@ impl Container {
             angular_velocity: Vec3::ZERO,
             up,
             normal: up,
-            centroid: params
-                .cavity
-                .solid()
-                .centroid_below(Vec3::Y, f64::INFINITY)
-                .unwrap_or(Vec3::ZERO),
+            centroid: cavity_centre(&params.cavity),
             cavity: params.cavity,
             volume: Total::from(params.volume),
             composition: Composition {
@@ -739,6 +741,14 @@ impl Container {
 }
 
 /// What `level` was solved for, bit for bit: the surface normal and the volume.
+/// The volume centroid of `cavity`, container frame (the origin for a cavity with none).
+fn cavity_centre(cavity: &Cavity) -> Vec3 {
+    cavity
+        .solid()
+        .centroid_below(Vec3::Y, f64::INFINITY)
+        .unwrap_or(Vec3::ZERO)
+}
+
 fn level_key(normal: Vec3, volume: f64) -> ([u32; 3], u64) {
     (normal.to_array().map(f32::to_bits), volume.to_bits())
 }
