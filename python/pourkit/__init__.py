@@ -16,6 +16,7 @@ True
 from typing import Final
 
 from pourkit._core import (
+    FORMAT_VERSION,
     Cavity,
     ContainerId,
     ContainerState,
@@ -37,6 +38,7 @@ from pourkit.tracking import load_track_csv, save_track_csv
 ML: Final = 1e-6
 
 __all__ = [
+    "FORMAT_VERSION",
     "ML",
     "Beaker",
     "Box",

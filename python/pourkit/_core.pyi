@@ -1,12 +1,14 @@
 """Type stub of the compiled core (checked against the module by mypy's stubtest)."""
 
+import os
 from collections.abc import Callable, Sequence
-from typing import Any, Literal, Protocol, final
+from typing import Any, Literal, Protocol, final, overload
 
 import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
+    "FORMAT_VERSION",
     "Cavity",
     "ContainerId",
     "ContainerState",
@@ -22,6 +24,8 @@ __all__ = [
     "renderer_adapter",
 ]
 __version__: str
+#: The saved-world format this pourkit writes and the only one it loads (``World.save``).
+FORMAT_VERSION: int
 
 def renderer_adapter() -> str:
     """The adapter that draws (a GPU, or lavapipe on the CPU)."""
@@ -485,6 +489,41 @@ class World:
         """(N,) volumes, m³."""
     def dense_particle_colors(self) -> NDArray[np.float32]:
         """(N, 4) linear RGBA."""
+    @overload
+    def save(self, path: None = None) -> bytes: ...
+    @overload
+    def save(self, path: str | os.PathLike[str]) -> None: ...
+    def save(self, path: str | os.PathLike[str] | None = None) -> bytes | None:
+        """The whole state of the world as bytes (``path`` None), or written to the file ``path``
+        (``str`` or ``os.PathLike``; returns None). :meth:`World.load` makes an equal world of
+        them, which stepped alike stays equal bit for bit; :meth:`World.restore` puts this world
+        back to them. The colour function (a Python callable) is not saved; the colours it
+        last gave are. A file of another format version (``pourkit.FORMAT_VERSION``) is refused."""
+    @staticmethod
+    def load(data: bytes | bytearray | memoryview | str | os.PathLike[str]) -> World:
+        """A world from ``data``: bytes that :meth:`World.save` returned, or the path of a file it
+        wrote. A new world: it has its own handles (``taps()`` and ``containers()`` list them,
+        in the same order and equal in their ids to the saved world's) and no colour function.
+        Bytes that are not a saved world, corrupted or cut short, or of another format version
+        raise ``ValueError`` (``data is not a saved world ...: why``)."""
+    def restore(self, data: bytes | bytearray | memoryview | str | os.PathLike[str]) -> None:
+        """Puts this world back to ``data`` (as :meth:`World.load` takes it): the same world, so
+        its handles stay valid and name what they named when ``data`` was saved (give it only
+        this world's own saves). The colour function stays set and is asked again. Bad ``data``
+        raises as :meth:`World.load` does and leaves the world as it was."""
+    def clone(self) -> World:
+        """An independent copy of the world (cheap: containers share their cavities), with the
+        same colour function. A new world: its handles are its own (see :meth:`World.load`)."""
+    def __copy__(self) -> World:
+        """``copy.copy``: :meth:`World.clone`."""
+    def __deepcopy__(self, memo: Any) -> World:
+        """``copy.deepcopy``: :meth:`World.clone` (the world owns all its state; the colour
+        function, a Python callable, is shared, not copied)."""
+    def __getstate__(self) -> bytes:
+        """``pickle``: the saved bytes (:meth:`World.save`); unpickled, a new world as
+        :meth:`World.load` makes, without a colour function."""
+    def __setstate__(self, state: bytes) -> None:
+        """``pickle``: the world put back to ``state`` (:meth:`World.restore`)."""
     def ledger(self) -> Ledger:
         """Where the world's liquid is, m³: initial + emitted = held + falling + spilled."""
     def add_container(

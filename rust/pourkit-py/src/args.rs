@@ -414,3 +414,30 @@ pub(crate) fn each<'py, T>(
         .map(|(k, v)| item(&v?, &format!("{argument}[{k}]")))
         .collect()
 }
+
+/// A saved world's bytes from `value`: `bytes`, `bytearray` or `memoryview` as they are, or a
+/// path (`str` or `os.PathLike`) to read them from. Anything else is a `TypeError` naming
+/// `argument`; a file that cannot be read raises Python's `OSError`.
+pub(crate) fn saved_world(value: &Bound<'_, PyAny>, argument: &str) -> Result<Vec<u8>> {
+    if let Ok(path) = value.extract::<std::path::PathBuf>() {
+        return std::fs::read(&path).map_err(|e| Error::Python(e.into()));
+    }
+    if let Ok(buffer) = pyo3::buffer::PyBuffer::<u8>::get(value) {
+        return Ok(buffer.to_vec(value.py())?);
+    }
+    Err(Error::Type(format!(
+        "{argument} must be bytes (as World.save() returns) or a path to a saved world, got {}",
+        type_name(value)
+    )))
+}
+
+/// A path to write to: `str` or `os.PathLike`; anything else is a `TypeError` naming
+/// `argument`.
+pub(crate) fn path(value: &Bound<'_, PyAny>, argument: &str) -> Result<std::path::PathBuf> {
+    value.extract().map_err(|_| {
+        Error::Type(format!(
+            "{argument} must be a str or os.PathLike path, got {}",
+            type_name(value)
+        ))
+    })
+}

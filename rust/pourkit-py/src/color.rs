@@ -43,6 +43,20 @@ impl ColorFunction {
     pub(crate) fn is_set(&self) -> bool {
         self.function.is_some()
     }
+
+    /// The same function and what it was last called with, for a cloned world.
+    pub(crate) fn clone_ref(&self, py: Python<'_>) -> Self {
+        Self {
+            function: self.function.as_ref().map(|f| f.clone_ref(py)),
+            called_with: self.called_with.clone(),
+        }
+    }
+
+    /// Forgets what the function was called with (a restored world's concentrations are
+    /// new), so the next [`apply`] asks it again for every container holding liquid.
+    pub(crate) fn forget_calls(&mut self) {
+        self.called_with.clear();
+    }
 }
 
 /// Calls the colour function for each container holding liquid whose concentrations changed

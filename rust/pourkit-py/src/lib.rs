@@ -44,6 +44,7 @@ mod _core {
             "UnitWarning",
             m.py().get_type::<crate::errors::UnitWarning>(),
         )?;
+        m.add("FORMAT_VERSION", pourkit::FORMAT_VERSION)?;
         m.add("__version__", env!("CARGO_PKG_VERSION"))
     }
 }

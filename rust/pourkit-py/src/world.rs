@@ -17,7 +17,7 @@ use pourkit::{
 };
 use pyo3::prelude::*;
 use pyo3::sync::MutexExt;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBytes, PyDict};
 use std::collections::HashMap;
 
 use crate::args::{self, Opt};
@@ -116,6 +116,14 @@ impl PyWorld {
     /// `f` of the locked core world, which it may change.
     fn write<T>(&self, py: Python<'_>, f: impl FnOnce(&mut World) -> T) -> Result<T> {
         Ok(f(&mut self.lock(py)?.world))
+    }
+
+    /// A new Python world (a fresh tag) around `world`.
+    fn of(world: World, color: ColorFunction) -> Self {
+        Self {
+            state: Mutex::new(State { world, color }),
+            tag: new_world_tag(),
+        }
     }
 
     fn tap(&self, tap: &Bound<'_, PyAny>) -> Result<TapId> {
@@ -343,13 +351,7 @@ impl PyWorld {
             max_particles: d.max_particles,
         };
         let world = World::new(params)?;
-        Ok(Self {
-            state: Mutex::new(State {
-                world,
-                color: ColorFunction::default(),
-            }),
-            tag: new_world_tag(),
-        })
+        Ok(Self::of(world, ColorFunction::default()))
     }
 
     /// The core's defaults of every ``World()`` keyword (``WorldParams::default()``), by
@@ -1396,6 +1398,95 @@ impl PyWorld {
             convert::vector(py, linear.to_array().to_vec()),
             convert::vector(py, angular.to_array().to_vec()),
         ))
+    }
+
+    /// The whole state of the world as bytes (``path`` None), or written to the file ``path``
+    /// (``str`` or ``os.PathLike``; returns None). :meth:`World.load` makes an equal world of
+    /// them, which stepped alike stays equal bit for bit; :meth:`World.restore` puts this world
+    /// back to them. The colour function (a Python callable) is not saved; the colours it
+    /// last gave are. A file of another format version (``pourkit.FORMAT_VERSION``) is refused.
+    #[pyo3(signature = (path = None))]
+    fn save<'py>(
+        &self,
+        py: Python<'py>,
+        path: Option<&Bound<'py, PyAny>>,
+    ) -> Result<Option<Bound<'py, PyBytes>>> {
+        let path = path.map(|p| args::path(p, "path")).transpose()?;
+        let bytes = self.read(py, World::save)?;
+        match path {
+            None => Ok(Some(PyBytes::new(py, &bytes))),
+            Some(path) => {
+                std::fs::write(&path, &bytes).map_err(|e| Error::Python(e.into()))?;
+                Ok(None)
+            }
+        }
+    }
+
+    /// A world from ``data``: bytes that :meth:`World.save` returned, or the path of a file it
+    /// wrote. A new world: it has its own handles (``taps()`` and ``containers()`` list them,
+    /// in the same order and equal in their ids to the saved world's) and no colour function.
+    /// Bytes that are not a saved world, corrupted or cut short, or of another format version
+    /// raise ``ValueError`` (``data is not a saved world ...: why``).
+    #[staticmethod]
+    #[pyo3(signature = (data))]
+    fn load(py: Python<'_>, data: &Bound<'_, PyAny>) -> Result<Self> {
+        let bytes = args::saved_world(data, "data")?;
+        let world = py.detach(|| World::load(&bytes))?;
+        Ok(Self::of(world, ColorFunction::default()))
+    }
+
+    /// Puts this world back to ``data`` (as :meth:`World.load` takes it): the same world, so
+    /// its handles stay valid and name what they named when ``data`` was saved (give it only
+    /// this world's own saves). The colour function stays set and is asked again. Bad ``data``
+    /// raises as :meth:`World.load` does and leaves the world as it was.
+    #[pyo3(signature = (data))]
+    fn restore(&self, py: Python<'_>, data: &Bound<'_, PyAny>) -> Result<()> {
+        let bytes = args::saved_world(data, "data")?;
+        let world = py.detach(|| World::load(&bytes))?;
+        let colored = {
+            let mut state = self.lock(py)?;
+            state.world = world;
+            state.color.forget_calls();
+            state.color.is_set()
+        };
+        if colored {
+            color::apply(self, py)?;
+        }
+        Ok(())
+    }
+
+    /// An independent copy of the world (cheap: containers share their cavities), with the
+    /// same colour function. A new world: its handles are its own (see :meth:`World.load`).
+    fn clone(&self, py: Python<'_>) -> Result<Self> {
+        let state = self.lock(py)?;
+        Ok(Self::of(state.world.clone(), state.color.clone_ref(py)))
+    }
+
+    /// ``copy.copy``: :meth:`World.clone`.
+    fn __copy__(&self, py: Python<'_>) -> Result<Self> {
+        self.clone(py)
+    }
+
+    /// ``copy.deepcopy``: :meth:`World.clone` (the world owns all its state; the colour
+    /// function, a Python callable, is shared, not copied).
+    fn __deepcopy__(&self, py: Python<'_>, _memo: &Bound<'_, PyAny>) -> Result<Self> {
+        self.clone(py)
+    }
+
+    /// ``pickle``: the saved bytes (:meth:`World.save`); unpickled, a new world as
+    /// :meth:`World.load` makes, without a colour function.
+    fn __getstate__<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyBytes>> {
+        Ok(PyBytes::new(py, &self.read(py, World::save)?))
+    }
+
+    /// ``pickle``: the world put back to ``state`` (:meth:`World.restore`).
+    fn __setstate__(&self, py: Python<'_>, state: &Bound<'_, PyAny>) -> Result<()> {
+        let bytes = args::saved_world(state, "state")?;
+        let world = py.detach(|| World::load(&bytes))?;
+        let mut locked = self.lock(py)?;
+        locked.world = world;
+        locked.color = ColorFunction::default();
+        Ok(())
     }
 
     fn __repr__(&self, py: Python<'_>) -> Result<String> {

@@ -1,8 +1,9 @@
 //! A full step of the lab scene (one tap, a cup and a beaker on tracker tracks, the cup
 //! pouring into the beaker), for both models and key particles' lumped delivery; what the held liquid's motion (slosh and swirl)
 //! adds to a step (the lab scene, and one cup shaken and spun, each with it on and off); what
-//! colour spread adds to a step of the lab scene (`-- step_color_spread`); and the cost of
-//! splashes and break-up in it, on against off.
+//! colour spread adds to a step of the lab scene (`-- step_color_spread`); the cost of
+//! splashes and break-up in it, on against off; and saving and loading it whole
+//! (`-- save_load_lab_scene`, its size in bytes printed and as the throughput).
 //!
 //! `cargo bench -p pourkit --bench lab`
 
@@ -315,5 +316,26 @@ fn splash(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, lab, liquid_motion, color_spread, splash);
+/// `World::save` and `World::load` of the lab scene while pouring (key particles and dense
+/// particles at 250 per mL, 7 s in), throughput in saved bytes.
+fn save_load(c: &mut Criterion) {
+    let mut group = c.benchmark_group("save_load_lab_scene");
+    for (name, model) in [
+        ("key_particles", FallingModel::KeyParticles),
+        ("dense_particles", FallingModel::DenseParticles),
+    ] {
+        let world = pouring_lab(model, LiquidParams::default());
+        let bytes = world.save();
+        println!("lab scene at 7 s, {name}: {} bytes saved", bytes.len());
+        group.throughput(criterion::Throughput::Bytes(bytes.len() as u64));
+        group.bench_function(format!("save/{name}"), |b| b.iter(|| world.save()));
+        group.bench_function(format!("load/{name}"), |b| {
+            b.iter(|| World::load(&bytes).expect("loads"))
+        });
+        group.bench_function(format!("clone/{name}"), |b| b.iter(|| world.clone()));
+    }
+    group.finish();
+}
+
+criterion_group!(benches, lab, liquid_motion, color_spread, splash, save_load);
 criterion_main!(benches);

@@ -13,7 +13,7 @@
 //! as the world's own methods check their arguments (parameters, meshes, poses, tracks, holes,
 //! species, counts), so a hand-made file cannot put a world in a state that no calls could.
 
-use super::{NOMINAL_FIRST_STEP, World, local_ground};
+use super::{NOMINAL_FIRST_STEP, Origin, World, local_ground};
 use crate::error::PourError;
 use crate::handles::ContainerId;
 use crate::limits;
@@ -120,7 +120,7 @@ impl World {
             limits::DT.check(f64::from(self.last_step)).map_err(in_part("last step"))?;
         }
         let origin = self.origin.at();
-        if self.origin != super::Origin::new(Some(origin)) && self.origin != super::Origin::default() {
+        if self.origin != Origin::new(Some(origin)) && self.origin != Origin::default() {
             return Err(bad(format!("origin {origin} is not fixed")));
         }
         limits::POSITION.check_point("origin", origin).map_err(in_part("origin"))?;
@@ -160,5 +160,80 @@ impl World {
             total.check_loaded(what).map_err(in_part("ledger"))?;
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::sync::Arc;
+
+    use glam::{Quat, Vec3};
+
+    use super::*;
+    use crate::container::{Cavity, Container, ContainerParams};
+    use crate::params::{TapParams, WorldParams};
+    use crate::pose::Pose;
+
+    /// A world with a tap, a cup under it and liquid falling.
+    fn world() -> World {
+        let mut world = World::new(WorldParams::default()).expect("params");
+        world.add_tap(TapParams::default()).expect("tap");
+        let cup = Arc::new(Cavity::cup(0.04, 0.1, 16).expect("cup"));
+        world
+            .add_container(ContainerParams {
+                pose: Pose::try_new(Vec3::new(0.0, 0.05, 0.0), Quat::IDENTITY).expect("pose"),
+                ..ContainerParams::new(cup)
+            })
+            .expect("cup");
+        for _ in 0..20 {
+            world.step(1.0 / 60.0).expect("step");
+        }
+        assert!(world.key_particle_count() > 0);
+        world
+    }
+
+    /// Why `world`, saved, is refused on load.
+    fn refused(world: &World) -> String {
+        match World::load(&world.save()) {
+            Err(PourError::BadSave { reason }) => reason,
+            other => panic!("not refused as BadSave: {other:?}"),
+        }
+    }
+
+    #[test]
+    fn states_no_calls_reach_are_refused_by_what_is_wrong() {
+        let mut nan = world();
+        nan.streams.particles_mut().next().expect("one").motion.position.y = f32::NAN;
+        let why = refused(&nan);
+        assert!(why.contains("not finite") && why.contains("motion.position"), "{why}");
+
+        let mut negative = world();
+        negative.initial = crate::ledger::Total::from(-1.0);
+        assert!(refused(&negative).contains("ledger"));
+
+        let mut stray = world();
+        let (id, _) = stray.containers.iter().next().expect("cup");
+        stray.containers.remove(id);
+        let c = Container::new(ContainerParams::new(Arc::new(
+            Cavity::cup(0.04, 0.1, 16).expect("cup"),
+        )))
+        .expect("container");
+        stray.containers.insert(c);
+        for p in stray.streams.particles_mut() {
+            p.at.inside = Some(id);
+        }
+        assert!(refused(&stray).contains("names a container"));
+
+        let mut params = world();
+        params.params.join_distance = 100.0;
+        assert!(refused(&params).starts_with("params: join_distance"));
+
+        let mut loose = world();
+        loose.origin = Origin::new(Some(glam::DVec3::splat(1e9)));
+        assert!(refused(&loose).starts_with("origin:"));
+
+        let mut budget = world();
+        budget.params.max_particles = 0;
+        assert!(refused(&budget).starts_with("params:"));
     }
 }

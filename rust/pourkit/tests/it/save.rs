@@ -216,3 +216,64 @@ fn what_is_not_a_saved_world_of_this_version_is_refused_by_name() {
     let message = World::load(&bytes[..20]).expect_err("refused").to_string();
     assert!(message.starts_with("data is not a saved world"), "{message}");
 }
+
+/// A small world of every part (a tap of a species, a cup on a filtered, turning track, falling
+/// liquid, droplets, a hole) saved by format version 1: what `tests/data/saved_v1.pourkit`
+/// holds.
+fn golden_world() -> World {
+    let mut world = World::new(WorldParams {
+        spread: 0.05,
+        particles_per_ml: 20.0,
+        ..WorldParams::default()
+    })
+    .expect("params");
+    let acid = world.add_species("acid").expect("species");
+    let mut tap = TapParams {
+        position: Vec3::new(0.0, 0.3, 0.0),
+        ..TapParams::default()
+    };
+    tap.species[acid] = 10.0;
+    world.add_tap(tap).expect("tap");
+    let cup = world
+        .add_container(ContainerParams {
+            pose: Pose::try_new(Vec3::new(0.0, 0.1, 0.0), Quat::IDENTITY).expect("pose"),
+            volume: 20e-6,
+            track: TrackParams {
+                filter: Some(OneEuroParams::default()),
+                ..TrackParams::default()
+            },
+            holes: vec![Hole {
+                centre: Vec3::new(0.03, 0.01, 0.0),
+                normal: Vec3::X,
+                radius: 0.002,
+            }],
+            ..ContainerParams::new(Arc::new(Cavity::cup(0.03, 0.08, 12).expect("cup")))
+        })
+        .expect("cup");
+    for i in 0..40 {
+        let t = f64::from(i) / 60.0;
+        let turn = Quat::from_rotation_y(3.0 * t as f32);
+        world
+            .feed_container_pose(cup, t, Vec3::new(0.01 * t as f32, 0.1, 0.0), turn)
+            .expect("pose");
+        world.step(1.0 / 60.0).expect("step");
+    }
+    world
+}
+
+/// The format's promise: what this version wrote, this version loads, exactly. A change to the
+/// saved state's layout fails this test: bump `FORMAT_VERSION` and write the file anew
+/// (`POURKIT_WRITE_SAVED=1 cargo test -p pourkit --test it format_version_1`, renamed for the
+/// version).
+#[test]
+fn a_file_saved_by_format_version_1_loads_and_saves_again_unchanged() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/saved_v1.pourkit");
+    if std::env::var_os("POURKIT_WRITE_SAVED").is_some() {
+        std::fs::write(path, golden_world().save()).expect("write");
+    }
+    let bytes = std::fs::read(path).expect("tests/data/saved_v1.pourkit");
+    assert_eq!(FORMAT_VERSION, 1, "a new format version: write its file and test it here");
+    let world = World::load(&bytes).expect("version 1 loads");
+    assert!(world.save() == bytes, "saved again, the bytes differ");
+    assert!(world.key_particle_count() > 0 && world.containers().count() == 1);
+}
