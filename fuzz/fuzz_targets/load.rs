@@ -148,7 +148,10 @@ fuzz_target!(|input: Input| {
     match World::load(&bytes) {
         Ok(mut world) => {
             let again = World::load(&world.save()).expect("a loaded world's save loads");
-            assert!(again == world, "a loaded world's save loads to another world");
+            assert!(
+                again == world,
+                "a loaded world's save loads to another world"
+            );
             for _ in 0..input.steps % 16 {
                 let _ = world.step(1.0 / 60.0);
             }

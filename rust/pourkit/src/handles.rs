@@ -40,7 +40,9 @@ handle_bits!(ContainerId);
 
 /// One unbroken piece of falling liquid. Ids grow with creation and are never reused, so a
 /// segment that splits keeps its id on the piece still fed by its outlet.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
 pub struct SegmentId(pub u64);
 
 impl fmt::Display for SegmentId {

@@ -68,7 +68,12 @@ impl Registry {
         for name in &self.names {
             made.add(name)?;
         }
-        for total in self.initial.iter().chain(&self.emitted).chain(&self.spilled) {
+        for total in self
+            .initial
+            .iter()
+            .chain(&self.emitted)
+            .chain(&self.spilled)
+        {
             total.check_loaded("a species total")?;
         }
         Ok(())

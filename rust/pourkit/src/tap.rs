@@ -29,10 +29,7 @@ impl Tap {
     }
 
     /// Refuses a tap read from a saved world that [`new`](Self::new) would not have made.
-    pub(crate) fn check_loaded(
-        &self,
-        species: &crate::species::Registry,
-    ) -> Result<(), PourError> {
+    pub(crate) fn check_loaded(&self, species: &crate::species::Registry) -> Result<(), PourError> {
         self.params.validate()?;
         let direction = params::unit_direction("direction", self.params.direction)?;
         if direction.dot(self.params.direction) < 1.0 - 1e-5 {

@@ -47,8 +47,8 @@ impl Hole {
         if head >= r {
             return (self.area(), head);
         }
-        if head <= -r {
-            return (0.0, 0.0);
+        if !(head > -r) {
+            return (0.0, 0.0); // Dry (or a NaN head, which only a hand-made saved world gives).
         }
         // The circular segment of depth d = head + r below the surface.
         let d = head + r;

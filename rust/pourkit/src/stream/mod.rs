@@ -235,7 +235,9 @@ impl Streams {
             crate::error::non_negative("a key particle's volume", p.volume)?;
             species.check_liquid(&p.composition)?;
             if !(p.at.names_known(known) && p.fate.names_known(known)) {
-                return Err(bad("a key particle names a container the world has not".into()));
+                return Err(bad(
+                    "a key particle names a container the world has not".into()
+                ));
             }
         }
         Ok(())

@@ -293,9 +293,6 @@ mod tests {
                 bad: Some((2.0, f32::NAN)),
             }],
         };
-        assert_eq!(
-            first_not_finite(&nan).as_deref(),
-            Some("items.bad is NaN")
-        );
+        assert_eq!(first_not_finite(&nan).as_deref(), Some("items.bad is NaN"));
     }
 }

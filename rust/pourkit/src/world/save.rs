@@ -97,10 +97,12 @@ impl World {
         let crc = u32::from_le_bytes([data[12], data[13], data[14], data[15]]);
         let payload = &data[HEADER..];
         if crc32fast::hash(payload) != crc {
-            return Err(bad("its checksum does not match: it is corrupted or cut short"));
+            return Err(bad(
+                "its checksum does not match: it is corrupted or cut short",
+            ));
         }
-        let (mut world, rest): (Self, _) =
-            postcard::take_from_bytes(payload).map_err(|e| bad(format!("it does not decode: {e}")))?;
+        let (mut world, rest): (Self, _) = postcard::take_from_bytes(payload)
+            .map_err(|e| bad(format!("it does not decode: {e}")))?;
         if !rest.is_empty() {
             return Err(bad(format!("{} bytes follow the world", rest.len())));
         }
@@ -117,15 +119,18 @@ impl World {
         self.params.validate().map_err(in_part("params"))?;
         self.time.check_loaded("time").map_err(in_part("time"))?;
         if self.last_step != NOMINAL_FIRST_STEP {
-            limits::DT.check(f64::from(self.last_step)).map_err(in_part("last step"))?;
+            limits::DT
+                .check(f64::from(self.last_step))
+                .map_err(in_part("last step"))?;
         }
         let origin = self.origin.at();
         if self.origin != Origin::new(Some(origin)) && self.origin != Origin::default() {
             return Err(bad(format!("origin {origin} is not fixed")));
         }
-        limits::POSITION.check_point("origin", origin).map_err(in_part("origin"))?;
-        if self.ground != super::Ground::new(local_ground(self.params.ground_height, self.origin))
-        {
+        limits::POSITION
+            .check_point("origin", origin)
+            .map_err(in_part("origin"))?;
+        if self.ground != super::Ground::new(local_ground(self.params.ground_height, self.origin)) {
             return Err(bad("the ground is not at the height its parameters give"));
         }
         self.species.check_loaded().map_err(in_part("species"))?;
@@ -203,9 +208,18 @@ mod tests {
     #[test]
     fn states_no_calls_reach_are_refused_by_what_is_wrong() {
         let mut nan = world();
-        nan.streams.particles_mut().next().expect("one").motion.position.y = f32::NAN;
+        nan.streams
+            .particles_mut()
+            .next()
+            .expect("one")
+            .motion
+            .position
+            .y = f32::NAN;
         let why = refused(&nan);
-        assert!(why.contains("not finite") && why.contains("motion.position"), "{why}");
+        assert!(
+            why.contains("not finite") && why.contains("motion.position"),
+            "{why}"
+        );
 
         let mut negative = world();
         negative.initial = crate::ledger::Total::from(-1.0);

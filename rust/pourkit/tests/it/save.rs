@@ -10,8 +10,8 @@ use std::sync::Arc;
 
 use pourkit::glam::{Quat, Vec3, Vec4};
 use pourkit::{
-    Cavity, Composition, ContainerParams, FallingModel, FORMAT_VERSION, Hole, OneEuroParams,
-    Pose, PourError, TapParams, TrackParams, World, WorldParams,
+    Cavity, Composition, ContainerParams, FORMAT_VERSION, FallingModel, Hole, OneEuroParams, Pose,
+    PourError, TapParams, TrackParams, World, WorldParams,
 };
 
 /// Minimum-jerk blend between keyframes `(time, position, tilt in degrees)`, at 90 Hz: the
@@ -129,8 +129,17 @@ fn frames(n: usize) -> Vec<f64> {
 
 /// Saves `model`'s lab scene at each of `at` (steps), loads it, and steps both 600 frames on.
 fn restored_runs_on_bit_for_bit(model: FallingModel, at: &[usize]) {
+    let world = restored_run_on_bit_for_bit(lab(model), at);
+    // The scene did what it is there for: liquid fell, was caught and poured.
+    let ledger = world.ledger();
+    assert!(ledger.held > 0.0 && ledger.emitted > 0.0, "{ledger:?}");
+}
+
+/// Saves `world` at each of `at` (steps), loads it, and steps both 600 frames on; returns the
+/// world at the last of `at`.
+fn restored_run_on_bit_for_bit(mut world: World, at: &[usize]) -> World {
+    let model = world.params().model;
     let dt = frames(at.iter().max().copied().unwrap_or(0) + 600);
-    let mut world = lab(model);
     let mut done = 0;
     for &step in at {
         while done < step {
@@ -140,22 +149,27 @@ fn restored_runs_on_bit_for_bit(model: FallingModel, at: &[usize]) {
         let bytes = world.save();
         let mut loaded = World::load(&bytes).expect("loads");
         assert!(loaded == world, "{model:?} at step {step}: loaded differs");
-        assert_eq!(loaded.save(), bytes, "{model:?} at step {step}: saved again differs");
+        assert_eq!(
+            loaded.save(),
+            bytes,
+            "{model:?} at step {step}: saved again differs"
+        );
         let mut original = world.clone();
         for (i, &h) in dt[step..step + 600].iter().enumerate() {
             let a = original.step(h).expect("step");
             let b = loaded.step(h).expect("step");
             assert_eq!(a, b, "{model:?} saved at {step}: step {i}'s stats differ");
         }
-        assert!(loaded == original, "{model:?} saved at {step}: states differ after 600");
+        assert!(
+            loaded == original,
+            "{model:?} saved at {step}: states differ after 600"
+        );
         assert!(
             loaded.save() == original.save(),
             "{model:?} saved at {step}: bytes differ after 600 steps"
         );
     }
-    // The scene did what it is there for: liquid fell, was caught and poured.
-    let ledger = world.ledger();
-    assert!(ledger.held > 0.0 && ledger.emitted > 0.0, "{ledger:?}");
+    world
 }
 
 #[test]
@@ -168,11 +182,40 @@ fn a_restored_lab_scene_steps_on_bit_for_bit_dense_particles() {
     restored_runs_on_bit_for_bit(FallingModel::DenseParticles, &[0, 330]);
 }
 
+/// A cup under a tap running 0.2 L/s, saved while it overflows (held liquid above the rim,
+/// more than the cavity's volume while it pours over).
+#[test]
+fn a_cup_saved_while_it_overflows_steps_on_bit_for_bit() {
+    let mut world = World::new(WorldParams::default()).expect("params");
+    world
+        .add_tap(TapParams {
+            position: Vec3::new(0.0, 0.3, 0.0),
+            flow_rate: 2e-4,
+            ..TapParams::default()
+        })
+        .expect("tap");
+    let cavity = Arc::new(Cavity::cup(0.02, 0.04, 24).expect("cup"));
+    let room = cavity.volume();
+    let cup = world
+        .add_container(ContainerParams {
+            volume: room * 0.99,
+            ..ContainerParams::new(cavity)
+        })
+        .expect("cup");
+    let world = restored_run_on_bit_for_bit(world, &[60, 120]);
+    assert!(world.ledger().spilled > 0.0, "it did not overflow");
+    assert!(world.container(cup).expect("cup").volume() > 0.9 * room);
+}
+
 #[test]
 fn handles_name_the_same_taps_and_containers_after_a_load() {
     let world = lab(FallingModel::KeyParticles);
     let loaded = World::load(&world.save()).expect("loads");
-    let ids = |w: &World| w.containers().map(|(id, c)| (id, c.name().to_owned())).collect::<Vec<_>>();
+    let ids = |w: &World| {
+        w.containers()
+            .map(|(id, c)| (id, c.name().to_owned()))
+            .collect::<Vec<_>>()
+    };
     assert_eq!(ids(&loaded), ids(&world));
     let taps = |w: &World| w.taps().map(|(id, _)| id).collect::<Vec<_>>();
     assert_eq!(taps(&loaded), taps(&world));
@@ -201,7 +244,10 @@ fn what_is_not_a_saved_world_of_this_version_is_refused_by_name() {
     let mut newer = bytes.clone();
     newer[8..12].copy_from_slice(&(FORMAT_VERSION + 1).to_le_bytes());
     let why = reason(&newer);
-    assert!(why.contains(&format!("version {}", FORMAT_VERSION + 1)), "{why}");
+    assert!(
+        why.contains(&format!("version {}", FORMAT_VERSION + 1)),
+        "{why}"
+    );
     for cut in [16, 17, bytes.len() / 2, bytes.len() - 1] {
         assert!(reason(&bytes[..cut]).contains("checksum"), "cut at {cut}");
     }
@@ -214,7 +260,10 @@ fn what_is_not_a_saved_world_of_this_version_is_refused_by_name() {
         assert!(reason(&flipped).contains("checksum"), "bit flipped at {at}");
     }
     let message = World::load(&bytes[..20]).expect_err("refused").to_string();
-    assert!(message.starts_with("data is not a saved world"), "{message}");
+    assert!(
+        message.starts_with("data is not a saved world"),
+        "{message}"
+    );
 }
 
 /// A small world of every part (a tap of a species, a cup on a filtered, turning track, falling
@@ -272,7 +321,10 @@ fn a_file_saved_by_format_version_1_loads_and_saves_again_unchanged() {
         std::fs::write(path, golden_world().save()).expect("write");
     }
     let bytes = std::fs::read(path).expect("tests/data/saved_v1.pourkit");
-    assert_eq!(FORMAT_VERSION, 1, "a new format version: write its file and test it here");
+    assert_eq!(
+        FORMAT_VERSION, 1,
+        "a new format version: write its file and test it here"
+    );
     let world = World::load(&bytes).expect("version 1 loads");
     assert!(world.save() == bytes, "saved again, the bytes differ");
     assert!(world.key_particle_count() > 0 && world.containers().count() == 1);

@@ -76,6 +76,11 @@ impl ContainerParams {
 }
 
 /// A container in a world.
+///
+/// Saved whole (`World::save`) but for the fields marked `serde(skip)`: what its cavity makes
+/// (the rim's measures, the centroid), pure caches keyed bit for bit and scratch, all made again
+/// on load (`saved.rs`). `section_at` is saved: it is kept while the container turns less than
+/// a milliradian, so a measure made afresh on load could differ.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct Container {
     name: String,

@@ -30,16 +30,9 @@ impl Container {
         self.previous_pose.check_loaded()?;
         unit("up", self.up)?;
         unit("the surface normal", self.normal)?;
-        self.volume.check_loaded("volume")?;
-        let room = self.cavity.volume();
-        if self.volume.value() > room * (1.0 + 1e-9) {
-            return Err(PourError::OutOfRange {
-                argument: "volume",
-                value: self.volume.value(),
-                min: 0.0,
-                max: room,
-            });
-        }
+        // Not bounded by the cavity's volume: liquid arriving in a full container stands
+        // above the rim until it has poured over it.
+        crate::limits::VOLUME.check(self.volume.value())?;
         species.check_liquid(&self.composition)?;
         for amount in &self.amounts {
             amount.check_loaded("a species amount")?;
