@@ -136,15 +136,21 @@ def test_the_colour_function_is_kept_by_clone_and_not_by_pickle(busy: pourkit.Wo
         return indicator(concentrations)
 
     busy.set_color_function(counting)
+
+    def dosed(world: pourkit.World) -> pourkit.World:
+        """The world after a dose that changes the beaker's mix, and a step."""
+        world.add_liquid(world.containers()[1], 1 * pourkit.ML, species={"acid": 50.0})
+        return stepped(world, 1)
+
     calls.clear()
-    stepped(busy.clone(), 30)
-    assert calls, "the clone's steps did not call the colour function"
+    dosed(busy.clone())
+    assert calls, "the clone's step did not call the colour function"
     calls.clear()
     unpickled = pickle.loads(pickle.dumps(busy))
-    stepped(unpickled, 30)
+    dosed(pickle.loads(pickle.dumps(busy)))
     assert not calls
     beaker = unpickled.containers()[1]
-    assert unpickled.shown_color(beaker) == busy.shown_color(busy.containers()[1])
+    assert unpickled.shown_color(beaker).tobytes() == busy.shown_color(busy.containers()[1]).tobytes()
 
 
 def test_handles_survive_a_restore_and_copies_have_their_own(busy: pourkit.World) -> None:

@@ -490,15 +490,15 @@ class World:
     def dense_particle_colors(self) -> NDArray[np.float32]:
         """(N, 4) linear RGBA."""
     @overload
-    def save(self, path: None = None) -> bytes: ...
-    @overload
-    def save(self, path: str | os.PathLike[str]) -> None: ...
-    def save(self, path: str | os.PathLike[str] | None = None) -> bytes | None:
+    def save(self, path: None = None) -> bytes:
         """The whole state of the world as bytes (``path`` None), or written to the file ``path``
         (``str`` or ``os.PathLike``; returns None). :meth:`World.load` makes an equal world of
         them, which stepped alike stays equal bit for bit; :meth:`World.restore` puts this world
         back to them. The colour function (a Python callable) is not saved; the colours it
         last gave are. A file of another format version (``pourkit.FORMAT_VERSION``) is refused."""
+    @overload
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Writes the saved world (see the overload above) to the file ``path``; returns None."""
     @staticmethod
     def load(data: bytes | bytearray | memoryview | str | os.PathLike[str]) -> World:
         """A world from ``data``: bytes that :meth:`World.save` returned, or the path of a file it

@@ -47,7 +47,7 @@ impl Hole {
         if head >= r {
             return (self.area(), head);
         }
-        if !(head > -r) {
+        if head <= -r || head.is_nan() {
             return (0.0, 0.0); // Dry (or a NaN head, which only a hand-made saved world gives).
         }
         // The circular segment of depth d = head + r below the surface.

@@ -24,7 +24,6 @@ use crate::tap::Tap;
 mod finite;
 mod pipeline;
 mod save;
-
 pub use save::FORMAT_VERSION;
 
 /// The step length assumed before the first step, s. Any positive value gives the same
