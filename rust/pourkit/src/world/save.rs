@@ -33,9 +33,13 @@ fn bad(reason: impl Into<String>) -> PourError {
     }
 }
 
-/// `error` of the saved `part`, as a refusal of the whole file.
+/// `error` of the saved `part`, as a refusal of the whole file (a refusal of the part already
+/// as one gives its reason alone).
 fn in_part(part: &str) -> impl FnOnce(PourError) -> PourError + '_ {
-    move |error| bad(format!("{part}: {error}"))
+    move |error| match error {
+        PourError::BadSave { reason } => bad(format!("{part}: {reason}")),
+        error => bad(format!("{part}: {error}")),
+    }
 }
 
 impl World {
@@ -69,8 +73,7 @@ impl World {
         out.extend_from_slice(&[0; 4]);
         // Every part of the state is plain data of known length, which postcard always encodes.
         #[allow(clippy::expect_used)]
-        let out = postcard::to_extend(self, out).expect("a world's state always encodes");
-        let mut out = out;
+        let mut out = postcard::to_extend(self, out).expect("a world's state always encodes");
         let crc = crc32fast::hash(&out[HEADER..]);
         out[12..HEADER].copy_from_slice(&crc.to_le_bytes());
         out
@@ -101,6 +104,8 @@ impl World {
                 "its checksum does not match: it is corrupted or cut short",
             ));
         }
+        // Allocation is bounded by `data`: every element decoded takes at least a byte of it, and
+        // serde reserves at most 1 MiB ahead of what has decoded.
         let (mut world, rest): (Self, _) = postcard::take_from_bytes(payload)
             .map_err(|e| bad(format!("it does not decode: {e}")))?;
         if !rest.is_empty() {
@@ -136,11 +141,11 @@ impl World {
         self.species.check_loaded().map_err(in_part("species"))?;
         for (id, tap) in &self.taps {
             tap.check_loaded(&self.species)
-                .map_err(|e| bad(format!("tap {id}: {e}")))?;
+                .map_err(in_part(&format!("tap {id}")))?;
         }
         for (id, c) in &mut self.containers {
             c.restore(&self.species)
-                .map_err(|e| bad(format!("container {id}: {e}")))?;
+                .map_err(in_part(&format!("container {id}")))?;
         }
         let containers = &self.containers;
         let known = |id: ContainerId| containers.contains_key(id);
