@@ -51,7 +51,7 @@ def best(make: str, count: int, frames: int, threaded: bool, batched: bool, repe
 def main() -> None:
     print("| scene | stepping | frames | one world, s | two in turn, s | two in two threads, s | threads / one |")
     print("|---|---|---|---|---|---|---|")
-    for model, frames in (("key_particles", 600), ("dense_particles", 300)):
+    for model, frames in (("key_particles", 2400), ("dense_particles", 600)):
         for batched in (False, True):
             how = f"step(1/60, steps={frames})" if batched else "a loop of step(1/60)"
             one = best(model, 1, frames, False, batched)

@@ -79,4 +79,4 @@ pub use react::{MAX_REACTIONS, MAX_TOTAL_ORDER, Reaction};
 pub use scene::{Role, SceneMesh, SceneParams};
 pub use stream::{KeyParticle, Segment};
 pub use tap::Tap;
-pub use world::{StepStats, World};
+pub use world::{FORMAT_VERSION, StepStats, World};

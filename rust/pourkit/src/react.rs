@@ -79,7 +79,7 @@ pub struct Reaction {
 }
 
 /// A reaction as the integrator uses it: net coefficients and orders by species index.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Rule {
     /// Net coefficient of each species: products minus reactants.
     net: Concentrations,
@@ -152,6 +152,28 @@ impl Rule {
             orders,
             rate_constant: reaction.rate_constant,
         })
+    }
+
+    /// Refuses a rule read from a saved world that [`new`](Self::new) would not have made from
+    /// `species` registered species.
+    pub fn check_loaded(&self, species: usize) -> Result<(), PourError> {
+        let bad = |reason| Err(PourError::BadReaction(reason));
+        limits::RATE_CONSTANT.check(self.rate_constant)?;
+        for (i, (&n, &o)) in self.net.iter().zip(&self.orders).enumerate() {
+            limits::ORDER.check(o)?;
+            if i >= species && (n != 0.0 || o != 0.0) {
+                return bad("a saved reaction names a species not registered");
+            }
+            if n.is_nan() || n.abs() > 2.0 * limits::STOICHIOMETRY.max {
+                return bad("a saved reaction's coefficient is out of range");
+            }
+        }
+        if self.orders.iter().sum::<f64>() > MAX_TOTAL_ORDER
+            || self.orders.iter().all(|&o| o == 0.0) && self.net.iter().all(|&n| n == 0.0)
+        {
+            return bad("a saved reaction has no reactant or orders past 4");
+        }
+        Ok(())
     }
 
     /// The rate at concentrations `c` (negative ones, a rounding past zero, count as zero).

@@ -14,7 +14,7 @@ use crate::error::{self, PourError};
 pub const MAX_HOLES: usize = 4;
 
 /// A round hole in a container's wall, in the container's frame.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Hole {
     /// Centre of the hole on the wall, m.
     pub centre: Vec3,
@@ -47,8 +47,8 @@ impl Hole {
         if head >= r {
             return (self.area(), head);
         }
-        if head <= -r {
-            return (0.0, 0.0);
+        if head <= -r || head.is_nan() {
+            return (0.0, 0.0); // Dry (or a NaN head, which only a hand-made saved world gives).
         }
         // The circular segment of depth d = head + r below the surface.
         let d = head + r;

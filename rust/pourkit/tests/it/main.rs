@@ -17,6 +17,7 @@ mod properties;
 mod reactions;
 mod readings;
 mod regressions;
+mod save;
 mod splash;
 mod trajectory;
 mod validation;
