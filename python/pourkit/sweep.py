@@ -118,9 +118,9 @@ def batch(
     tasks = [(scenario, i, p) for i, p in enumerate(sets)]
     results: list[tuple[int, Row, str | None]] = []
     with tqdm(total=len(tasks), desc="pourkit.batch", unit="scene", disable=not progress) as bar:
-        for result in _execute(tasks, client, workers):
-            results.append(result)
-            bar.update()
+        for chunk in _execute(tasks, client, workers):
+            results.extend(chunk)
+            bar.update(len(chunk))
     results.sort(key=lambda r: r[0])
     figures = [name for _, row, _ in results for name in row]
     columns = list(dict.fromkeys(figures))
@@ -137,28 +137,41 @@ def batch(
     return table
 
 
-def _execute(
-    tasks: list[tuple[Callable[..., Mapping[str, Any]], int, dict[str, Any]]],
-    client: distributed.Client | None,
-    workers: int | None,
-) -> Iterable[tuple[int, Row, str | None]]:
-    """Each task's result, as they finish."""
+Task = tuple[Callable[..., Mapping[str, Any]], int, dict[str, Any]]
+Result = tuple[int, Row, str | None]
+
+
+def _run_chunk(chunk: list[Task]) -> list[Result]:
+    """Runs a few rows in one go (one message to and from a worker for all of them)."""
+    return [_run(task) for task in chunk]
+
+
+def _chunks(tasks: list[Task], workers: int) -> list[list[Task]]:
+    """About four chunks a worker, so the last ones balance the load, of at most 64 rows."""
+    size = max(1, min(64, len(tasks) // (4 * workers)))
+    return [tasks[i : i + size] for i in range(0, len(tasks), size)]
+
+
+def _execute(tasks: list[Task], client: distributed.Client | None, workers: int | None) -> Iterable[list[Result]]:
+    """The tasks' results, a chunk at a time as they finish."""
     if client is not None:
         import distributed
 
-        futures = client.map(_run, tasks, pure=False)
+        threads = sum(client.nthreads().values()) or 1  # type: ignore[no-untyped-call]
+        futures = client.map(_run_chunk, _chunks(tasks, threads), pure=False)
         for future in distributed.as_completed(futures):  # type: ignore[no-untyped-call]
-            result: tuple[int, Row, str | None] = future.result()
-            yield result
+            results: list[Result] = future.result()
+            yield results
         return
     count = workers or os.cpu_count() or 1
     if count == 1:
-        yield from map(_run, tasks)
+        yield from ([_run(t)] for t in tasks)
         return
     # Processes start fresh (spawn): nothing of this process's threads or state is inherited.
     context = multiprocessing.get_context("spawn")
     with concurrent.futures.ProcessPoolExecutor(max_workers=count, mp_context=context) as pool:
-        for future in concurrent.futures.as_completed([pool.submit(_run, t) for t in tasks]):
+        chunks = [pool.submit(_run_chunk, c) for c in _chunks(tasks, count)]
+        for future in concurrent.futures.as_completed(chunks):
             yield future.result()
 
 
