@@ -258,6 +258,12 @@ pub(crate) fn change(rules: &[Rule], c0: &Concentrations, dt: f64) -> Concentrat
     }
     #[cfg(test)]
     SUBSTEPS.with(|n| n.set(n.get() + substeps));
+    along(rules, &xi)
+}
+
+/// `Σ ν ξ`: the change in each concentration that `rules` make over the extents `xi` (or the
+/// error in it, for the extents' error).
+fn along(rules: &[Rule], xi: &Extents) -> Concentrations {
     let mut dc = [0.0; MAX_SPECIES];
     for (rule, x) in rules.iter().zip(xi) {
         for (d, n) in dc.iter_mut().zip(rule.net) {
@@ -345,12 +351,7 @@ impl System<'_> {
 
     /// The largest error in a concentration over what it may be: [`TOLERANCE`] of `scale`.
     fn error_norm(&self, error: &Extents, c: &Concentrations, scale: f64) -> f64 {
-        let mut dc = [0.0; MAX_SPECIES];
-        for (rule, e) in self.rules.iter().zip(error) {
-            for (d, n) in dc.iter_mut().zip(rule.net) {
-                *d += n * e;
-            }
-        }
+        let dc = along(self.rules, error);
         let allowed = TOLERANCE * scale;
         let norm = dc.iter().fold(0.0, |m: f64, d| m.max(d.abs())) / allowed;
         // A sub-step that drives a concentration below zero is too long.
