@@ -79,3 +79,14 @@ def test_bad_reactions_are_refused_and_change_nothing(
     twin.step(1.0)
     assert world.species_concentrations(beaker) == twin.species_concentrations(twin_beaker)
     assert before["acid"] == 10.0
+
+
+def test_a_species_used_up_in_a_step_ends_at_zero_and_the_world_saves() -> None:
+    # A neutralisation 1e7 times faster than a second uses up the base within one frame.
+    world, beaker = _beaker(100.0, 50.0, 1e5)
+    world.step(1 / 60)
+    c = world.species_concentrations(beaker)
+    assert min(c.values()) >= 0.0 and c["base"] < 1e-6
+    assert c["acid"] + c["salt"] == pytest.approx(100.0, abs=1e-12 * 100.0)
+    loaded = pourkit.World.load(world.save())
+    assert loaded.species_concentrations(loaded.containers()[0]) == c

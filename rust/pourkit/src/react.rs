@@ -258,7 +258,21 @@ pub(crate) fn change(rules: &[Rule], c0: &Concentrations, dt: f64) -> Concentrat
     }
     #[cfg(test)]
     SUBSTEPS.with(|n| n.set(n.get() + substeps));
-    along(rules, &xi)
+    let dc = along(rules, &xi);
+    // Within its tolerance the integrator may use up a little more of a species than there
+    // was (a sub-step may end at -TOLERANCE of the scale): the extents shrink together, so
+    // the proportions hold, until none is used past what it had.
+    let within = dc
+        .iter()
+        .zip(c0)
+        .filter(|(d, _)| **d < 0.0)
+        .map(|(d, c)| c.max(0.0) / -d)
+        .fold(1.0_f64, f64::min);
+    if within < 1.0 {
+        dc.map(|d| d * within)
+    } else {
+        dc
+    }
 }
 
 /// `Σ ν ξ`: the change in each concentration that `rules` make over the extents `xi` (or the

@@ -238,3 +238,31 @@ fn the_corners_of_the_ranges_stay_finite() {
         }
     }
 }
+
+#[test]
+fn a_species_used_up_in_a_step_ends_at_zero_not_below_and_the_world_saves() {
+    // k c = 1e7 /s against a 1/60 s step: the base is used up within the step. Within its
+    // tolerance the integrator would end it at -1e-7 mol/m³, a state no world may hold (a saved
+    // one was refused on load).
+    let (mut world, beaker, s) = neutralisation(100.0, 50.0, 1e5);
+    world.step(1.0 / 60.0).expect("step");
+    let c = world
+        .container(beaker)
+        .expect("beaker")
+        .composition()
+        .species;
+    assert!(c.iter().all(|&x| x >= 0.0), "{c:?}");
+    assert!(c[s[1]] < 1e-6 && (c[s[0]] - 50.0).abs() < 1e-6, "{c:?}");
+    assert!((c[s[0]] + c[s[2]] - 100.0).abs() < 1e-12 * 100.0);
+    for i in s {
+        assert!(
+            world
+                .species_ledger(i)
+                .expect("ledger")
+                .relative_imbalance()
+                < 1e-12
+        );
+    }
+    let loaded = World::load(&world.save()).expect("a reacting world loads");
+    assert!(loaded == world);
+}

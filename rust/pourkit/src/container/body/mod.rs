@@ -620,17 +620,23 @@ impl Container {
             return [0.0; MAX_SPECIES];
         }
         let change = crate::react::change(rules, &self.composition.species, dt);
-        let made = change.map(|dc| dc * volume);
-        for ((amount, c), &m) in self
+        let mut made = change.map(|dc| dc * volume);
+        for ((amount, c), m) in self
             .amounts
             .iter_mut()
             .zip(&mut self.composition.species)
-            .zip(&made)
+            .zip(&mut made)
         {
-            if m != 0.0 {
-                amount.add(m);
-                *c = amount.value() / volume;
+            if *m > 0.0 {
+                amount.add(*m);
+            } else if *m < 0.0 {
+                // Used up: what is taken, never leaving less than nothing (a species used to
+                // its end is exactly 0, not a rounding below it).
+                *m = -amount.take(-*m);
+            } else {
+                continue;
             }
+            *c = amount.value() / volume;
         }
         made
     }
