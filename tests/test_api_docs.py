@@ -84,7 +84,7 @@ def test_the_script_writes_one_page_per_module(built: Path) -> None:
     made = sorted(p.relative_to(built).as_posix() for p in built.rglob("*.html"))
     pages = sorted(m.replace(".", "/") + ".html" for m in _modules())
     assert made == sorted(["index.html", *pages])
-    assert f'default=Path(__file__).resolve().parents[1] / "docs" / "api"' in SCRIPT.read_text()
+    assert 'default=Path(__file__).resolve().parents[1] / "docs" / "api"' in SCRIPT.read_text()
 
 
 def test_the_concepts_page_example_runs_and_the_readme_links_both() -> None:

@@ -40,6 +40,10 @@ if TYPE_CHECKING:
 
 #: What a scenario returns: figures by name.
 Row = dict[str, Any]
+#: One row to run: the scenario, the row's index, its keywords.
+Task = tuple[Callable[..., Mapping[str, Any]], int, dict[str, Any]]
+#: A row run: its index, its figures, its error (None where it ran).
+Result = tuple[int, Row, str | None]
 
 
 def grid(parameters: Mapping[str, Sequence[Any]]) -> list[dict[str, Any]]:
@@ -67,7 +71,7 @@ def _seeds(seed: int, count: int) -> list[int]:
     return [int(np.random.SeedSequence([seed, i]).generate_state(1, np.uint64)[0] >> np.uint64(1)) for i in range(count)]
 
 
-def _run(task: tuple[Callable[..., Mapping[str, Any]], int, dict[str, Any]]) -> tuple[int, Row, str | None]:
+def _run(task: Task) -> Result:
     """Runs one row: (index, figures, error or None). Runs in the worker."""
     scenario, index, kwargs = task
     try:
@@ -116,7 +120,7 @@ def batch(
         for p, s in zip(sets, _seeds(int(seed), len(sets)), strict=True):
             p["seed"] = s
     tasks = [(scenario, i, p) for i, p in enumerate(sets)]
-    results: list[tuple[int, Row, str | None]] = []
+    results: list[Result] = []
     with tqdm(total=len(tasks), desc="pourkit.batch", unit="scene", disable=not progress) as bar:
         for chunk in _execute(tasks, client, workers):
             results.extend(chunk)
@@ -135,10 +139,6 @@ def batch(
     if parquet is not None:
         table.to_parquet(Path(parquet), index=False)
     return table
-
-
-Task = tuple[Callable[..., Mapping[str, Any]], int, dict[str, Any]]
-Result = tuple[int, Row, str | None]
 
 
 def _run_chunk(chunk: list[Task]) -> list[Result]:
