@@ -287,11 +287,16 @@ def balanced_and_finite(world: pourkit.World) -> None:
 
 class Plausible:
     """What a run has shown so far (the highest point, the fastest source, the scene's box), and
-    the bound it sets: the same as the Rust tests' (rust/pourkit/tests/it/plausible.rs)."""
+    the bound it sets: the same as the Rust tests' (rust/pourkit/tests/it/plausible.rs), but for
+    the spread's kicks, held to the world's whole time for every particle (Python does not see
+    when a key particle left)."""
 
     SOURCES, SLACK, MARGIN = 3.0, 1.1, 0.5
+    # ln(2 / p) for a chance p = 1e-12 that the spread's kicks pass their Hoeffding bound.
+    LN_TWO_OVER_P = 28.324
 
     def __init__(self, scene: Scene) -> None:
+        self.sigma = float(scene.world["spread"])
         taps = [np.asarray(t["position"], dtype=np.float64) for t in scene.taps]
         self.top = max((float(p[1]) for p in taps), default=-math.inf)
         self.fastest = max((float(t["speed"]) for t in scene.taps), default=0.0)
@@ -311,15 +316,20 @@ class Plausible:
             self.high = np.maximum(self.high, glass.max(axis=0))
         if not math.isfinite(self.top):
             return
-        g, ground = 9.81, 0.0
-        most = math.sqrt(2 * g * max(self.top - ground, 0.0)) + self.SOURCES * self.fastest
-        reach = most * (most / g + math.sqrt(2 * max(self.top - ground, 0.0) / g)) + 1.0
+        g, ground, time = 9.81, 0.0, world.time
+        # Each step of h kicks each velocity component by a uniform amount in ±σ√(3h): over a
+        # time T, Hoeffding's inequality bounds the vector by σ√(18·T·ln(2/p)), and the height
+        # and distance it adds by that times T.
+        kicked = self.sigma * math.sqrt(18 * time * self.LN_TWO_OVER_P)
+        top = self.top + kicked * time
+        most = math.sqrt(2 * g * max(top - ground, 0.0)) + self.SOURCES * self.fastest + kicked
+        reach = most * (most / g + math.sqrt(2 * max(top - ground, 0.0) / g)) + kicked * time + 1.0
         for positions, velocities in (
             (world.key_particle_positions(), world.key_particle_velocities()),
             (world.droplet_positions(), world.droplet_velocities()),
         ):
-            fall = np.sqrt(2 * g * np.maximum(self.top - positions[:, 1].astype(np.float64), 0.0))
-            bound = (fall + self.SOURCES * self.fastest) * self.SLACK + self.MARGIN
+            fall = np.sqrt(2 * g * np.maximum(top - positions[:, 1].astype(np.float64), 0.0))
+            bound = (fall + self.SOURCES * self.fastest) * self.SLACK + self.MARGIN + kicked
             speed = np.linalg.norm(velocities.astype(np.float64), axis=1)
             assert bool((speed <= bound).all()), (speed.max(), self.top, self.fastest)
             outside = np.maximum(np.maximum(self.low - positions, positions - self.high), 0.0)

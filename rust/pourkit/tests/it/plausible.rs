@@ -1,7 +1,8 @@
 //! No liquid faster or further than it could be: free fall from the highest point any liquid
 //! or source has been at, plus the speeds of the taps and container points that moved it, plus
-//! a margin; and nothing further from the scene than that speed carries it before it falls to
-//! the ground. Shared by the integration tests and the fuzz target.
+//! what the world's random spread can have added, plus a margin; and nothing further from the
+//! scene than that speed carries it before it falls to the ground. Shared by the integration
+//! tests and the fuzz target.
 
 use std::cell::RefCell;
 
@@ -25,8 +26,8 @@ pub fn check(world: &World) {
     }
 }
 
-/// Margin on the speed bound: m/s added, and the fraction added (the spread term's kicks, f32
-/// rounding of the Verlet velocity).
+/// Margin on the speed bound: m/s added, and the fraction added (f32 rounding of the Verlet
+/// velocity).
 const MARGIN: f32 = 0.5;
 const SLACK: f32 = 1.1;
 /// A wall that stops a particle gives it the wall's normal speed and leaves its tangential one,
@@ -37,6 +38,21 @@ const SLACK: f32 = 1.1;
 /// property tests' random scenes broke it: liquid at 8.2e6 m/s where the fastest source moved
 /// at 2.7e6 (3.06 W, against the 3.3 W that 3 and the slack allow).
 const SOURCES: f32 = 3.0;
+
+/// `ln(2 / p)` for the chance `p = 1e-12` that the spread's kicks pass [`spread_speed`]'s bound
+/// (the tests and the fuzzer check far fewer than 1e12 particles).
+const LN_TWO_OVER_P: f64 = 28.324;
+
+/// The most speed the spread term (`WorldParams::spread`, `sigma` m/s per √s) can have given
+/// liquid over `time` seconds, but for a chance of 1e-12. Each step of `h` adds to each velocity
+/// component a uniform kick in `±σ√(3h)`, independent of every other; over steps adding up to
+/// `T`, Hoeffding's inequality bounds the chance that a component's sum passes `t` by
+/// `2·exp(−t²/(6σ²T))`, so `t = σ√(6T·ln(2/p))`, and the vector's length `√3·t`. The fuzzer
+/// found the bound wanting without this: a spread of 9.8 m/s per √s and half-second steps
+/// kick a particle by up to 11.9 m/s per component in one step.
+fn spread_speed(sigma: f32, time: f64) -> f32 {
+    (f64::from(sigma) * (18.0 * time.max(0.0) * LN_TWO_OVER_P).sqrt()) as f32
+}
 
 /// What has been seen so far: the highest point, the fastest source, the scene's box.
 #[derive(Debug, Clone, Copy)]
@@ -70,14 +86,21 @@ impl Plausible {
     fn check_with(&mut self, world: &World, places: bool) -> Result<(), String> {
         let g = world.params().gravity.length().max(1e-6);
         let ground = world.params().ground_height;
+        let sigma = world.params().spread;
         self.observe(world);
         if !self.top.is_finite() {
             return Ok(()); // Nothing has poured yet.
         }
-        let most = (2.0 * g * (self.top - ground).max(0.0)).sqrt() + SOURCES * self.fastest;
-        let flight = most / g + (2.0 * (self.top - ground).max(0.0) / g).sqrt();
-        let reach = most * flight + 1.0;
-        let ceiling = self.top + most * most / (2.0 * g) + 0.1;
+        // Kicks act on liquid only while it falls, never longer than the world has run: what
+        // they can add to any particle's speed, and so to the height it reaches and to how far
+        // it drifts.
+        let time = world.time() as f32;
+        let kicked = spread_speed(sigma, world.time());
+        let top = self.top + kicked * time;
+        let most = (2.0 * g * (top - ground).max(0.0)).sqrt() + SOURCES * self.fastest + kicked;
+        let flight = most / g + (2.0 * (top - ground).max(0.0) / g).sqrt();
+        let reach = most * flight + kicked * time + 1.0;
+        let ceiling = top + most * most / (2.0 * g) + 0.1;
         let where_ok = |p: Vec3, what: &str| {
             if !places {
                 return Ok(());
@@ -93,12 +116,19 @@ impl Plausible {
                 ))
             }
         };
+        // A stream's key particle is kicked only from when it left (a cut one's time lies
+        // between its neighbours', and the bound is concave in it); a droplet keeps the kicks of
+        // the liquid it splashed or broke up from, so it is held to the world's whole time.
         let keys = world.segments().iter().flat_map(|s| s.particles());
-        for p in keys.chain(world.droplets()) {
+        let streams = keys.map(|p| (p, world.time() - p.emitted()));
+        let droplets = world.droplets().iter().map(|p| (p, world.time()));
+        for (p, age) in streams.chain(droplets) {
             let velocity = world.key_particle_velocity(p);
             let v = velocity.length();
-            let fall = (2.0 * g * (self.top - p.position().y).max(0.0)).sqrt();
-            let bound = (fall + SOURCES * self.fastest) * SLACK + MARGIN;
+            let kicked = spread_speed(sigma, age);
+            let lift = kicked * age as f32;
+            let fall = (2.0 * g * (self.top + lift - p.position().y).max(0.0)).sqrt();
+            let bound = (fall + SOURCES * self.fastest) * SLACK + MARGIN + kicked;
             if v.is_nan() || v > bound {
                 return Err(format!(
                     "t = {}: liquid at {} moves at {velocity} ({v} m/s); free fall from {} m and sources at {} m/s allow {bound}",

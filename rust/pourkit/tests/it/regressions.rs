@@ -194,3 +194,48 @@ fn liquid_from_a_wide_tap_mouth_was_above_the_scene() {
     );
     sane(&world);
 }
+
+#[test]
+fn a_wide_spread_kicked_liquid_past_the_plausible_bound() {
+    // The fuzzer: a cup 8.3 m wide and 2.8 m tall turned upside down, half full, in a world of
+    // spread 9.8 m/s per √s; two steps of half a second. Liquid 0.89 m below the highest point
+    // moved at 11.2 m/s, where free fall allows 4.2: not a fault of the core's but of the
+    // bound, which left out the spread's kicks (up to 11.9 m/s a component in such a step).
+    let near = |k: i16, scale: f64| (f64::from(k) / 32768.0 * scale) as f32;
+    let mut world = World::new(WorldParams {
+        join_distance: near(41, 1.0),
+        particles_per_ml: f64::from(near(166, 1e3)),
+        spread: near(32031, 10.0),
+        seed: 11110660656198986154,
+        ..WorldParams::default()
+    })
+    .expect("world");
+    let cavity = Arc::new(Cavity::cup(near(27242, 10.0), near(9187, 10.0), 37).expect("cup"));
+    let o = near(-1, 1.0);
+    let id = world
+        .add_container(pourkit::ContainerParams {
+            pose: pourkit::Pose {
+                position: Vec3::splat(o),
+                rotation: Quat::from_array([near(-16385, 1.0), o, o, o]),
+            },
+            volume: f64::from(17727_i16) / 32768.0 * cavity.volume(),
+            ..pourkit::ContainerParams::new(cavity)
+        })
+        .expect("container");
+    sane(&world);
+    let dt = f64::from(16132_i16) / 32768.0;
+    world.step(dt).expect("step");
+    sane(&world);
+    world.step(dt).expect("step");
+    let fastest = world
+        .segments()
+        .iter()
+        .flat_map(|s| s.particles())
+        .chain(world.droplets())
+        .map(|p| world.key_particle_velocity(p).length())
+        .fold(0.0_f32, f32::max);
+    assert!(fastest > 10.0, "the kicks at work: {fastest} m/s");
+    sane(&world);
+    world.remove_container(id).expect("remove");
+    sane(&world);
+}
