@@ -100,6 +100,28 @@ pub(crate) struct Obstacles<'a> {
     pub step: f32,
 }
 
+/// How far a corner of `c`'s bounds moved this step, m (0 standing still).
+fn moved(c: &Container) -> f32 {
+    let (before, now) = (c.previous_pose(), c.pose());
+    if before == now {
+        return 0.0;
+    }
+    let (lo, hi) = c.collider().bounds();
+    (0..8)
+        .map(|i| {
+            let pick = |bit: usize, l: f32, h: f32| if i & bit == 0 { l } else { h };
+            let corner = Vec3::new(
+                pick(1, lo.x, hi.x),
+                pick(2, lo.y, hi.y),
+                pick(4, lo.z, hi.z),
+            );
+            before
+                .point_in_world(corner)
+                .distance(now.point_in_world(corner))
+        })
+        .fold(0.0, f32::max)
+}
+
 /// Each container's world bounds swept from its previous to its current pose, in the world's
 /// order: what the broadphase is built over.
 pub(crate) fn swept_bounds(
@@ -185,14 +207,19 @@ impl<'a> Obstacles<'a> {
         fate
     }
 
-    /// Whether a container other than `except` that moved this step may be met in the box
-    /// `lo..hi` (world).
-    pub fn near_moving(&mut self, (lo, hi): (Vec3, Vec3), except: Option<ContainerId>) -> bool {
+    /// Whether a container other than `except` that moved this step by more than `by` (m, at
+    /// a corner of its bounds) may be met in the box `lo..hi` (world).
+    pub fn near_moving(
+        &mut self,
+        (lo, hi): (Vec3, Vec3),
+        except: Option<ContainerId>,
+        by: f32,
+    ) -> bool {
         let mut near = std::mem::take(&mut self.near);
         self.broadphase.overlapping(lo, hi, &mut near);
         let moving = near.iter().any(|&i| {
             let (id, c) = self.containers[i as usize];
-            Some(id) != except && c.previous_pose() != c.pose()
+            Some(id) != except && moved(c) > by
         });
         self.near = near;
         moving

@@ -78,6 +78,11 @@ impl Ground {
         }
     }
 
+    /// Its height, m (world).
+    pub fn height(&self) -> f32 {
+        self.height
+    }
+
     /// Where on the path `from -> to` the particle first touches the ground, as a fraction of
     /// the path in `[0, 1]`; `Some(0.0)` when it starts under it.
     #[inline]

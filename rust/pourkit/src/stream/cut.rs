@@ -38,11 +38,20 @@ const MAX_HALVINGS: usize = 20;
 /// (a fast sweep at a low frame rate) is seen, m.
 const SAMPLE_SPACING: f32 = 0.01;
 
+/// A container that moves less than this in a step (m, at any corner of its bounds) is sampled
+/// as one standing still: in a step it passes under no more of a stretch than a quarter of the
+/// sample spacing, which the samples would not resolve either. A hand carrying a cup at
+/// 0.15 m/s moves it 2.5 mm a frame at 60 Hz; a cup tipped at 30°/s, 0.9 mm at 10 cm.
+const STILL: f32 = 0.25 * SAMPLE_SPACING;
+
 /// Pieces of a parcel's path in a step, each tested against the containers where they are then.
 const SUB_PATHS: usize = 4;
 
 /// Samples per stretch at most.
 const MAX_SAMPLES: usize = 64;
+
+/// Root-finding steps on a [`Boundary`]'s height before the two parcels that confirm it.
+const ROOT_STEPS: usize = 12;
 
 /// What a parcel's fate means for the volume it carries: where it goes, or where it still is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -155,10 +164,10 @@ impl<'p> Stretch<'p> {
     }
 
     /// How many pieces to sample it in, and in how many pieces to resolve each parcel's path:
-    /// near a container that moved this step (other than the one the liquid left), enough for
-    /// [`SAMPLE_SPACING`] and [`SUB_PATHS`]: a cup may pass under a stretch within the step.
-    /// Otherwise one and one: among containers that stand still, the fate along a stretch
-    /// changes where its ends say.
+    /// near a container that moved this step by more than [`STILL`] (other than the one the
+    /// liquid left), enough for [`SAMPLE_SPACING`] and [`SUB_PATHS`]: a cup may pass under a
+    /// stretch within the step. Otherwise one and one: among containers that stand still, the
+    /// fate along a stretch changes where its ends say.
     fn samples(&self, obstacles: &mut Obstacles<'_>) -> (usize, usize) {
         // The spans stay within their control polygons' bounds.
         let [p0, p1, p2, p3] = self.end.control_points();
@@ -166,7 +175,7 @@ impl<'p> Stretch<'p> {
         let corners = [p0, p1, p2, p3, q0, q1, q2, q3];
         let lo = corners.iter().fold(Vec3::INFINITY, |m, &c| m.min(c));
         let hi = corners.iter().fold(Vec3::NEG_INFINITY, |m, &c| m.max(c));
-        if !obstacles.near_moving((lo, hi), self.at.source) {
+        if !obstacles.near_moving((lo, hi), self.at.source, STILL) {
             return (1, 1);
         }
         let length = p0.distance(p3).max(q0.distance(q3));
@@ -192,7 +201,7 @@ impl<'p> Stretch<'p> {
                 Outcome::of(fate, &at)
             };
             if outcome != lo.1 {
-                if let Some(cut) = self.bisect(lo, (s, pieces), obstacles) {
+                if let Some(cut) = self.bisect(lo, (s, outcome, pieces), obstacles) {
                     cuts.push(cut);
                 }
             }
@@ -200,12 +209,16 @@ impl<'p> Stretch<'p> {
         }
     }
 
-    /// Bisects between `from` (a fraction and its outcome) and `hi`, whose outcome differs,
-    /// each parcel's path in `pieces`.
+    /// Bisects between `from` (a fraction and its outcome) and `hi`, whose outcome `to`
+    /// differs, each parcel's path in `pieces`. Where a plane decides between the two outcomes
+    /// (a [`Boundary`]), the bracket is first narrowed to the resolution about where the curve
+    /// meets it, and two parcels confirm that (or narrow the bracket for the halvings): two
+    /// paths resolved instead of a dozen. Either way the cut lies in a bracket narrower than
+    /// [`RESOLUTION`] whose ends' outcomes differ.
     fn bisect(
         &self,
         (mut lo, from): (f32, Outcome),
-        (mut hi, pieces): (f32, usize),
+        (mut hi, to, pieces): (f32, Outcome, usize),
         obstacles: &mut Obstacles<'_>,
     ) -> Option<KeyParticle> {
         let mut far: Option<Parcel> = None;
@@ -214,18 +227,32 @@ impl<'p> Stretch<'p> {
         // their difference times it.
         let [p0, p1, p2, p3] = self.end.control_points();
         let length = p0.distance(p1) + p1.distance(p2) + p2.distance(p3);
-        for _ in 0..MAX_HALVINGS {
-            let mid = 0.5 * (lo + hi);
-            let parcel = self.parcel(mid, pieces, obstacles);
+        let width = RESOLUTION / length;
+        let guess = Boundary::between(from, to, obstacles).and_then(|boundary| {
+            let height = |s: f32| boundary.height(self.end.position(s));
+            root(height, (lo, hi), 0.1 * width)
+        });
+        let mut test = |s: f32, (lo, hi): (&mut f32, &mut f32), far: &mut Option<Parcel>| {
+            let parcel = self.parcel(s, pieces, obstacles);
             if Outcome::of(parcel.2, &parcel.1) == from {
-                lo = mid;
+                *lo = s;
             } else {
-                hi = mid;
-                far = Some(parcel);
+                *hi = s;
+                *far = Some(parcel);
             }
+        };
+        if let Some(s) = guess {
+            for probe in [s - 0.4 * width, s + 0.4 * width] {
+                if probe > lo && probe < hi {
+                    test(probe, (&mut lo, &mut hi), &mut far);
+                }
+            }
+        }
+        for _ in 0..MAX_HALVINGS {
             if (hi - lo) * length < RESOLUTION {
                 break;
             }
+            test(0.5 * (lo + hi), (&mut lo, &mut hi), &mut far);
         }
         if far.is_none() && hi < 1.0 {
             // A sample's parcel: its fate is known to differ.
@@ -245,6 +272,96 @@ impl<'p> Stretch<'p> {
             fresh: false,
         })
     }
+}
+
+/// A plane (world, at the end of the step) on whose two sides a parcel's outcomes differ: the
+/// surface of a container's liquid between joining it and falling in it, the ground between
+/// being spilled and falling, a container's opening (the plane through its rim) between falling
+/// in it and outside. Only a guess for [`Stretch::bisect`]: a wall met first, a curved opening,
+/// a path that crosses within the step rather than ends across, are what the parcels then
+/// resolve.
+#[derive(Debug, Clone, Copy)]
+struct Boundary {
+    point: Vec3,
+    normal: Vec3,
+}
+
+impl Boundary {
+    fn between(from: Outcome, to: Outcome, obstacles: &Obstacles<'_>) -> Option<Self> {
+        let level = |c: ContainerId| {
+            let y = obstacles.by_id.get(c)?.level_height() as f32;
+            Some(Self::horizontal(y))
+        };
+        let ground = || Some(Self::horizontal(obstacles.ground.height()));
+        match (from, to) {
+            (Outcome::Joins(c), _) | (Outcome::Falling(Some(c)), Outcome::Joins(_)) => level(c),
+            (Outcome::Falling(Some(c)), _) | (Outcome::Falling(None), Outcome::Joins(c)) => {
+                Self::opening(c, obstacles)
+            }
+            (Outcome::Falling(None), Outcome::Falling(Some(c))) => Self::opening(c, obstacles),
+            (Outcome::Spilled, _) | (Outcome::Falling(None), Outcome::Spilled) => ground(),
+            (Outcome::Falling(None), Outcome::Falling(None)) => None,
+        }
+    }
+
+    fn horizontal(y: f32) -> Self {
+        Self {
+            point: Vec3::new(0.0, y, 0.0),
+            normal: Vec3::Y,
+        }
+    }
+
+    /// The plane through `c`'s rim (its centroid, and the rim loop's area normal).
+    fn opening(c: ContainerId, obstacles: &Obstacles<'_>) -> Option<Self> {
+        let container = obstacles.by_id.get(c)?;
+        let rim = container.cavity().rim();
+        let centroid = rim.iter().copied().sum::<Vec3>() / rim.len().max(1) as f32;
+        let turns = rim.iter().zip(rim.iter().cycle().skip(1));
+        let normal: Vec3 = turns
+            .map(|(&a, &b)| (a - centroid).cross(b - centroid))
+            .sum();
+        let pose = container.pose();
+        Some(Self {
+            point: pose.point_in_world(centroid),
+            normal: pose.rotation * normal,
+        })
+    }
+
+    /// How far `p` is on the normal's side (in units of the normal's length).
+    fn height(&self, p: Vec3) -> f32 {
+        (p - self.point).dot(self.normal)
+    }
+}
+
+/// Where `f` changes sign between `a` and `b` (Illinois' false position), to within `tolerance`;
+/// `None` where it takes the same sign at both (or is not finite there).
+fn root(f: impl Fn(f32) -> f32, (mut a, mut b): (f32, f32), tolerance: f32) -> Option<f32> {
+    let (mut fa, mut fb) = (f(a), f(b));
+    if (fa * fb).partial_cmp(&0.0) != Some(core::cmp::Ordering::Less) {
+        return None;
+    }
+    for _ in 0..ROOT_STEPS {
+        let secant = b - fb * (b - a) / (fb - fa);
+        let c = if secant > a.min(b) && secant < a.max(b) {
+            secant
+        } else {
+            0.5 * (a + b)
+        };
+        let fc = f(c);
+        if fc == 0.0 {
+            return Some(c);
+        }
+        if (fc < 0.0) == (fb < 0.0) {
+            fa *= 0.5;
+        } else {
+            (a, fa) = (b, fb);
+        }
+        (b, fb) = (c, fc);
+        if (b - a).abs() < tolerance {
+            break;
+        }
+    }
+    Some(b)
 }
 
 /// The liquid between two parcels (`(position, velocity)`, emitted `span` apart): the Hermite
@@ -309,5 +426,22 @@ impl Segment {
             }
             self.particles.splice(i + 1..i + 1, pieces);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn false_position_finds_where_a_cubic_changes_sign() {
+        // (s − 0.3)(s² + 1): one real root, at 0.3, with a slope that changes along the way.
+        let f = |s: f32| (s - 0.3) * (s * s + 1.0);
+        let s = root(f, (0.0, 1.0), 1e-6).expect("a sign change");
+        assert!((s - 0.3).abs() < 1e-5, "{s}");
+        let s = root(f, (1.0, 0.0), 1e-6).expect("either order");
+        assert!((s - 0.3).abs() < 1e-5, "{s}");
+        assert_eq!(root(f, (0.5, 1.0), 1e-6), None, "no change of sign");
+        assert_eq!(root(|_| f32::NAN, (0.0, 1.0), 1e-6), None, "not finite");
     }
 }
