@@ -535,6 +535,20 @@ impl Cavity {
         &self.rim
     }
 
+    /// The plane of the opening (container frame): the rim's centroid and the rim loop's unit
+    /// area normal, which points out of the cavity (the loop runs counter-clockwise seen from
+    /// outside); the normal is zero for a rim that encloses no area.
+    #[must_use]
+    pub fn opening_plane(&self) -> (Vec3, Vec3) {
+        let rim = &self.rim;
+        let centroid = rim.iter().copied().sum::<Vec3>() / rim.len().max(1) as f32;
+        let turns = rim.iter().zip(rim.iter().cycle().skip(1));
+        let area: Vec3 = turns
+            .map(|(&a, &b)| (a - centroid).cross(b - centroid))
+            .sum();
+        (centroid, area.normalize_or_zero())
+    }
+
     /// The cavity as the particle paths meet it.
     pub(crate) fn collider(&self) -> &CavityCollider {
         &self.collider
@@ -624,6 +638,23 @@ fn rim_loop(solid: &Solid, flags: &[bool]) -> Result<Vec<Vec3>, PourError> {
 mod tests {
     use super::*;
     use std::f64::consts::PI;
+
+    #[test]
+    fn the_opening_plane_is_the_rims_and_points_out() {
+        let cup = Cavity::cup(0.04, 0.1, 32).expect("cup");
+        let (centre, normal) = cup.opening_plane();
+        assert!(centre.distance(Vec3::new(0.0, 0.1, 0.0)) < 1e-6, "{centre}");
+        assert!(normal.distance(Vec3::Y) < 1e-6, "{normal}");
+        let side = Cavity::from_mesh(
+            box_mesh(Vec3::ZERO, Vec3::ONE).0,
+            box_mesh(Vec3::ZERO, Vec3::ONE).1,
+            Opening::Faces(vec![2, 3]), // the +x quad
+        )
+        .expect("a box open at +x");
+        let (centre, normal) = side.opening_plane();
+        assert!(centre.distance(Vec3::new(1.0, 0.5, 0.5)) < 1e-6, "{centre}");
+        assert!(normal.distance(Vec3::X) < 1e-6, "{normal}");
+    }
 
     /// A box from `lo` to `hi`, written out by hand (independent of the primitives): corner `i`
     /// has x from bit 0, y from bit 1, z from bit 2; faces counter-clockwise from outside.

@@ -311,15 +311,10 @@ impl Boundary {
         }
     }
 
-    /// The plane through `c`'s rim (its centroid, and the rim loop's area normal).
+    /// The plane through `c`'s rim ([`Cavity::opening_plane`](crate::Cavity::opening_plane)).
     fn opening(c: ContainerId, obstacles: &Obstacles<'_>) -> Option<Self> {
         let container = obstacles.by_id.get(c)?;
-        let rim = container.cavity().rim();
-        let centroid = rim.iter().copied().sum::<Vec3>() / rim.len().max(1) as f32;
-        let turns = rim.iter().zip(rim.iter().cycle().skip(1));
-        let normal: Vec3 = turns
-            .map(|(&a, &b)| (a - centroid).cross(b - centroid))
-            .sum();
+        let (centroid, normal) = container.cavity().opening_plane();
         let pose = container.pose();
         Some(Self {
             point: pose.point_in_world(centroid),
@@ -327,7 +322,7 @@ impl Boundary {
         })
     }
 
-    /// How far `p` is on the normal's side (in units of the normal's length).
+    /// How far `p` is on the normal's side, m.
     fn height(&self, p: Vec3) -> f32 {
         (p - self.point).dot(self.normal)
     }
