@@ -33,6 +33,8 @@ pub enum PourkitRole {
     Droplets = 4,
     /// The dense particles, one mesh of small spheres.
     DenseParticles = 5,
+    /// A container's graduation marks, on its glass.
+    Marks = 6,
 }
 
 impl From<Role> for PourkitRole {
@@ -44,6 +46,7 @@ impl From<Role> for PourkitRole {
             Role::Stream => Self::Stream,
             Role::Droplets => Self::Droplets,
             Role::DenseParticles => Self::DenseParticles,
+            Role::Marks => Self::Marks,
         }
     }
 }
@@ -59,6 +62,7 @@ pub extern "C" fn pourkit_role_name(role: u32) -> *const c_char {
         3 => c"stream",
         4 => c"droplets",
         5 => c"dense_particles",
+        6 => c"marks",
         _ => c"unknown",
     };
     name.as_ptr()
@@ -169,6 +173,9 @@ pub unsafe extern "C" fn pourkit_scene_create(
                         cap_rings: p.cap_rings,
                     },
                     particle_radius: p.particle_radius,
+                    // Not in the C ABI yet: marks and the meniscus are drawn from Rust and Python.
+                    graduations: None,
+                    meniscus: None,
                 }
             }
         };
@@ -368,6 +375,7 @@ mod tests {
             Role::Stream,
             Role::Droplets,
             Role::DenseParticles,
+            Role::Marks,
         ] {
             // SAFETY: a static NUL-terminated string.
             let name = unsafe {

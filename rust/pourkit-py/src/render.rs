@@ -35,9 +35,10 @@ pub(crate) fn renderer_adapter(py: Python<'_>) -> Result<String> {
 }
 
 /// The world now, seen from `position` looking at `target`, as an (height, width, 4) uint8
-/// RGBA array (the image's Vec moved into numpy).
+/// RGBA array (the image's Vec moved into numpy); `graduations` (m³) draws each container's
+/// marks, `meniscus` water's meniscus on the held liquid (as `World.scene_meshes`).
 #[pyfunction]
-#[pyo3(signature = (world, position, target, fov_y_degrees, width, height, particle_size, background))]
+#[pyo3(signature = (world, position, target, fov_y_degrees, width, height, particle_size, background, graduations = None, meniscus = None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn render_image<'py>(
     py: Python<'py>,
@@ -49,6 +50,8 @@ pub(crate) fn render_image<'py>(
     height: &Bound<'py, PyAny>,
     particle_size: &Bound<'py, PyAny>,
     background: &Bound<'py, PyAny>,
+    graduations: Option<&Bound<'py, PyAny>>,
+    meniscus: Option<&Bound<'py, PyAny>>,
 ) -> Result<Bound<'py, PyArray3<u8>>> {
     let world = world
         .cast::<PyWorld>()
@@ -64,6 +67,8 @@ pub(crate) fn render_image<'py>(
             "particle_size must be finite and greater than 0, got {particle_size}"
         )));
     }
+    let graduations = args::opt_real(graduations, "graduations")?;
+    let meniscus = crate::world::meniscus_params(meniscus, None, None)?;
     let background = args::rgba(background, "background")?;
     pourkit::unit_interval("background", &background)?;
     if !(1..=8192).contains(&width) || !(1..=8192).contains(&height) {
@@ -98,9 +103,14 @@ pub(crate) fn render_image<'py>(
         width,
         height,
     };
+    let params = pourkit::SceneParams {
+        graduations,
+        meniscus,
+        ..pourkit_render::scene_params(&camera, particle_size)
+    };
     let meshes = {
         let state = world.lock(py)?;
-        pourkit_render::world_meshes(&state.world, &camera, particle_size)?
+        pourkit_render::world_meshes_with(&state.world, &params)?
     };
     let image = py.detach(|| {
         let refs: Vec<(&MeshBuffers, Material)> = meshes.iter().map(|(m, k)| (m, *k)).collect();

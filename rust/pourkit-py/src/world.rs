@@ -1062,24 +1062,80 @@ impl PyWorld {
 
     /// The liquid held by `container` as a closed mesh in world coordinates (empty when it is
     /// empty); its free surface is triangulated with edges about `surface_spacing` m, in
-    /// [1e-4, 10].
+    /// [1e-4, 10]. With ``meniscus=True`` the surface curves at the wall as a liquid of
+    /// ``capillary_length`` m (in [0, 0.01], water 2.73e-3) meeting it at ``contact_angle``
+    /// degrees (in [0, 180]; water 0, concave; mercury about 140, convex) does, by the
+    /// closed-form profile against a flat wall, its edges then no longer than half the capillary
+    /// length, and the mesh still holds the volume (the mean level moves to make room).
     #[pyo3(
-        signature = (container, surface_spacing = None),
-        text_signature = "($self, container, surface_spacing=0.005)"
+        signature = (container, surface_spacing = None, meniscus = None, capillary_length = None, contact_angle = None),
+        text_signature = "($self, container, surface_spacing=0.005, meniscus=False, capillary_length=0.00273, contact_angle=0.0)"
     )]
     fn liquid_mesh(
         &self,
         py: Python<'_>,
         container: &Bound<'_, PyAny>,
         surface_spacing: Opt<'_, '_>,
+        meniscus: Opt<'_, '_>,
+        capillary_length: Opt<'_, '_>,
+        contact_angle: Opt<'_, '_>,
     ) -> Result<PyMesh> {
         let id = self.container_id(container)?;
         let spacing = args::opt_real32(surface_spacing, "surface_spacing")?
             .unwrap_or(SceneParams::default().surface_spacing);
         pourkit::limits::SURFACE_SPACING.check32(spacing)?;
+        let meniscus = meniscus_params(meniscus, capillary_length, contact_angle)?;
         let state = self.lock(py)?;
         let c = state.world.container(id)?;
-        Ok(PyMesh(pourkit::meshing::container_liquid(c, spacing)))
+        Ok(PyMesh(pourkit::meshing::container_liquid_with(
+            c, spacing, meniscus,
+        )))
+    }
+
+    /// The graduation marks of `container` every ``every`` m³ (in [1e-9, 10]; at most 100,000
+    /// marks, else ``MemoryError``) as one closed mesh: a dark band ``width`` m tall on the
+    /// outer surface of a glass ``thickness`` m thick (as ``glass_mesh``'s) at each mark's
+    /// height, the heights of ``Cavity.graduations`` (exact for the shape); minor marks
+    /// ``length`` m long along the wall (every 5th 1.5 times, every 10th twice), centred where
+    /// the wall faces +z in the container's frame. World coordinates, or the container's own
+    /// frame with ``local=True``; ``color`` linear RGBA in [0, 1].
+    #[pyo3(
+        signature = (container, every, thickness = None, length = None, width = None, color = None, local = None),
+        text_signature = "($self, container, every, thickness=0.002, length=0.006, width=0.0006, color=(0.04, 0.04, 0.05, 1.0), local=False)"
+    )]
+    #[allow(clippy::too_many_arguments)]
+    fn graduation_mesh(
+        &self,
+        py: Python<'_>,
+        container: &Bound<'_, PyAny>,
+        every: &Bound<'_, PyAny>,
+        thickness: Opt<'_, '_>,
+        length: Opt<'_, '_>,
+        width: Opt<'_, '_>,
+        color: Opt<'_, '_>,
+        local: Opt<'_, '_>,
+    ) -> Result<PyMesh> {
+        let id = self.container_id(container)?;
+        let d = pourkit::meshing::MarkParams::default();
+        let params = pourkit::meshing::MarkParams {
+            every: args::real(every, "every")?,
+            glass_thickness: args::opt_real32(thickness, "thickness")?.unwrap_or(d.glass_thickness),
+            length: args::opt_real32(length, "length")?.unwrap_or(d.length),
+            width: args::opt_real32(width, "width")?.unwrap_or(d.width),
+            color: match color {
+                Some(c) => Vec4::from_array(args::rgba(c, "color")?),
+                None => d.color,
+            },
+        };
+        let local = args::opt_flag(local, "local")?.unwrap_or(false);
+        let state = self.lock(py)?;
+        let c = state.world.container(id)?;
+        let marks = pourkit::meshing::graduation_marks(c.cavity(), &params)?;
+        Ok(PyMesh(if local {
+            marks
+        } else {
+            marks.transformed(&c.pose())
+        }))
     }
 
     /// The glass of `container`: a closed wall `thickness` m (in [1e-5, 1]) thick around its cavity, in world
@@ -1124,8 +1180,10 @@ impl PyWorld {
     /// ``surface_spacing`` m), each segment's stream (``stream <id>``), the splash droplets
     /// (``droplets``) and the dense particles (``particles``, spheres of ``particle_radius``
     /// m); roles are ``ground``, ``glass``, ``held_liquid``, ``stream``, ``droplets``,
-    /// ``dense_particles``. ``ground``, ``glass`` and ``liquid`` say what to draw. World
-    /// coordinates; empty meshes are left out.
+    /// ``dense_particles`` and ``marks``. ``ground``, ``glass`` and ``liquid`` say what to
+    /// draw; ``graduations`` (m³) adds each container's marks (``<name> marks``, as
+    /// ``graduation_mesh``), ``meniscus`` the meniscus on the held liquid (as ``liquid_mesh``).
+    /// World coordinates; empty meshes are left out.
     #[pyo3(
         signature = (
             *,
@@ -1141,10 +1199,15 @@ impl PyWorld {
             rings_between = None,
             cap_rings = None,
             particle_radius = None,
+            graduations = None,
+            meniscus = None,
+            capillary_length = None,
+            contact_angle = None,
         ),
         text_signature = "($self, *, ground=True, glass=True, liquid=True, ground_centre=(0.0, 0.0), \
             ground_size=4.0, glass_thickness=0.002, glass_color=(0.85, 0.92, 1.0, 0.18), \
-            surface_spacing=0.005, sides=12, rings_between=4, cap_rings=3, particle_radius=0.00125)"
+            surface_spacing=0.005, sides=12, rings_between=4, cap_rings=3, particle_radius=0.00125, \
+            graduations=None, meniscus=False, capillary_length=0.00273, contact_angle=0.0)"
     )]
     #[allow(clippy::too_many_arguments)]
     fn scene_meshes(
@@ -1162,6 +1225,10 @@ impl PyWorld {
         rings_between: Opt<'_, '_>,
         cap_rings: Opt<'_, '_>,
         particle_radius: Opt<'_, '_>,
+        graduations: Opt<'_, '_>,
+        meniscus: Opt<'_, '_>,
+        capillary_length: Opt<'_, '_>,
+        contact_angle: Opt<'_, '_>,
     ) -> Result<Vec<(String, &'static str, PyMesh)>> {
         let d = SceneParams::default();
         let ground_centre = match ground_centre {
@@ -1192,6 +1259,8 @@ impl PyWorld {
             envelope: envelope_params(sides, rings_between, cap_rings)?,
             particle_radius: args::opt_real32(particle_radius, "particle_radius")?
                 .unwrap_or(d.particle_radius),
+            graduations: args::opt_real(graduations, "graduations")?,
+            meniscus: meniscus_params(meniscus, capillary_length, contact_angle)?,
         };
         let scene = self.read(py, |w| pourkit::scene::assemble(w, &params))??;
         Ok(scene
@@ -1635,6 +1704,25 @@ impl PyWorld {
             )
         })
     }
+}
+
+/// The meniscus keywords as the core's meniscus: `None` unless `meniscus` is true, water's
+/// capillary length and contact angle where left out; checked against their ranges.
+pub(crate) fn meniscus_params(
+    meniscus: Opt<'_, '_>,
+    capillary_length: Opt<'_, '_>,
+    contact_angle: Opt<'_, '_>,
+) -> Result<Option<pourkit::meshing::Meniscus>> {
+    let d = pourkit::meshing::Meniscus::default();
+    let shape = pourkit::meshing::Meniscus {
+        capillary_length: args::opt_real(capillary_length, "capillary_length")?
+            .unwrap_or(d.capillary_length),
+        contact_angle: args::opt_real(contact_angle, "contact_angle")?.unwrap_or(d.contact_angle),
+    };
+    shape.validate()?;
+    Ok(args::opt_flag(meniscus, "meniscus")?
+        .unwrap_or(false)
+        .then_some(shape))
 }
 
 /// The envelope's keywords as the core's parameters (each left out is the core's default).

@@ -47,5 +47,5 @@ pub use camera::{Camera, FAR, NEAR};
 pub use error::RenderError;
 pub use image::Image;
 pub use renderer::{Material, Renderer};
-pub use scene::{TABLE_COLOR, TAP_COLOR, material, scene_params, world_meshes};
+pub use scene::{TABLE_COLOR, TAP_COLOR, material, scene_params, world_meshes, world_meshes_with};
 pub use shadow::contact_shadow;

@@ -38,6 +38,7 @@ pub fn material(role: Role) -> Material {
         Role::Glass => Material::Glass,
         Role::HeldLiquid | Role::Stream | Role::Droplets => Material::Liquid,
         Role::DenseParticles => Material::Particles,
+        Role::Marks => Material::Solid,
     }
 }
 
@@ -72,7 +73,19 @@ pub fn world_meshes(
     camera: &Camera,
     particle_size: f32,
 ) -> Result<Vec<(MeshBuffers, Material)>, pourkit::PourError> {
-    let scene = assemble(world, &scene_params(camera, particle_size))?;
+    world_meshes_with(world, &scene_params(camera, particle_size))
+}
+
+/// [`world_meshes`] with the scene's parameters given: [`scene_params`] with changes (the
+/// graduation marks, the meniscus).
+///
+/// # Errors
+/// What [`assemble`] refuses.
+pub fn world_meshes_with(
+    world: &World,
+    params: &SceneParams,
+) -> Result<Vec<(MeshBuffers, Material)>, pourkit::PourError> {
+    let scene = assemble(world, params)?;
     let ground = world.ground_height();
     let shadows: Vec<MeshBuffers> = scene
         .iter()

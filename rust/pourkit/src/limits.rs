@@ -419,6 +419,16 @@ pub const GLASS_THICKNESS: Range = Range {
     keywords: "`thickness` (`glass_mesh`), `glass_thickness` (`scene_meshes`)",
     ..range("thickness", (1e-5, 1.0), "m", "a film to a 1 m wall")
 };
+/// Length and line width of a graduation mark.
+pub const MARK_SIZE: Range = Range {
+    keywords: "`length`, `width` (`graduation_mesh`)",
+    ..range(
+        "length",
+        (1e-5, 1.0),
+        "m",
+        "a hairline to a 1 m tank's marks",
+    )
+};
 /// Radius of a dense particle's sphere, and side of its billboard.
 pub const PARTICLE_SIZE: Range = Range {
     keywords: "`radius` (`dense_particle_spheres`), `size` (`dense_particle_billboards`), `particle_radius`",
@@ -508,6 +518,7 @@ pub const RANGES: &[Range] = &[
     ENVELOPE_RINGS,
     SURFACE_SPACING,
     GLASS_THICKNESS,
+    MARK_SIZE,
     PARTICLE_SIZE,
     SUBDIVISIONS,
     GROUND_SIZE,

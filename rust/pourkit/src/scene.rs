@@ -12,7 +12,7 @@ use crate::error::{self, PourError};
 use crate::handles::SegmentId;
 use crate::limits::{self, mesh_vertices};
 use crate::mesh::MeshBuffers;
-use crate::meshing::{container_liquid, glass};
+use crate::meshing::{MarkParams, Meniscus, container_liquid_with, glass, graduation_marks};
 use crate::world::World;
 
 /// How a mesh of the scene is drawn.
@@ -30,6 +30,8 @@ pub enum Role {
     Droplets,
     /// The dense particles of the baseline model, one mesh of small spheres.
     DenseParticles,
+    /// A container's graduation marks, on its glass: opaque and dark.
+    Marks,
 }
 
 impl Role {
@@ -43,6 +45,7 @@ impl Role {
             Role::Stream => "stream",
             Role::Droplets => "droplets",
             Role::DenseParticles => "dense_particles",
+            Role::Marks => "marks",
         }
     }
 }
@@ -50,8 +53,8 @@ impl Role {
 /// One mesh of the scene: its node name, how it is drawn and its buffers (world coordinates).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SceneMesh {
-    /// Unique within the scene: `ground`, `<container> glass`, `<container> liquid`,
-    /// `stream <segment id>`, `droplets`, `particles`.
+    /// Unique within the scene: `ground`, `<container> glass`, `<container> marks`,
+    /// `<container> liquid`, `stream <segment id>`, `droplets`, `particles`.
     pub name: String,
     /// How it is drawn.
     pub role: Role,
@@ -84,6 +87,12 @@ pub struct SceneParams {
     pub envelope: EnvelopeParams,
     /// Radius of each dense particle's sphere, m (> 0). Default 0.00125.
     pub particle_radius: f32,
+    /// Draw each container's graduation marks every this many m³ ([`graduation_marks`] on a
+    /// glass of `glass_thickness`, the rest [`MarkParams`]' defaults). Default `None`.
+    pub graduations: Option<f64>,
+    /// Draw the meniscus at the wall of the held liquid ([`container_liquid_with`]). Default
+    /// `None`: the surface flat to the wall.
+    pub meniscus: Option<Meniscus>,
 }
 
 impl Default for SceneParams {
@@ -100,6 +109,8 @@ impl Default for SceneParams {
             surface_spacing: 0.005,
             envelope: EnvelopeParams::default(),
             particle_radius: 0.00125,
+            graduations: None,
+            meniscus: None,
         }
     }
 }
@@ -108,8 +119,9 @@ impl SceneParams {
     /// Checks every field.
     ///
     /// # Errors
-    /// A non-finite centre; a size, thickness, spacing or radius not finite or outside its
-    /// [`limits`]; a colour outside [0, 1]; what [`EnvelopeParams::validate`] refuses.
+    /// A non-finite centre; a size, thickness, spacing, radius or graduation not finite or
+    /// outside its [`limits`]; a colour outside [0, 1]; what [`Meniscus::validate`] and
+    /// [`EnvelopeParams::validate`] refuse.
     pub fn validate(&self) -> Result<(), PourError> {
         error::finite_vec("ground_centre", &self.ground_centre.to_array())?;
         limits::GROUND_SIZE.check32(self.ground_size)?;
@@ -120,17 +132,25 @@ impl SceneParams {
         limits::SURFACE_SPACING.check32(self.surface_spacing)?;
         let radius = self.particle_radius;
         limits::PARTICLE_SIZE.check32_as("particle_radius", radius)?;
+        if let Some(every) = self.graduations {
+            limits::GRADUATION.check_as("graduations", every)?;
+        }
+        if let Some(meniscus) = self.meniscus {
+            meniscus.validate()?;
+        }
         self.envelope.validate()
     }
 }
 
-/// The scene of `world` now: the ground, then for each container its glass and its liquid,
+/// The scene of `world` now: the ground, then for each container its glass, its graduation
+/// marks (when asked) and its liquid,
 /// then each segment's stream, the droplets and the dense particles. Empty meshes (an empty
 /// cup, no particles) are left out.
 ///
 /// # Errors
 /// What [`SceneParams::validate`] refuses; `TooLarge` when the streams, the droplets or the
-/// dense particles would take more than [`limits::MAX_MESH_VERTICES`] vertices.
+/// dense particles would take more than [`limits::MAX_MESH_VERTICES`] vertices, or the marks
+/// more than [`MAX_MARKS`](crate::container::MAX_MARKS) a container.
 pub fn assemble(world: &World, params: &SceneParams) -> Result<Vec<SceneMesh>, PourError> {
     params.validate()?;
     if params.liquid {
@@ -164,8 +184,22 @@ pub fn assemble(world: &World, params: &SceneParams) -> Result<Vec<SceneMesh>, P
                 wall.transformed(&container.pose()),
             );
         }
+        if let Some(every) = params.graduations {
+            let marks = MarkParams {
+                every,
+                glass_thickness: params.glass_thickness,
+                ..MarkParams::default()
+            };
+            let mesh = graduation_marks(container.cavity(), &marks)?;
+            push(
+                format!("{name} marks"),
+                Role::Marks,
+                mesh.transformed(&container.pose()),
+            );
+        }
         if params.liquid {
-            let body = container_liquid(container, params.surface_spacing);
+            let spacing = params.surface_spacing;
+            let body = container_liquid_with(container, spacing, params.meniscus);
             push(format!("{name} liquid"), Role::HeldLiquid, body);
         }
     }

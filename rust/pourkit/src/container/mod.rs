@@ -35,7 +35,9 @@ mod section;
 pub mod slosh;
 pub mod surface;
 
-pub use body::{Container, ContainerParams, MAX_MARKS, WATER_CAPILLARY_LENGTH};
+pub use body::{
+    Container, ContainerParams, MAX_MARKS, WATER_CAPILLARY_LENGTH, meniscus_height, meniscus_slope,
+};
 pub use cavity::{Cavity, Opening, Solid};
 pub use hole::{Hole, MAX_HOLES};
 pub use level::Level;

@@ -9,6 +9,7 @@ use glam::Vec4;
 
 use super::liquid::*;
 use super::loops::*;
+use super::meniscus::Meniscus;
 use super::normals::*;
 use super::planar::*;
 use crate::container::cavity::{Solid, Vec64, Widen};
@@ -46,6 +47,8 @@ pub(super) struct Clip<'a> {
     pub(super) cuts: IndexMap<(u32, u32), u32>,
     /// The swirl's bend of the surface, if any.
     pub(super) bend: Option<Bend>,
+    /// The meniscus drawn at the wall, if any.
+    pub(super) meniscus: Option<Meniscus>,
 }
 
 /// A [`Paraboloid`] in f64: the surface is `n̂ · x = offset + rise(x)`.
@@ -131,6 +134,7 @@ impl<'a> Clip<'a> {
             of_point: vec![NONE; solid.points.len()],
             cuts: IndexMap::default(),
             bend: None,
+            meniscus: None,
         }
     }
 
@@ -278,14 +282,18 @@ impl<'a> Clip<'a> {
             *s = self.bend.map_or(up, |b| b.normal_at(self.points[i]));
         }
         walls.extend(surface);
+        if let Some(meniscus) = self.meniscus {
+            self.lift_meniscus(&meniscus, &loop_edges, interior_start, &mut sums);
+        }
         let normals = unit_normals(&sums, up);
         let (mut volume, mut shifted) = (f64::NAN, true);
-        if let (Some(bend), Some(target)) = (self.bend, target) {
+        let along = self.bend.map(|b| b.unit).or(self.meniscus.map(|_| up));
+        if let (Some(unit), Some(target)) = (along, target) {
             let moved: Vec<bool> = (0..self.points.len())
                 .map(|i| i >= interior_start || self.on_plane[i])
                 .collect();
             let shift;
-            (volume, shift) = shift_to_volume(&mut self.points, &walls, &moved, bend.unit, target);
+            (volume, shift) = shift_to_volume(&mut self.points, &walls, &moved, unit, target);
             shifted = shift.is_some();
             for (exact, moved) in self.exact.iter_mut().zip(&moved) {
                 *exact &= !moved;

@@ -9,6 +9,7 @@ use std::hash::{BuildHasherDefault, Hasher};
 use glam::{Vec3, Vec4};
 
 use super::clip::*;
+use super::meniscus::Meniscus;
 use super::normals::*;
 use crate::container::Container;
 use crate::container::cavity::{Solid, Vec64, Widen, narrow, plane_normal};
@@ -157,9 +158,47 @@ pub fn liquid_under(
 /// ```
 #[must_use]
 pub fn container_liquid(container: &Container, surface_spacing: f32) -> MeshBuffers {
+    container_liquid_with(container, surface_spacing, None)
+}
+
+/// [`container_liquid`] with a [`Meniscus`] drawn at the wall (see
+/// [`meniscus`](super::meniscus)): the surface no coarser than [`Meniscus::spacing`], lifted by
+/// the meniscus's closed form near the wall and moved along its normal so the mesh still
+/// encloses the held volume. `None` draws [`container_liquid`]'s mesh, bit for bit. The
+/// meniscus is not checked here ([`Meniscus::validate`]).
+///
+/// ```
+/// use std::sync::Arc;
+/// use pourkit::meshing::{Meniscus, container_liquid_with};
+/// use pourkit::{Cavity, ContainerParams, World, WorldParams};
+/// let mut world = World::new(WorldParams::default())?;
+/// let mut params = ContainerParams::new(Arc::new(Cavity::cup(0.0125, 0.2, 64)?));
+/// params.volume = 50e-6;
+/// let id = world.add_container(params)?;
+/// let body = container_liquid_with(world.container(id)?, 0.005, Some(Meniscus::default()));
+/// assert!((body.enclosed_volume() - 50e-6).abs() < 1e-6 * 50e-6);
+/// # Ok::<(), pourkit::PourError>(())
+/// ```
+#[must_use]
+pub fn container_liquid_with(
+    container: &Container,
+    surface_spacing: f32,
+    meniscus: Option<Meniscus>,
+) -> MeshBuffers {
     let body = container.body_color();
     let surface = container.surface();
-    let mut mesh = liquid_under(container.cavity().solid(), &surface, body, surface_spacing);
+    let solid = container.cavity().solid();
+    let (normal, offset) = (surface.normal, surface.offset);
+    let mut mesh = body_with(
+        solid,
+        normal,
+        offset,
+        surface.swirl,
+        meniscus,
+        body,
+        surface_spacing,
+    )
+    .mesh;
     // Colour spread: the fresh liquid shows about where it came in.
     let plane = (surface.normal, surface.offset);
     container
@@ -187,6 +226,20 @@ pub(super) fn body(
     color: Vec4,
     surface_spacing: f32,
 ) -> Body {
+    body_with(solid, up, offset, bend, None, color, surface_spacing)
+}
+
+/// [`body`] with the meniscus drawn at the wall, if any (its surface no coarser than
+/// [`Meniscus::spacing`]).
+pub(super) fn body_with(
+    solid: &Solid,
+    up: Vec3,
+    offset: f64,
+    bend: Option<Paraboloid>,
+    meniscus: Option<Meniscus>,
+    color: Vec4,
+    surface_spacing: f32,
+) -> Body {
     let (low, high) = solid.extent(up);
     if offset.is_nan() {
         Body::default()
@@ -196,7 +249,11 @@ pub(super) fn body(
     } else if offset <= low {
         Body::default()
     } else {
-        let spacing = spacing(solid, surface_spacing);
+        let mut at = spacing(solid, surface_spacing);
+        if let Some(m) = meniscus.filter(|m| m.capillary_length > 0.0) {
+            at = at.min(m.spacing()).max(spacing(solid, f32::MIN_POSITIVE));
+        }
+        let spacing = at;
         let normal = plane_normal(up);
         let bend = bend
             .filter(|_| spacing.is_finite())
@@ -204,9 +261,15 @@ pub(super) fn body(
         let clip = |offset: f64| {
             let mut clip = Clip::new(solid, normal, offset, spacing);
             clip.bend = bend;
+            clip.meniscus = meniscus;
             clip
         };
-        let flat = |clip: Clip<'_>| clip.build(color, None).0;
+        let target = if bend.is_some() || meniscus.is_some() {
+            solid.volume_below(up, offset)
+        } else {
+            f64::NAN
+        };
+        let flat = |clip: Clip<'_>| clip.build(color, meniscus.map(|_| target)).0;
         let Some(b) = bend else {
             return flat(clip(offset));
         };
@@ -214,7 +277,6 @@ pub(super) fn body(
         // that volume to 1 % of its dip (a secant on the offset, from the section's area), then
         // its vertices moved the last bit. Where no bent surface is left to move (it passes
         // over the solid between its vertices) or it will not settle, it is drawn flat.
-        let target = solid.volume_below(up, offset);
         let area = solid.section_area(up, offset);
         let settled = 0.01 * b.half_curvature * b.mean_square_radius * normal.length();
         // A surface dipping to the floor or climbing past the top can need its plane that far

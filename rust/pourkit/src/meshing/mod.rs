@@ -53,7 +53,8 @@
 //! (bisection), on the surface in its plane ([`planar`], with the 2-D [`predicates`]);
 //! [`normals`]; [`liquid`] puts the body together; [`glass`] is the wall around a cavity. The
 //! mesher reads a container (its cavity's solid and its surface), never the world.
-//! [`nozzle`] is the tap itself, as drawn.
+//! [`nozzle`] is the tap itself, as drawn; [`marks`] the graduation marks on the glass;
+//! [`meniscus`] the liquid's meniscus at the wall, drawn on the held body when asked.
 
 mod clip;
 mod ear_clip;
@@ -61,6 +62,8 @@ pub mod glass;
 mod lawson;
 pub mod liquid;
 mod loops;
+pub mod marks;
+pub mod meniscus;
 mod normals;
 pub mod nozzle;
 mod planar;
@@ -68,5 +71,7 @@ mod predicates;
 mod refine;
 
 pub use glass::glass;
-pub use liquid::{container_liquid, liquid_body, liquid_under};
+pub use liquid::{container_liquid, container_liquid_with, liquid_body, liquid_under};
+pub use marks::{MarkParams, graduation_marks};
+pub use meniscus::Meniscus;
 pub use nozzle::tap_nozzle;

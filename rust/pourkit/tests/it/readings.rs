@@ -5,7 +5,9 @@
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use pourkit::container::WATER_CAPILLARY_LENGTH;
+use pourkit::container::{WATER_CAPILLARY_LENGTH, meniscus_height};
+use pourkit::meshing::marks::{MARK_DEPTH, MARK_GAP, MarkParams, graduation_marks};
+use pourkit::meshing::{Meniscus, container_liquid_with};
 use pourkit::{Cavity, ContainerParams, PourError, World, WorldParams};
 
 #[test]
@@ -144,5 +146,221 @@ fn mercury_reads_above_its_volume_and_bad_arguments_are_refused() {
     assert!(matches!(
         c.reading(f64::NAN, 0.0),
         Err(PourError::NotFinite { .. })
+    ));
+}
+
+/// The drawn marks of `cavity` every `every` m³, grouped: each sample of a mark is four
+/// vertices (the band's cross-section), whose mean height is the mark's. Returns, per sample,
+/// (mean height, each vertex's horizontal distance from the axis, m).
+fn drawn_marks(cavity: &Cavity, every: f64) -> (pourkit::MeshBuffers, Vec<(f64, [f64; 4])>) {
+    let params = MarkParams {
+        every,
+        ..MarkParams::default()
+    };
+    let mesh = graduation_marks(cavity, &params).expect("marks");
+    assert!(mesh.is_closed() && mesh.enclosed_volume() > 0.0);
+    let samples = mesh
+        .positions
+        .chunks(4)
+        .map(|q| {
+            let mean = q.iter().map(|p| f64::from(p.y)).sum::<f64>() / 4.0;
+            let radius = |k: usize| f64::from(q[k].x).hypot(f64::from(q[k].z));
+            (mean, [radius(0), radius(1), radius(2), radius(3)])
+        })
+        .collect();
+    (mesh, samples)
+}
+
+/// Checks that the marks' heights are `closed_form` of their volumes, one mark drawn per
+/// multiple of `every` up to `top` (m: the outer surface's top; none above it), and that each vertex is `off` the outer wall at its height by a distance
+/// in `range` (m). Returns how many marks.
+fn check_marks(
+    name: &str,
+    cavity: &Cavity,
+    every: f64,
+    closed_form: &dyn Fn(f64) -> f64,
+    off: &dyn Fn(f64, f64) -> f64,
+    range: (f64, f64),
+    top: f64,
+) -> usize {
+    let (_, samples) = drawn_marks(cavity, every);
+    let count = (cavity.volume() / every).floor() as usize;
+    let want: Vec<f64> = (1..=count).map(|k| closed_form(k as f64 * every)).collect();
+    let mut seen = vec![0usize; count];
+    for (height, radii) in &samples {
+        let k = want
+            .iter()
+            .enumerate()
+            .min_by(|a, b| (a.1 - height).abs().total_cmp(&(b.1 - height).abs()))
+            .map(|(k, _)| k)
+            .expect("marks");
+        // The closed form's height, to the f32 of the vertices and the solver's 1e-13.
+        assert!(
+            (want[k] - height).abs() < 1e-6,
+            "{name}: {height} vs {}",
+            want[k]
+        );
+        seen[k] += 1;
+        for r in radii {
+            let d = off(*r, *height);
+            assert!(
+                d > range.0 && d < range.1,
+                "{name}: {d} off the glass at {height}"
+            );
+        }
+    }
+    for (k, height) in want.iter().enumerate() {
+        // Every mark is drawn where the glass's outer surface is (a cone's rim moves in by the
+        // thickness along the wall's normal, so its outer surface ends lower).
+        let drawn = seen[k] >= 2;
+        assert_eq!(
+            drawn,
+            *height < top,
+            "{name}: mark {k} of {count} at {height}, top {top}"
+        );
+    }
+    eprintln!(
+        "{name}: {count} marks, {} samples, each at its closed-form height",
+        samples.len()
+    );
+    count
+}
+
+#[test]
+fn drawn_marks_are_at_closed_form_heights_on_the_glass() {
+    let defaults = MarkParams::default();
+    let (t, w) = (
+        f64::from(defaults.glass_thickness),
+        f64::from(defaults.width),
+    );
+    let n = 64u32;
+    let half = PI / f64::from(n);
+    // The primitives' polygons are scaled to the circle's area: circumradius r·s.
+    let scale = (2.0 * PI / (f64::from(n) * (2.0 * PI / f64::from(n)).sin())).sqrt();
+    // A measuring cylinder, 100 mL every 1 mL: h = V / (π r²).
+    let r = f64::from(0.0125_f32);
+    let cylinder = Cavity::cup(r as f32, 0.22, n).expect("cylinder");
+    let outer = r * scale * half.cos() + t;
+    let marks = check_marks(
+        "cylinder",
+        &cylinder,
+        1e-6,
+        &|v| v / (PI * r * r),
+        &|radius, _| radius - outer,
+        // Outside the outer facets by the gap, no further than a corner of the polygon plus the
+        // band's depth.
+        (
+            MARK_GAP * w - 1e-6,
+            outer / half.cos() - outer + (MARK_GAP + MARK_DEPTH) * w + 1e-6,
+        ),
+        f64::from(0.22_f32),
+    );
+    assert_eq!(marks, 107);
+    // Cones, a point down and a frustum: V(h) = π((r₀ + k h)³ − r₀³) / (3k), k = (r₁ − r₀)/H,
+    // so h = ((3kV/π + r₀³)^⅓ − r₀)/k.
+    for (bottom, top, height) in [(0.0_f32, 0.04_f32, 0.1_f32), (0.02, 0.05, 0.12)] {
+        let cone = Cavity::cone(bottom, top, height, n).expect("cone");
+        let (r0, r1, h) = (f64::from(bottom), f64::from(top), f64::from(height));
+        let k = (r1 - r0) / h;
+        let slope = k.atan();
+        // The outer facets: the inner ones' apothem offset by t / cos α horizontally.
+        let outer = move |y: f64| (r0 + k * y) * scale * half.cos() + t / slope.cos();
+        check_marks(
+            &format!("cone {bottom}–{top}"),
+            &cone,
+            10e-6,
+            &|v| ((3.0 * k * v / PI + r0.powi(3)).cbrt() - r0) / k,
+            &|radius, y| radius - outer(y),
+            (
+                MARK_GAP * w - 1e-6,
+                outer(h) / half.cos() - outer(h) + (MARK_GAP + 0.5 * k + MARK_DEPTH) * w + 1e-6,
+            ),
+            h - t * slope.sin(),
+        );
+    }
+    // Bad input is refused, naming the argument.
+    let bad = MarkParams {
+        width: 0.0,
+        ..MarkParams::default()
+    };
+    let err = graduation_marks(&cylinder, &bad).expect_err("refused");
+    assert!(err.to_string().starts_with("width"), "{err}");
+}
+
+#[test]
+fn the_drawn_meniscus_keeps_the_volume_and_its_closed_form_rise() {
+    let l = WATER_CAPILLARY_LENGTH;
+    for (radius, contact_angle) in [(0.0125_f32, 0.0), (0.04, 0.0), (0.04, 140.0)] {
+        let cavity = Arc::new(Cavity::cup(radius, 0.2, 256).expect("cup"));
+        for fill in [0.1, 0.5, 0.9] {
+            let mut world = World::new(WorldParams::default()).expect("world");
+            let volume = fill * cavity.volume();
+            let cup = world
+                .add_container(ContainerParams {
+                    volume,
+                    ..ContainerParams::new(cavity.clone())
+                })
+                .expect("cup");
+            let c = world.container(cup).expect("cup");
+            let meniscus = Meniscus {
+                capillary_length: l,
+                contact_angle,
+            };
+            let mesh = container_liquid_with(c, 0.005, Some(meniscus));
+            assert!(mesh.is_closed());
+            // The volume held, to the rounding of the vertices to f32.
+            let error = (mesh.enclosed_volume() - volume).abs() / volume;
+            assert!(error < 1e-6, "R {radius}, {fill}: {error}");
+            // The contact line stands the closed form's rise above the middle (less the
+            // profile's tail there) and the middle sits where the reading's mark is.
+            let theta = contact_angle.to_radians();
+            let r = f64::from(radius);
+            let wall_rise = meniscus_height(0.0, l, theta) - meniscus_height(r, l, theta);
+            let read = c.reading(l, contact_angle).expect("reading");
+            let mark = cavity
+                .solid()
+                .level_for_volume(pourkit::glam::Vec3::Y, read)
+                .offset;
+            // The surface's vertices: everything above half the mark's height (not the floor).
+            let surface: Vec<_> = mesh
+                .positions
+                .iter()
+                .filter(|p| f64::from(p.y) > 0.5 * mark)
+                .collect();
+            let heights = surface.iter().map(|p| f64::from(p.y));
+            let (low, high) = heights.fold((f64::MAX, f64::MIN), |(a, b), y| (a.min(y), b.max(y)));
+            let wall = if contact_angle < 90.0 { high } else { low };
+            let middle = surface
+                .iter()
+                .filter(|p| p.x.hypot(p.z) < 0.3 * radius)
+                .map(|p| f64::from(p.y))
+                .fold(f64::MAX, f64::min);
+            let rise = wall - middle;
+            eprintln!(
+                "R = {:.1} mm, θ = {contact_angle}°, {:.0} % full: volume off by {error:.1e}, \
+                 rise {:.3} mm (closed form {:.3}), middle {:+.3} mm from the reading's mark",
+                r * 1e3,
+                fill * 100.0,
+                rise * 1e3,
+                wall_rise * 1e3,
+                (middle - mark) * 1e3
+            );
+            assert!(
+                (rise - wall_rise).abs() < 0.02 * wall_rise.abs(),
+                "{rise} vs {wall_rise}"
+            );
+            // The flat-wall profile laid around a round wall holds less than the reading's
+            // `P l_c² cos θ` (by about l_c/R), so the middle stands that much above the mark.
+            assert!((middle - mark).abs() < 0.15e-3, "{middle} vs {mark}");
+        }
+    }
+    assert_eq!(Meniscus::default().validate(), Ok(()));
+    let wrong = Meniscus {
+        contact_angle: 190.0,
+        ..Meniscus::default()
+    };
+    assert!(matches!(
+        wrong.validate(),
+        Err(PourError::OutOfRange { .. })
     ));
 }

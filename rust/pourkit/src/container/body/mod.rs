@@ -28,7 +28,7 @@ mod pour;
 mod reading;
 mod saved;
 
-pub use reading::{MAX_MARKS, WATER_CAPILLARY_LENGTH};
+pub use reading::{MAX_MARKS, WATER_CAPILLARY_LENGTH, meniscus_height, meniscus_slope};
 
 /// Liquid leaving a lip starts this far outside the rim, m, so its first path does not start on
 /// the container's own surface.

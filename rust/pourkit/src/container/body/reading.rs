@@ -12,6 +12,14 @@
 //! volume less `P l_c² cos θ`, `P` the contact line's length (the surface's perimeter). In a
 //! round container of radius `R` the wall's curvature adds a correction that shrinks with
 //! `l_c/R`; `tests/it/readings.rs` measures it against the exact axisymmetric meniscus.
+//!
+//! The meniscus's shape against a flat vertical wall, which the held-liquid mesher draws
+//! ([`meniscus_height`]), is the closed form of the same problem: the surface's height `z` at
+//! distance `x` from the wall solves `z'' / (1 + z'²)^(3/2) = z / l_c²`, whose first integral
+//! `1 − 1/√(1 + z'²) = z²/(2 l_c²)` gives the rise at the wall, `h = l_c √(2 (1 − sin θ))`, and
+//! whose second gives `x / l_c = F(z/l_c) − F(h/l_c)`, `F(y) = arcosh(2/y) − √(4 − y²)` (de
+//! Gennes et al., §2.1; Landau & Lifshitz, *Fluid Mechanics*, §61). Its area over the flat
+//! level, `∫ z dx = l_c² cos θ`, is the meniscus that [`Container::reading`] takes off.
 
 use glam::Vec3;
 
@@ -23,6 +31,57 @@ use crate::limits;
 /// Water's capillary length at 20 °C, m: `√(γ/(ρ g))` with γ = 0.0728 N/m, ρ = 998 kg/m³,
 /// g = 9.81 m/s².
 pub const WATER_CAPILLARY_LENGTH: f64 = 2.73e-3;
+/// The meniscus's height over the flat level, m, at `distance` m (≥ 0) from a flat vertical
+/// wall that the liquid meets at `contact_angle` radians (0 wets fully; over π/2 the meniscus
+/// dips: the same curve upside down), for `capillary_length` m: the closed form in the module's
+/// notes, inverted by bisection on `ln z` to the last bits. At the wall it is the rise
+/// `±l_c √(2 (1 − sin θ))`; it decays about as `e^(−x/l_c)`. Zero for a zero capillary length,
+/// a right angle, or a non-finite argument.
+///
+/// ```
+/// use pourkit::container::meniscus_height;
+/// let l = 2.73e-3;
+/// let rise = meniscus_height(0.0, l, 0.0);
+/// assert!((rise - l * 2f64.sqrt()).abs() < 1e-15);
+/// assert!(meniscus_height(3.0 * l, l, 0.0) < 0.1 * rise);
+/// assert_eq!(meniscus_height(0.0, l, std::f64::consts::PI), -rise);
+/// ```
+#[must_use]
+pub fn meniscus_height(distance: f64, capillary_length: f64, contact_angle: f64) -> f64 {
+    let (l, x) = (capillary_length, distance.max(0.0));
+    let theta = contact_angle.min(std::f64::consts::PI - contact_angle);
+    let wall = (2.0 * (1.0 - theta.sin())).max(0.0).sqrt();
+    if !(l > 0.0 && wall > 0.0 && l.is_finite() && x.is_finite()) {
+        return 0.0;
+    }
+    let sign = contact_angle.cos().signum();
+    if x == 0.0 {
+        return sign * l * wall;
+    }
+    let f = |y: f64| (2.0 / y).acosh() - (4.0 - y * y).max(0.0).sqrt();
+    let (at_wall, x) = (f(wall), x / l);
+    // F decreases in y: bisect ln y between the wall's and 200 e-folds below it.
+    let (mut low, mut high) = (wall.ln() - 200.0, wall.ln());
+    for _ in 0..64 {
+        let mid = 0.5 * (low + high);
+        if f(mid.exp()) - at_wall > x {
+            low = mid;
+        } else {
+            high = mid;
+        }
+    }
+    sign * l * (0.5 * (low + high)).exp()
+}
+
+/// The meniscus's slope `dz/dx` where its height is `height` m (from [`meniscus_height`]),
+/// away from the wall: `−z √(4 l_c² − z²) / (2 l_c² − z²)` (the first integral).
+#[must_use]
+pub fn meniscus_slope(height: f64, capillary_length: f64) -> f64 {
+    let (z, l2) = (height, capillary_length * capillary_length);
+    let slope = -z * (4.0 * l2 - z * z).max(0.0).sqrt() / (2.0 * l2 - z * z);
+    if slope.is_finite() { slope } else { 0.0 }
+}
+
 /// Most graduation marks one call makes.
 pub const MAX_MARKS: u64 = 100_000;
 
@@ -89,5 +148,50 @@ impl Container {
         };
         let meniscus = section.perimeter * l * l * theta.cos();
         Ok((volume - meniscus).clamp(0.0, self.cavity.volume()))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_meniscus_profile_holds_what_the_force_balance_says() {
+        // ∫ z dx over the profile is l_c² cos θ (the vertical force balance, the reading's
+        // correction): the inverted closed form, integrated by Simpson's rule to 40 l_c.
+        let l = WATER_CAPILLARY_LENGTH;
+        for degrees in [0.0_f64, 20.0, 60.0, 89.0, 120.0, 140.0, 180.0] {
+            let theta = degrees.to_radians();
+            let n = 40_000;
+            let dx = 40.0 * l / f64::from(n);
+            let area: f64 = (0..=n)
+                .map(|i| {
+                    let w = if i == 0 || i == n {
+                        1.0
+                    } else if i % 2 == 1 {
+                        4.0
+                    } else {
+                        2.0
+                    };
+                    w * meniscus_height(f64::from(i) * dx, l, theta)
+                })
+                .sum::<f64>()
+                * dx
+                / 3.0;
+            let want = l * l * theta.cos();
+            // (Simpson is slow where the wall meets the surface upright, at θ = 0.)
+            assert!(
+                (area - want).abs() < 1e-5 * l * l,
+                "{degrees}°: {area} vs {want}"
+            );
+            // And the slope is the derivative of the height.
+            let (x, h) = (0.7 * l, 1e-7);
+            let z = meniscus_height(x, l, theta);
+            let numeric =
+                (meniscus_height(x + h, l, theta) - meniscus_height(x - h, l, theta)) / (2.0 * h);
+            assert!((meniscus_slope(z, l) - numeric).abs() < 1e-5, "{degrees}°");
+        }
+        assert_eq!(meniscus_height(0.0, 0.0, 0.0), 0.0);
+        assert_eq!(meniscus_height(1e-3, l, f64::NAN), 0.0);
     }
 }
