@@ -41,8 +41,11 @@ def render_image(
     height: int,
     particle_size: float,
     background: _Rgba,
+    graduations: float | None = None,
+    meniscus: bool = False,
 ) -> NDArray[np.uint8]:
-    """The world now as an (height, width, 4) RGBA8 image; see pourkit.render."""
+    """The world now as an (height, width, 4) RGBA8 image; ``graduations`` (m³) draws each
+    container's marks, ``meniscus`` water's meniscus on the held liquid; see pourkit.render."""
 
 _Vec3 = tuple[float, float, float] | list[float] | NDArray[np.floating]
 _Rgba = tuple[float, float, float, float] | list[float] | NDArray[np.floating]
@@ -57,7 +60,7 @@ class UnitWarning(UserWarning):
     """A value that is allowed but so unusual it is likely a unit mistake (mL/s given as m³/s,
     cm as m, a scalar-first quaternion). Silence with
     ``warnings.filterwarnings('ignore', category=pourkit.UnitWarning)``."""
-_Role = Literal["ground", "glass", "held_liquid", "stream", "droplets", "dense_particles"]
+_Role = Literal["ground", "glass", "held_liquid", "stream", "droplets", "dense_particles", "marks"]
 _Array = NDArray[np.floating] | NDArray[np.integer] | list[list[float]] | list[list[int]]
 
 @final
@@ -648,8 +651,35 @@ class World:
         raises ``MemoryError``."""
     def droplet_mesh(self, sides: int = 12, cap_rings: int = 3) -> Mesh:
         """Every splash droplet as one mesh: each a closed round drop of its volume."""
-    def liquid_mesh(self, container: ContainerId, surface_spacing: float = 0.005) -> Mesh:
-        """The held liquid as a closed mesh, world coordinates; ``surface_spacing`` in [1e-4, 10] m."""
+    def liquid_mesh(
+        self,
+        container: ContainerId,
+        surface_spacing: float = 0.005,
+        meniscus: bool = False,
+        capillary_length: float = 0.00273,
+        contact_angle: float = 0.0,
+    ) -> Mesh:
+        """The held liquid as a closed mesh, world coordinates; ``surface_spacing`` in [1e-4, 10] m.
+        With ``meniscus=True`` the surface curves at the wall by the closed-form meniscus of a
+        liquid of ``capillary_length`` m (in [0, 0.01]) meeting it at ``contact_angle`` degrees
+        (in [0, 180]: water 0, concave; mercury about 140, convex), its edges no longer than half
+        the capillary length, and the mesh still holds the volume."""
+    def graduation_mesh(
+        self,
+        container: ContainerId,
+        every: float,
+        thickness: float = 0.002,
+        length: float = 0.006,
+        width: float = 0.0006,
+        color: _Rgba = ...,
+        local: bool = False,
+    ) -> Mesh:
+        """The graduation marks every ``every`` m³ (in [1e-9, 10]; at most 100,000) as one closed
+        mesh: a dark band ``width`` m tall on the outer surface of a glass ``thickness`` m thick at
+        each of ``Cavity.graduations``' heights, minor marks ``length`` m long (every 5th 1.5
+        times, every 10th twice), centred where the wall faces +z in the container's frame.
+        World coordinates, or the container's own with ``local=True``; ``length`` and ``width``
+        in [1e-5, 1] m."""
     def glass_mesh(
         self, container: ContainerId, thickness: float = 0.002, color: _Rgba = ..., local: bool = False
     ) -> Mesh:
@@ -670,13 +700,19 @@ class World:
         rings_between: int = 4,
         cap_rings: int = 3,
         particle_radius: float = 0.00125,
+        graduations: float | None = None,
+        meniscus: bool = False,
+        capillary_length: float = 0.00273,
+        contact_angle: float = 0.0,
     ) -> list[tuple[str, _Role, Mesh]]:
         """The scene now, assembled once in the core for the renderer and glTF export: (name,
         role, mesh) for the ground (``ground``), each container's glass (``<name> glass``) and
         held liquid (``<name> liquid``), each segment's stream (``stream <id>``), the splash
         droplets (``droplets``) and the dense particles (``particles``, spheres of
-        ``particle_radius`` m). ``ground``, ``glass`` and ``liquid`` say what to draw. World
-        coordinates; empty meshes are left out."""
+        ``particle_radius`` m). ``ground``, ``glass`` and ``liquid`` say what to draw;
+        ``graduations`` (m³) adds each container's marks (``<name> marks``, role ``marks``, as
+        ``graduation_mesh``), ``meniscus`` the meniscus on the held liquid (as ``liquid_mesh``).
+        World coordinates; empty meshes are left out."""
     def dense_particle_spheres(self, radius: float = 0.00125, subdivisions: int = 1) -> Mesh:
         """Dense particles as closed spheres of ``radius`` (m, in [1e-5, 1]), icospheres of
         ``subdivisions`` in [0, 6]; more than 2**23 vertices in all raises ``MemoryError``."""

@@ -74,10 +74,14 @@ class MeshOptions:
     glass_thickness: float = 0.002
     #: Diameter of a dense particle's sphere, m.
     particle_size: float = 0.0025
+    #: Each container's graduation marks every this many m³ (``World.graduation_mesh``), or none.
+    graduations: float | None = None
+    #: Water's meniscus drawn on the held liquid (``World.liquid_mesh(meniscus=True)``).
+    meniscus: bool = False
 
     def __post_init__(self) -> None:
         """Refuses a field of the wrong type or a size that is not finite and positive, naming
-        the field (the core checks the ranges of the counts)."""
+        the field (the core checks the ranges of the counts, the graduations and the flag)."""
         for name in ("sides", "rings_between", "cap_rings"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
@@ -115,7 +119,8 @@ def scene_meshes(
     liquid: bool = True,
 ) -> list[SceneMesh]:
     """The core's one scene of ``world`` now (what the renderer draws too), in world
-    coordinates: ground, glass, held liquid, streams, droplets and dense particles."""
+    coordinates: ground, glass, graduation marks (with ``options.graduations``), held liquid,
+    streams, droplets and dense particles."""
     o = options or MeshOptions()
     meshes = world.scene_meshes(
         ground=ground,
@@ -127,6 +132,8 @@ def scene_meshes(
         rings_between=o.rings_between,
         cap_rings=o.cap_rings,
         particle_radius=o.particle_size / 2,
+        graduations=o.graduations,
+        meniscus=o.meniscus,
     )
     return [SceneMesh(name, kind, mesh) for name, kind, mesh in meshes]
 
@@ -138,7 +145,7 @@ def liquid_meshes(world: pourkit.World, options: MeshOptions | None = None) -> l
 
 
 def glass_meshes(world: pourkit.World, options: MeshOptions | None = None) -> list[SceneMesh]:
-    """Each container's glass in world coordinates."""
+    """Each container's glass in world coordinates (and its marks, with ``options.graduations``)."""
     return scene_meshes(world, options, ground=False, liquid=False)
 
 
@@ -160,12 +167,18 @@ def _material(kind: Kind) -> pygltflib.Material:
     """The kind's material: PBR, vertex colours as the base colour, alpha blend for viewers
     without transmission, and transmission, index of refraction and volume (attenuation) for
     those with it (Blender's Cycles and Eevee, three.js, Babylon.js, Filament). The ground is
-    plain and opaque, a tap opaque metal."""
+    plain and opaque, a tap opaque metal, graduation marks opaque and matt (their vertex
+    colour, dark)."""
     glass = kind == "glass"
     if kind == "ground":
         return pygltflib.Material(
             name="pourkit ground",
             pbrMetallicRoughness=pygltflib.PbrMetallicRoughness(metallicFactor=0.0, roughnessFactor=0.9),
+        )
+    if kind == "marks":
+        return pygltflib.Material(
+            name="pourkit marks",
+            pbrMetallicRoughness=pygltflib.PbrMetallicRoughness(metallicFactor=0.0, roughnessFactor=0.7),
         )
     if kind == "tap":
         return pygltflib.Material(
@@ -267,8 +280,8 @@ def _check_suffix(path: Path) -> None:
 def export_gltf(
     world: pourkit.World, path: str | PathLike[str], options: MeshOptions | None = None, *, camera: Camera | None = None
 ) -> Path:
-    """Writes the scene now (the core's, as the renderer draws it: ground, glass, held liquid,
-    streams, droplets, particles; and a nozzle at each tap, ``camera`` (default the
+    """Writes the scene now (the core's, as the renderer draws it: ground, glass, graduation
+    marks with ``options.graduations``, held liquid, streams, droplets, particles; and a nozzle at each tap, ``camera`` (default the
     renderer's) and the sun): binary glTF for a ``.glb`` path, glTF JSON (buffer embedded) for
     ``.gltf``. Returns the path."""
     path = Path(path)

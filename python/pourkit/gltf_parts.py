@@ -22,8 +22,8 @@ from pourkit._core import Mesh
 
 #: The roles of the core's scene (``World.scene_meshes``), and ``tap`` (a nozzle, from
 #: ``World.tap_mesh``): how each mesh is drawn.
-Kind = Literal["ground", "tap", "glass", "held_liquid", "stream", "droplets", "dense_particles"]
-KINDS: tuple[Kind, ...] = ("ground", "tap", "glass", "held_liquid", "stream", "droplets", "dense_particles")
+Kind = Literal["ground", "tap", "glass", "held_liquid", "stream", "droplets", "dense_particles", "marks"]
+KINDS: tuple[Kind, ...] = ("ground", "tap", "glass", "held_liquid", "stream", "droplets", "dense_particles", "marks")
 
 #: Direction toward the light, world frame: the renderer's (``pourkit-render``, ``LIGHT``).
 LIGHT_TOWARD = (0.4, 1.0, 0.6)

@@ -58,12 +58,19 @@ def render_image(
     size: tuple[int, int] = (1280, 720),
     particle_size: float = 0.0025,
     background: tuple[float, float, float, float] = WHITE,
+    *,
+    graduations: float | None = None,
+    meniscus: bool = False,
 ) -> NDArray[np.uint8]:
-    """The world now as an (height, width, 4) RGBA8 array (moved out of Rust, not copied)."""
+    """The world now as an (height, width, 4) RGBA8 array (moved out of Rust, not copied);
+    ``graduations`` (m³) draws each container's marks on its glass, ``meniscus`` water's
+    meniscus on the held liquid (``World.scene_meshes``' keywords)."""
     c = camera or Camera()
     width, height = size
     _quiet_loader()
-    return _core.render_image(world, c.position, c.target, c.fov_y_degrees, width, height, particle_size, background)
+    return _core.render_image(
+        world, c.position, c.target, c.fov_y_degrees, width, height, particle_size, background, graduations, meniscus
+    )
 
 
 def render_png(
@@ -72,10 +79,15 @@ def render_png(
     camera: Camera | None = None,
     size: tuple[int, int] = (1280, 720),
     particle_size: float = 0.0025,
+    *,
+    graduations: float | None = None,
+    meniscus: bool = False,
 ) -> Path:
-    """Draws the world now and writes it as PNG."""
+    """Draws the world now and writes it as PNG (``graduations`` and ``meniscus`` as
+    :func:`render_image`'s)."""
     path = Path(path)
-    Image.fromarray(render_image(world, camera, size, particle_size)).save(path)
+    image = render_image(world, camera, size, particle_size, graduations=graduations, meniscus=meniscus)
+    Image.fromarray(image).save(path)
     return path
 
 

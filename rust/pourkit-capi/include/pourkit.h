@@ -65,6 +65,8 @@ enum PourkitRole
   POURKIT_ROLE_DROPLETS = 4,
   // The dense particles, one mesh of small spheres.
   POURKIT_ROLE_DENSE_PARTICLES = 5,
+  // A container's graduation marks, on its glass.
+  POURKIT_ROLE_MARKS = 6,
 };
 #ifndef __cplusplus
 #if __STDC_VERSION__ >= 202311L

@@ -38,7 +38,10 @@ pub(crate) fn renderer_adapter(py: Python<'_>) -> Result<String> {
 /// RGBA array (the image's Vec moved into numpy); `graduations` (m³) draws each container's
 /// marks, `meniscus` water's meniscus on the held liquid (as `World.scene_meshes`).
 #[pyfunction]
-#[pyo3(signature = (world, position, target, fov_y_degrees, width, height, particle_size, background, graduations = None, meniscus = None))]
+#[pyo3(
+    signature = (world, position, target, fov_y_degrees, width, height, particle_size, background, graduations = None, meniscus = None),
+    text_signature = "(world, position, target, fov_y_degrees, width, height, particle_size, background, graduations=None, meniscus=False)"
+)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn render_image<'py>(
     py: Python<'py>,
