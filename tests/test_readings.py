@@ -75,7 +75,7 @@ def test_drawn_marks_sit_at_the_cylinders_closed_form_heights_on_its_glass() -> 
     # corner of the 128-gon.
     radius = np.hypot(vertices[:, 0], vertices[:, 2])
     assert radius.min() > 0.0125 * math.cos(math.pi / 128) + 0.002
-    assert radius.max() < 0.0125 * 1.001 + 0.002 + 0.0006
+    assert radius.max() < 0.0125 * 1.001 + 0.002 + 0.0004
     # In the world, the marks are the scene's, with their own role.
     scene = {name: (role, mesh) for name, role, mesh in world.scene_meshes(graduations=5 * pourkit.ML)}
     role, mesh = scene["container 0 marks"]

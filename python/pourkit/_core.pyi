@@ -670,7 +670,7 @@ class World:
         every: float,
         thickness: float = 0.002,
         length: float = 0.006,
-        width: float = 0.0006,
+        width: float = 0.0004,
         color: _Rgba = ...,
         local: bool = False,
     ) -> Mesh:

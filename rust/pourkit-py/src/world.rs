@@ -1101,7 +1101,7 @@ impl PyWorld {
     /// frame with ``local=True``; ``color`` linear RGBA in [0, 1].
     #[pyo3(
         signature = (container, every, thickness = None, length = None, width = None, color = None, local = None),
-        text_signature = "($self, container, every, thickness=0.002, length=0.006, width=0.0006, color=(0.04, 0.04, 0.05, 1.0), local=False)"
+        text_signature = "($self, container, every, thickness=0.002, length=0.006, width=0.0004, color=(0.04, 0.04, 0.05, 1.0), local=False)"
     )]
     #[allow(clippy::too_many_arguments)]
     fn graduation_mesh(

@@ -251,7 +251,7 @@ pub(super) fn body_with(
     } else {
         let mut at = spacing(solid, surface_spacing);
         if let Some(m) = meniscus.filter(|m| m.capillary_length > 0.0) {
-            at = at.min(m.spacing()).max(spacing(solid, f32::MIN_POSITIVE));
+            at = at.min(m.spacing());
         }
         let spacing = at;
         let normal = plane_normal(up);

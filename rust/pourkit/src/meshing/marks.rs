@@ -40,7 +40,7 @@ pub struct MarkParams {
     /// Length of a minor mark along the wall (in [`limits::MARK_SIZE`]); every 5th is 1.5
     /// times as long, every 10th twice. Default 0.006.
     pub length: f32,
-    /// Height of a mark, its line width (in [`limits::MARK_SIZE`]). Default 0.0006.
+    /// Height of a mark, its line width (in [`limits::MARK_SIZE`]). Default 0.0004.
     pub width: f32,
     /// Colour, linear RGBA in [0, 1]. Default near black, opaque.
     pub color: Vec4,
@@ -52,7 +52,7 @@ impl Default for MarkParams {
             every: 10e-6,
             glass_thickness: 0.002,
             length: 0.006,
-            width: 0.0006,
+            width: 0.0004,
             color: Vec4::new(0.04, 0.04, 0.05, 1.0),
         }
     }

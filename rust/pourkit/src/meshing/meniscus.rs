@@ -13,7 +13,11 @@
 //! (at `θ + β ≥ 90°`), and grows to the most a wall allows (`√2 l_c`) on one overhanging the
 //! liquid. This is the exact profile only for a straight wall far from corners: in a corner, or
 //! where two walls are closer than a few capillary lengths, it takes the nearest wall's profile
-//! and so draws the meniscus lower than it is (the volume is kept either way).
+//! and so draws the meniscus lower than it is (the volume is kept either way). Round a curved
+//! wall of radius `R` the flat-wall profile holds about `l_c/R` less than the flat wall's
+//! `l_c² cos θ` per length (a ring at `d` from the wall is shorter by `d/R`), so the drawn
+//! middle stands that much higher than [`Container::reading`](crate::Container::reading)'s
+//! mark (0.24 mm in a 12.5 mm cylinder of water, 0.013 mm in a 40 mm one: `tests/it/readings.rs`).
 
 use super::clip::Clip;
 use crate::container::cavity::Vec64;
@@ -53,11 +57,12 @@ impl Meniscus {
         Ok(())
     }
 
-    /// The finest surface spacing that draws it, m: half the capillary length (the profile
-    /// falls to a tenth of its rise in about 2.5 of them).
+    /// The coarsest surface spacing that draws it, m: a quarter of the capillary length (the
+    /// profile falls to a tenth of its rise in about 2.5 of them), and no finer than the
+    /// finest spacing the meshes take ([`limits::SURFACE_SPACING`]).
     #[must_use]
     pub fn spacing(&self) -> f64 {
-        0.5 * self.capillary_length
+        (0.25 * self.capillary_length).max(limits::SURFACE_SPACING.min)
     }
 }
 

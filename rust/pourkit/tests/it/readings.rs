@@ -350,8 +350,11 @@ fn the_drawn_meniscus_keeps_the_volume_and_its_closed_form_rise() {
                 "{rise} vs {wall_rise}"
             );
             // The flat-wall profile laid around a round wall holds less than the reading's
-            // `P l_c² cos θ` (by about l_c/R), so the middle stands that much above the mark.
-            assert!((middle - mark).abs() < 0.15e-3, "{middle} vs {mark}");
+            // `P l_c² cos θ`, by about l_c/R of it (the ring at distance d from the wall is
+            // shorter by d/R), so the middle stands about that much over the area above the mark.
+            let flat = 2.0 * PI * r * l * l * theta.cos().abs() / (PI * r * r);
+            let bound = 1.5 * l / r * flat + 2e-5;
+            assert!((middle - mark).abs() < bound, "{middle} vs {mark}: {bound}");
         }
     }
     assert_eq!(Meniscus::default().validate(), Ok(()));
