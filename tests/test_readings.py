@@ -131,9 +131,9 @@ def test_marks_and_meniscus_are_exported_and_drawn(tmp_path: Path) -> None:
     assert "container 0 marks" in names
     marks = next(m for m in gltf.materials if m.name == "pourkit marks")
     assert marks.alphaMode == pygltflib.OPAQUE
-    camera = pourkit.Camera(position=(0.0, 0.12, 0.12), target=(0.0, 0.12, 0.0), fov_y_degrees=30.0)
-    plain = pourkit.render_image(world, camera, size=(96, 96))
-    marked = pourkit.render_image(world, camera, size=(96, 96), graduations=pourkit.ML, meniscus=True)
+    camera = pourkit.Camera(position=(0.0, 0.12, 0.07), target=(0.0, 0.12, 0.0), fov_y_degrees=30.0)
+    plain = pourkit.render_image(world, camera, size=(128, 128))
+    marked = pourkit.render_image(world, camera, size=(128, 128), graduations=pourkit.ML, meniscus=True)
 
     def dark(image: np.ndarray) -> int:
         return int((image[:, :, :3].max(axis=2) < 60).sum())

@@ -367,3 +367,52 @@ fn the_drawn_meniscus_keeps_the_volume_and_its_closed_form_rise() {
         Err(PourError::OutOfRange { .. })
     ));
 }
+
+#[test]
+fn a_meniscus_on_sloping_and_tilted_walls_keeps_the_volume() {
+    // Where the wall leans from the surface's normal (a cone's side, a tilted cup, a box's
+    // corners) the rise is a leaning wall's; whatever it draws, the mesh stays closed and holds
+    // the volume, and the contact line stays within the closed form's largest rise, √2 l_c.
+    let l = WATER_CAPILLARY_LENGTH;
+    let shapes = [
+        ("cone", Cavity::cone(0.01, 0.04, 0.1, 96).expect("cone")),
+        ("cup", Cavity::cup(0.03, 0.1, 96).expect("cup")),
+        (
+            "box",
+            Cavity::cuboid(pourkit::glam::Vec3::new(0.05, 0.08, 0.04)).expect("box"),
+        ),
+    ];
+    for (name, cavity) in shapes {
+        let cavity = Arc::new(cavity);
+        for degrees in [0.0_f32, 25.0] {
+            let mut world = World::new(WorldParams::default()).expect("world");
+            let mut params = ContainerParams::new(cavity.clone());
+            params.volume = 0.4 * cavity.volume();
+            let turn = pourkit::glam::Quat::from_rotation_z(degrees.to_radians());
+            params.pose = pourkit::Pose::try_new(pourkit::glam::Vec3::ZERO, turn).expect("pose");
+            let id = world.add_container(params).expect("container");
+            let c = world.container(id).expect("container");
+            for contact_angle in [0.0, 140.0] {
+                let meniscus = Meniscus {
+                    capillary_length: l,
+                    contact_angle,
+                };
+                let mesh = container_liquid_with(c, 0.005, Some(meniscus));
+                assert!(mesh.is_closed(), "{name} at {degrees}°");
+                let error = (mesh.enclosed_volume() - c.volume()).abs() / c.volume();
+                assert!(
+                    error < 1e-6,
+                    "{name} at {degrees}°, {contact_angle}°: {error}"
+                );
+                let flat = container_liquid_with(c, 0.005, None);
+                let top = |m: &pourkit::MeshBuffers| {
+                    m.positions
+                        .iter()
+                        .map(|p| f64::from(p.y))
+                        .fold(f64::MIN, f64::max)
+                };
+                assert!(top(&mesh) - top(&flat) < 2f64.sqrt() * l + 1e-6, "{name}");
+            }
+        }
+    }
+}
