@@ -311,6 +311,7 @@ CONTAINER_CALLS: dict[str, Callable[[Lab, Any], object]] = {
     "remove_container": lambda lab, h: lab.world.remove_container(h),
     "liquid_mesh": lambda lab, h: lab.world.liquid_mesh(h),
     "glass_mesh": lambda lab, h: lab.world.glass_mesh(h),
+    "graduation_mesh": lambda lab, h: lab.world.graduation_mesh(h, 1e-5),
 }
 for read_out in ("volume", "level", "capacity", "mass", "center_of_mass", "liquid_force", "surface_normal",
                  "slosh_frequency", "swirl_rate", "color", "pose", "velocity", "container", "container_name",
@@ -340,6 +341,19 @@ add("liquid_mesh", "surface_spacing", positive_reals(False), lambda lab, v: lab.
 add("glass_mesh", "thickness", positive_reals(False), lambda lab, v: lab.world.glass_mesh(lab.cup, thickness=v))
 add("glass_mesh", "color", colours(False), lambda lab, v: lab.world.glass_mesh(lab.cup, color=v))
 add("glass_mesh", "local", FLAGS, lambda lab, v: lab.world.glass_mesh(lab.cup, local=v))
+add("graduation_mesh", "every", positive_reals(), lambda lab, v: lab.world.graduation_mesh(lab.cup, v))
+for name in ("thickness", "length", "width"):
+    add("graduation_mesh", name, positive_reals(False),
+        (lambda n: lambda lab, v: lab.world.graduation_mesh(lab.cup, 1e-5, **{n: v}))(name))
+add("graduation_mesh", "color", colours(False), lambda lab, v: lab.world.graduation_mesh(lab.cup, 1e-5, color=v))
+add("graduation_mesh", "local", FLAGS, lambda lab, v: lab.world.graduation_mesh(lab.cup, 1e-5, local=v))
+add("liquid_mesh", "meniscus", FLAGS, lambda lab, v: lab.world.liquid_mesh(lab.cup, meniscus=v))
+add("liquid_mesh", "capillary_length", non_negative_reals(False),
+    lambda lab, v: lab.world.liquid_mesh(lab.cup, meniscus=True, capillary_length=v))
+add("liquid_mesh", "contact_angle", reals(False, [(-1.0, ValueError), (181.0, ValueError)]),
+    lambda lab, v: lab.world.liquid_mesh(lab.cup, meniscus=True, contact_angle=v))
+add("scene_meshes", "graduations", positive_reals(False), lambda lab, v: lab.world.scene_meshes(graduations=v))
+add("scene_meshes", "meniscus", FLAGS, lambda lab, v: lab.world.scene_meshes(meniscus=v))
 for name in ("ground", "glass", "liquid"):
     add("scene_meshes", name, FLAGS, world_keyword("scene_meshes", name))
 for name in ("ground_size", "glass_thickness", "surface_spacing", "particle_radius"):
