@@ -17,6 +17,7 @@ use slotmap::SlotMap;
 
 use crate::collide::{Broadphase, Ground, world_bounds};
 use crate::container::Container;
+use crate::events::Source;
 use crate::handles::ContainerId;
 use crate::integrate::Motion;
 use crate::mix::Composition;
@@ -49,12 +50,15 @@ impl Fate {
 }
 
 /// Where a falling particle is with respect to the containers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub(crate) struct Whereabouts {
     /// The container it fell into through the opening and has not yet joined.
     pub inside: Option<ContainerId>,
-    /// The container whose lip it left, if any.
+    /// The container whose lip it left, if any: it does not run back along its outside.
     pub source: Option<ContainerId>,
+    /// Where its liquid came from, kept through cuts, break-up and splashes (unlike `source`,
+    /// which a splash droplet does not keep): what its landing is booked to.
+    pub from: Source,
 }
 
 impl Whereabouts {

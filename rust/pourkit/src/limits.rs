@@ -12,6 +12,8 @@
 //! [`WorldParams::max_particles`](crate::WorldParams::max_particles) for what happens at the
 //! budget), and no mesh read-out makes more than [`MAX_MESH_VERTICES`] vertices
 //! ([`PourError::TooLarge`], a `MemoryError` in Python, asked before anything is allocated).
+//! The event log keeps the newest [`MAX_EVENTS`] events; a container has at most
+//! [`MAX_MARKS`] marks.
 
 use crate::error::{self, PourError};
 
@@ -121,6 +123,16 @@ pub const MAX_PARTICLES: usize = 1_000_000;
 /// Most vertices one mesh read-out makes: 2²³, about 400 MB with its normals, colours and
 /// triangles, hundreds of times what a frame of the demo draws.
 pub const MAX_MESH_VERTICES: u64 = 1 << 23;
+
+/// Most events a world's log keeps ([`World::events_since`](crate::World::events_since)): the
+/// oldest beyond it are dropped and counted ([`World::events_dropped`](crate::World::events_dropped)).
+/// A lesson of an hour at 60 Hz with a dozen containers and taps makes some 10⁵ (a pour is one
+/// event per step); an event is 48 bytes, so the log stays under 50 MB.
+pub const MAX_EVENTS: usize = 1_000_000;
+
+/// Most marks one container has ([`World::add_mark`](crate::World::add_mark)): a burette's
+/// graduations at every millilitre of 50 mL with room to spare.
+pub const MAX_MARKS: usize = 256;
 
 /// Step length.
 pub const DT: Range = range(

@@ -112,6 +112,7 @@ impl DenseCloud {
                 at: Whereabouts {
                     inside: None,
                     source: emission.source,
+                    from: emission.from,
                 },
             });
         }
@@ -126,6 +127,7 @@ impl DenseCloud {
             at: Whereabouts {
                 inside: None,
                 source: emission.source,
+                from: emission.from,
             },
         });
     }

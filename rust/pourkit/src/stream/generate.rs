@@ -19,6 +19,7 @@ use glam::Vec3;
 
 use super::{KeyParticle, Segment, Streams};
 use crate::catch::{Fate, Whereabouts};
+use crate::events::Source;
 use crate::handles::ContainerId;
 use crate::integrate::Motion;
 use crate::mix::Composition;
@@ -37,6 +38,8 @@ pub(crate) struct Emission {
     pub composition: Composition,
     /// The container whose lip it leaves (None for a tap).
     pub source: Option<ContainerId>,
+    /// The tap or container it leaves, for the transfers.
+    pub from: Source,
     /// Time from the end of the part of the frame it left in to the end of the frame, s (0
     /// for a tap, which flows for the whole frame).
     pub age: f32,
@@ -85,6 +88,7 @@ impl Emission {
             at: Whereabouts {
                 inside: None,
                 source: self.source,
+                from: self.from,
             },
             fate: Fate::Falling,
         }

@@ -34,6 +34,7 @@ use rand::Rng;
 
 use super::{KeyParticle, Streams};
 use crate::catch::{Fate, Obstacles, Whereabouts};
+use crate::events::Source;
 use crate::handles::ContainerId;
 use crate::integrate::Motion;
 use crate::mix::Composition;
@@ -105,7 +106,7 @@ impl Splasher<'_> {
         streams: &mut Streams,
         landing: &Landing,
         volume: f64,
-        composition: &Composition,
+        (composition, from): (&Composition, Source),
     ) -> f64 {
         if !self.splashes(landing) {
             return 0.0;
@@ -123,7 +124,7 @@ impl Splasher<'_> {
         self.room -= count as usize;
         let each = splashed / count;
         for _ in 0..count as u32 {
-            self.throw(streams, landing, each, composition);
+            self.throw(streams, landing, each, (composition, from));
         }
         each * count
     }
@@ -135,12 +136,12 @@ impl Splasher<'_> {
         streams: &mut Streams,
         landing: &Landing,
         volume: f64,
-        composition: &Composition,
+        (composition, from): (&Composition, Source),
     ) -> bool {
         let thrown = self.splashes(landing)
             && f64::from(self.rng.random::<f32>()) < self.params.volume_fraction;
         if thrown {
-            self.throw(streams, landing, volume, composition);
+            self.throw(streams, landing, volume, (composition, from));
         }
         thrown
     }
@@ -157,7 +158,7 @@ impl Splasher<'_> {
         streams: &mut Streams,
         landing: &Landing,
         volume: f64,
-        composition: &Composition,
+        (composition, from): (&Composition, Source),
     ) {
         let (a, b) = spread::in_unit_disc(self.rng);
         let slope = self.params.cone_slope;
@@ -175,6 +176,7 @@ impl Splasher<'_> {
             at: Whereabouts {
                 inside: landing.container,
                 source: None,
+                from,
             },
             fate: Fate::Falling,
         });

@@ -10,6 +10,7 @@ use crate::collide::{Broadphase, Ground};
 use crate::container::{Container, ContainerParams};
 use crate::dense::DenseCloud;
 use crate::error::{self, PourError};
+use crate::events::{EventKind, Journal, Sink, Source};
 use crate::handles::{ContainerId, SegmentId, TapId};
 use crate::ledger::{self, Ledger, Total};
 use crate::mix::{Composition, Concentrations};
@@ -21,6 +22,7 @@ use crate::spread::WorldRng;
 use crate::stream::{Emission, KeyParticle, Segment, Streams};
 use crate::tap::Tap;
 
+mod events;
 mod finite;
 mod pipeline;
 mod save;
@@ -56,6 +58,9 @@ pub struct StepStats {
     pub splashed: f64,
     /// Breaks of unfed segments into drops during the step (each adds a segment).
     pub break_ups: usize,
+    /// Events recorded during the step: the last this many of
+    /// [`events_since`](World::events_since).
+    pub events: usize,
 }
 
 impl StepStats {
@@ -74,6 +79,7 @@ impl StepStats {
             splashes,
             splashed,
             break_ups,
+            events,
         } = next;
         Self {
             key_particles,
@@ -87,6 +93,7 @@ impl StepStats {
             splashes: self.splashes + splashes,
             splashed: self.splashed + splashed,
             break_ups: self.break_ups + break_ups,
+            events: self.events + events,
         }
     }
 }
@@ -160,6 +167,8 @@ pub struct World {
     emitted: Total,
     spilled: Total,
     species: Registry,
+    /// Transfers, events and marks.
+    journal: Journal,
 }
 
 /// Equal when every part of the state is equal: what the determinism tests compare. Every
@@ -183,6 +192,7 @@ impl PartialEq for World {
             emitted,
             spilled,
             species,
+            journal,
         } = self;
         *params == other.params
             && *time == other.time
@@ -198,6 +208,7 @@ impl PartialEq for World {
             && *emitted == other.emitted
             && *spilled == other.spilled
             && *species == other.species
+            && *journal == other.journal
     }
 }
 
@@ -224,6 +235,7 @@ impl World {
             emitted: Total::default(),
             spilled: Total::default(),
             species: Registry::default(),
+            journal: Journal::default(),
             params,
         })
     }
@@ -270,7 +282,13 @@ impl World {
         self.species.check(&params.species)?;
         let tap = Tap::new(params)?;
         self.fix_origin(origin);
-        Ok(self.taps.insert(tap))
+        let open = tap.params().open;
+        let id = self.taps.insert(tap);
+        if open {
+            self.journal
+                .record(self.time(), EventKind::TapOpened { tap: id });
+        }
+        Ok(id)
     }
 
     /// The world's origin, absolute, m: what every local (f32) position is relative to. Zero
@@ -347,6 +365,7 @@ impl World {
                 volume: tap.outlet.pending,
                 composition: tap.outlet.pending_composition,
                 source: None,
+                from: Source::Tap(id),
                 age: 0.0,
                 span: self.last_step,
             };
@@ -380,12 +399,22 @@ impl World {
         self.taps.get_mut(id).ok_or(PourError::UnknownTap(id))
     }
 
-    /// Opens or closes a tap. Reopened, it starts a new segment.
+    /// Opens or closes a tap. Reopened, it starts a new segment. A change is an event
+    /// ([`EventKind::TapOpened`], [`EventKind::TapClosed`]).
     ///
     /// # Errors
     /// `UnknownTap`.
     pub fn set_tap_open(&mut self, id: TapId, open: bool) -> Result<(), PourError> {
-        self.tap_mut(id)?.set_open(open);
+        let tap = self.tap_mut(id)?;
+        if tap.params().open != open {
+            tap.set_open(open);
+            let kind = if open {
+                EventKind::TapOpened { tap: id }
+            } else {
+                EventKind::TapClosed { tap: id }
+            };
+            self.journal.record(self.time(), kind);
+        }
         Ok(())
     }
 
@@ -441,7 +470,10 @@ impl World {
         self.initial.add(container.volume());
         let held = (container.volume(), *container.composition());
         self.species.book(Account::Initial, held.0, &held.1);
-        Ok(self.containers.insert(container))
+        let id = self.containers.insert(container);
+        self.journal
+            .moved(Source::Initial, Sink::Container(id), held.0);
+        Ok(id)
     }
 
     /// Removes a container. The liquid it held leaves the scene and is counted as spilled;
@@ -455,6 +487,9 @@ impl World {
             .remove(id)
             .ok_or(PourError::UnknownContainer(id))?;
         self.spilled.add(c.volume());
+        self.journal
+            .moved(Source::Container(id), Sink::Spilled, c.volume());
+        self.journal.forget(id);
         let held = c.species_amounts();
         let n = self.species.names().len();
         for (total, amount) in self.species.spilled[..n].iter_mut().zip(held) {
@@ -469,6 +504,8 @@ impl World {
         for outlet in c.outlets() {
             if outlet.pending > 0.0 {
                 self.spilled.add(outlet.pending);
+                let from = Source::Container(id);
+                self.journal.deliver(from, Sink::Spilled, outlet.pending);
                 let pending = (outlet.pending, outlet.pending_composition);
                 self.species.book(Account::Spilled, pending.0, &pending.1);
             }
@@ -707,6 +744,8 @@ impl World {
         let spread = self.params.liquid.color_spread;
         self.container_mut(id)?.absorb(volume, liquid, at, spread);
         self.initial.add(volume);
+        self.journal
+            .moved(Source::Initial, Sink::Container(id), volume);
         self.species.book(Account::Initial, volume, liquid);
         Ok(())
     }

@@ -6,6 +6,8 @@
 use crate::catch::{Arrivals, Fate, Obstacles, swept_bounds};
 use crate::dense::{DenseCloud, Mouth};
 use crate::error::PourError;
+use crate::events::{Journal, Sink, Source};
+use crate::handles::ContainerId;
 use crate::ledger::Total;
 use crate::mix::Composition;
 use crate::outlet::OutletState;
@@ -52,10 +54,13 @@ impl World {
         for c in self.containers.values_mut() {
             c.move_to(end, dt, &self.params.liquid, gravity);
         }
+        let before = self.held_volumes();
+        let events = self.journal.count();
         self.advance(h);
         let mut landed = self.land((h, end), None);
         let placed = self.dense.len();
-        let poured = self.pour(dt, h, end);
+        let mut over_rim = Vec::new();
+        let poured = self.pour((dt, h, end), &mut over_rim);
         let emitted = self.emit(dt, h, end);
         if self.dense.len() > placed || self.streams.has_unresolved() {
             // Particles placed along their first step's path: test that path too.
@@ -65,7 +70,10 @@ impl World {
         let break_ups = self.streams.break_up(&self.params.break_up);
         self.time = time;
         self.last_step = h;
+        let now = self.held_volumes();
+        self.journal.end_step(end, &before, &now, &over_rim);
         Ok(StepStats {
+            events: (self.journal.count() - events) as usize,
             key_particles: self.streams.particle_count(),
             segments: self.streams.segments().len(),
             dense_particles: self.dense.len(),
@@ -157,6 +165,7 @@ impl World {
             splashes: 0,
             splashed: Total::default(),
             species: &mut self.species,
+            journal: &mut self.journal,
         };
         let cut = self.params.delivery == Delivery::Continuous;
         let passes = (fresh_from.is_some(), cut);
@@ -194,13 +203,20 @@ impl World {
         }
     }
 
-    /// Lets every container pour for a frame of `dt`; returns the volume poured. Each piece
-    /// of a step's outflow leaves where the lip was at its time within the step.
-    fn pour(&mut self, dt: f64, h: f32, now: f64) -> f64 {
+    /// Each container's held volume, m³, in the world's order.
+    fn held_volumes(&self) -> crate::events::Volumes {
+        self.containers.iter().map(|(id, c)| (id, c.volume())).collect()
+    }
+
+    /// Lets every container pour for a frame of `dt` (`h` as f32) ending at `now`; returns the
+    /// volume poured, and adds to `over_rim` what each container poured over its rim. Each
+    /// piece of a step's outflow leaves where the lip was at its time within the step.
+    fn pour(&mut self, (dt, h, now): (f64, f32, f64), over_rim: &mut Vec<(ContainerId, f64)>) -> f64 {
         let gravity = f64::from(self.params.gravity.length());
         let mut poured = Total::default();
         for (id, c) in &mut self.containers {
             let pieces = c.pour(dt, gravity);
+            let mut rim = Total::default();
             // The opening and each hole: whether it flowed this step (at most 1 + MAX_HOLES).
             let mut flowed = [false; 1 + crate::container::MAX_HOLES];
             for out in pieces.as_slice() {
@@ -209,12 +225,17 @@ impl World {
                 };
                 flowed[out.outlet] = true;
                 poured.add(out.volume);
+                self.journal.left(Source::Container(id), out.volume);
+                if out.outlet == 0 {
+                    rim.add(out.volume);
+                }
                 let emission = Emission {
                     position: out.position,
                     velocity: out.velocity,
                     volume: out.volume,
                     composition: out.composition,
                     source: Some(id),
+                    from: Source::Container(id),
                     age: out.age,
                     span: out.span,
                 };
@@ -233,6 +254,9 @@ impl World {
                     &mut self.rng,
                 );
             }
+            if rim.value() > 0.0 {
+                over_rim.push((id, rim.value()));
+            }
             for (index, flowed) in flowed.iter().enumerate() {
                 if !flowed {
                     if let Some(outlet) = c.outlet_mut(index) {
@@ -247,7 +271,7 @@ impl World {
     /// Lets every open tap emit for a frame of `dt`; returns the volume emitted.
     fn emit(&mut self, dt: f64, h: f32, now: f64) -> f64 {
         let mut emitted = Total::default();
-        for tap in self.taps.values_mut() {
+        for (id, tap) in &mut self.taps {
             let p = tap.params();
             if !p.open || p.flow_rate == 0.0 {
                 tap.outlet.stop();
@@ -262,9 +286,11 @@ impl World {
                     species: p.species,
                 },
                 source: None,
+                from: Source::Tap(id),
                 age: 0.0,
                 span: h,
             };
+            self.journal.left(Source::Tap(id), emission.volume);
             self.species
                 .book(Account::Emitted, emission.volume, &emission.composition);
             let mouth = Mouth {
@@ -296,6 +322,7 @@ struct Fates<'a> {
     splashes: usize,
     splashed: Total,
     species: &'a mut Registry,
+    journal: &'a mut Journal,
 }
 
 impl Fates<'_> {
@@ -326,13 +353,14 @@ fn land_keys(
     for (p, splashing) in splashing.chain(droplets.iter().map(|p| (p, false))) {
         let landing = splashing.then(|| Landing::of(p.fate, &p.motion, obstacles));
         let thrown = landing.flatten().map_or(0.0, |at| {
-            splasher.splash(streams, &at, p.volume(), p.composition())
+            splasher.splash(streams, &at, p.volume(), (p.composition(), p.at.from))
         });
         if thrown > 0.0 {
             fates.splash(thrown);
         }
         let volume = p.volume() - thrown;
-        settle(p.fate, volume, p.composition(), p.position(), fates);
+        let liquid = (p.composition(), p.at.from);
+        settle(p.fate, volume, liquid, p.position(), fates);
     }
 }
 
@@ -360,27 +388,37 @@ fn land_dense(
             .enabled
             .then(|| Landing::of(fate, &p.motion, obstacles));
         if let Some(at) = landing.flatten() {
-            if splasher.splash_whole(streams, &at, p.volume, &p.composition) {
+            let liquid = (&p.composition, p.at.from);
+            if splasher.splash_whole(streams, &at, p.volume, liquid) {
                 fates.splash(p.volume);
                 return false;
             }
         }
-        !settle(fate, p.volume, &p.composition, p.motion.position, fates)
+        let liquid = (&p.composition, p.at.from);
+        !settle(fate, p.volume, liquid, p.motion.position, fates)
     });
 }
 
-/// Books the fate of `volume` of `liquid` that ended at `at` (world, m): it joins its container
-/// (added once every particle is resolved) or is spilled. Returns whether it has left the
-/// falling liquid.
-fn settle(fate: Fate, volume: f64, liquid: &Composition, at: Vec3, fates: &mut Fates<'_>) -> bool {
+/// Books the fate of `volume` of `liquid` from `from` that ended at `at` (world, m): it joins
+/// its container (added once every particle is resolved) or is spilled; the journal books it
+/// to the pair. Returns whether it has left the falling liquid.
+fn settle(
+    fate: Fate,
+    volume: f64,
+    (liquid, from): (&Composition, Source),
+    at: Vec3,
+    fates: &mut Fates<'_>,
+) -> bool {
     match fate {
         Fate::Falling => false,
         Fate::Joins(c, _) => {
             fates.arrivals.push((c, volume, *liquid, at));
+            fates.journal.landed(from, Sink::Container(c), volume);
             true
         }
         Fate::Spilled(_) => {
             fates.spilled.add(volume);
+            fates.journal.landed(from, Sink::Spilled, volume);
             fates.species.book(Account::Spilled, volume, liquid);
             true
         }

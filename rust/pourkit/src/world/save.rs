@@ -155,6 +155,9 @@ impl World {
         self.dense
             .check_loaded(&known, &self.species)
             .map_err(in_part("dense particles"))?;
+        self.journal
+            .check_loaded(&known)
+            .map_err(in_part("journal"))?;
         let flying = self.particles_in_flight();
         if flying > limits::MAX_PARTICLES {
             return Err(bad(format!(

@@ -38,6 +38,7 @@ fn cup() -> Arc<Cavity> {
 /// particles left their outlet in order (head first) and no later than now.
 pub fn sane(world: &World) {
     plausible::check(world);
+    super::events::balanced(world);
     let l = world.ledger();
     assert!(
         l.relative_imbalance() < 1e-12,

@@ -5,6 +5,7 @@ mod color;
 mod containers;
 mod determinism;
 mod envelope_shape;
+mod events;
 mod far;
 mod generation;
 mod hard_cases;

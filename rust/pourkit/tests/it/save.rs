@@ -41,7 +41,7 @@ fn track(keys: &[(f64, Vec3, f32)], spin: f32) -> Vec<[f64; 8]> {
 /// tracker tracks) with every feature on: random spread, slosh, swirl, colour spread, splashes,
 /// break-up, two species, a shown colour, a dose, a hole in the beaker's wall, the beaker
 /// spun (its liquid swirls), a far origin.
-fn lab(model: FallingModel) -> World {
+pub fn lab(model: FallingModel) -> World {
     let origin = pourkit::glam::DVec3::new(2_000.0, 0.0, -500.0);
     let mut world = World::new(WorldParams {
         model,
