@@ -272,7 +272,8 @@ impl Journal {
                     0
                 }
             };
-            let (Some(was), Some(is)) = (volume_of(before, m.container), volume_of(now, m.container))
+            let (Some(was), Some(is)) =
+                (volume_of(before, m.container), volume_of(now, m.container))
             else {
                 continue;
             };
@@ -343,7 +344,9 @@ impl Journal {
     /// it, dropped ones too), oldest first: those still in the log.
     pub fn since(&self, from: u64) -> impl Iterator<Item = &Event> + '_ {
         let skip = from.saturating_sub(self.dropped);
-        self.log.iter().skip(usize::try_from(skip).unwrap_or(usize::MAX))
+        self.log
+            .iter()
+            .skip(usize::try_from(skip).unwrap_or(usize::MAX))
     }
 
     /// Events recorded since the start, dropped ones included: the number the next one gets.
@@ -379,7 +382,9 @@ impl Journal {
                 && self.marks_of(m.container).count() <= crate::limits::MAX_MARKS
         });
         if !marks || !self.entered.iter().all(|&c| known(c)) {
-            return Err(bad("a mark or first liquid names a container the world has not"));
+            return Err(bad(
+                "a mark or first liquid names a container the world has not",
+            ));
         }
         Ok(())
     }

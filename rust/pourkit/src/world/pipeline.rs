@@ -205,13 +205,20 @@ impl World {
 
     /// Each container's held volume, m³, in the world's order.
     fn held_volumes(&self) -> crate::events::Volumes {
-        self.containers.iter().map(|(id, c)| (id, c.volume())).collect()
+        self.containers
+            .iter()
+            .map(|(id, c)| (id, c.volume()))
+            .collect()
     }
 
     /// Lets every container pour for a frame of `dt` (`h` as f32) ending at `now`; returns the
     /// volume poured, and adds to `over_rim` what each container poured over its rim. Each
     /// piece of a step's outflow leaves where the lip was at its time within the step.
-    fn pour(&mut self, (dt, h, now): (f64, f32, f64), over_rim: &mut Vec<(ContainerId, f64)>) -> f64 {
+    fn pour(
+        &mut self,
+        (dt, h, now): (f64, f32, f64),
+        over_rim: &mut Vec<(ContainerId, f64)>,
+    ) -> f64 {
         let gravity = f64::from(self.params.gravity.length());
         let mut poured = Total::default();
         for (id, c) in &mut self.containers {

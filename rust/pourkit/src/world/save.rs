@@ -24,8 +24,9 @@ const MAGIC: [u8; 8] = *b"pourkit\0";
 const HEADER: usize = 16;
 
 /// The version of the saved-world format this pourkit writes and the only one it loads. It
-/// changes whenever the saved state's layout does.
-pub const FORMAT_VERSION: u32 = 1;
+/// changes whenever the saved state's layout does (2: falling liquid carries its source, and
+/// the world its journal of transfers, events and marks).
+pub const FORMAT_VERSION: u32 = 2;
 
 fn bad(reason: impl Into<String>) -> PourError {
     PourError::BadSave {

@@ -41,7 +41,10 @@ pub fn balanced(world: &World) {
         }
     }
     for from in delivered.keys().chain(falling.keys()) {
-        assert!(released.contains_key(from), "{from:?} delivered but let nothing go");
+        assert!(
+            released.contains_key(from),
+            "{from:?} delivered but let nothing go"
+        );
     }
     for (from, &left) in &released {
         let out = delivered.get(from).copied().unwrap_or(0.0);
@@ -59,10 +62,7 @@ pub fn balanced(world: &World) {
     close(taps.map(|(_, v)| v).sum(), l.emitted, "emitted");
     for (id, c) in world.containers() {
         let came = into.get(&id).copied().unwrap_or(0.0);
-        let left = released
-            .get(&Source::Container(id))
-            .copied()
-            .unwrap_or(0.0);
+        let left = released.get(&Source::Container(id)).copied().unwrap_or(0.0);
         close(c.volume(), came - left, &format!("{id} holds"));
     }
 }
@@ -85,8 +85,14 @@ fn step_checked(world: &mut World, dt: f64) -> Vec<Event> {
         }
     }
     let scale = 1e-12 * (stats.caught + stats.spilled).max(1e-18);
-    assert!((caught - stats.caught).abs() <= scale, "{caught:e} {stats:?}");
-    assert!((spilled - stats.spilled).abs() <= scale, "{spilled:e} {stats:?}");
+    assert!(
+        (caught - stats.caught).abs() <= scale,
+        "{caught:e} {stats:?}"
+    );
+    assert!(
+        (spilled - stats.spilled).abs() <= scale,
+        "{spilled:e} {stats:?}"
+    );
     events
 }
 
@@ -134,7 +140,10 @@ fn lab_balances(model: FallingModel) {
         .map(|(_, _, v)| v);
     let matrix = matrix.expect("the cup poured into the beaker");
     assert!(poured > 1e-6, "{poured:e}");
-    assert!((poured - matrix).abs() <= 1e-12 * matrix, "{poured:e} {matrix:e}");
+    assert!(
+        (poured - matrix).abs() <= 1e-12 * matrix,
+        "{poured:e} {matrix:e}"
+    );
     assert!(all.windows(2).all(|w| w[0].time <= w[1].time));
 }
 
@@ -206,11 +215,17 @@ fn a_lesson_is_graded_from_its_events_alone() {
     // A careful pour over the beaker: about 50 mL in, nothing spilled.
     let (events, cup, beaker) = lesson(-0.11, 42e-6);
     let (poured, spilled) = graded(&events, cup, beaker);
-    assert!(passes(&events, cup, beaker), "{poured:e} in, {spilled:e} spilled");
+    assert!(
+        passes(&events, cup, beaker),
+        "{poured:e} in, {spilled:e} spilled"
+    );
     // The same pour held too far from the beaker: part of the stream misses it.
     let (events, cup, beaker) = lesson(-0.17, 42e-6);
     let (poured, spilled) = graded(&events, cup, beaker);
-    assert!(spilled > 1e-6 && poured > 1e-6, "{poured:e} in, {spilled:e} spilled");
+    assert!(
+        spilled > 1e-6 && poured > 1e-6,
+        "{poured:e} in, {spilled:e} spilled"
+    );
     assert!(!passes(&events, cup, beaker));
     // Over the beaker but not stopped in time: too much.
     let (events, cup, beaker) = lesson(-0.11, 80e-6);
@@ -281,9 +296,46 @@ fn marks_taps_and_emptying_are_events() {
         .sum();
     assert!(filled > 10e-6 && filled < 30e-6, "{filled:e}");
     assert!(held < pourkit::EMPTY_VOLUME, "{held:e}");
-    if kinds.iter().position(|k| *k == crossed(0, true)) > kinds.iter().position(|k| *k == EventKind::TapClosed { tap }) {
+    if kinds.iter().position(|k| *k == crossed(0, true))
+        > kinds
+            .iter()
+            .position(|k| *k == EventKind::TapClosed { tap })
+    {
         want.swap(2, 3);
     }
     assert_eq!(kinds, want);
 }
 
+#[test]
+fn a_container_filled_past_its_rim_overflows() {
+    let mut world = World::new(WorldParams::default()).expect("params");
+    world
+        .add_tap(TapParams {
+            position: Vec3::new(0.0, 0.3, 0.0),
+            flow_rate: 40e-6,
+            ..TapParams::default()
+        })
+        .expect("tap");
+    let cup = Arc::new(Cavity::cup(0.02, 0.05, 32).expect("cup"));
+    let holds = cup.volume();
+    let cup = crate::add(&mut world, cup, Vec3::ZERO, holds - 5e-6);
+    let mut over = 0.0;
+    for _ in 0..120 {
+        world.step(1.0 / 60.0).expect("step");
+        balanced(&world);
+    }
+    for e in world.events_since(0) {
+        if let EventKind::Overflowed { container, volume } = e.kind {
+            assert_eq!(container, cup);
+            over += volume;
+        }
+    }
+    // Everything it let go went over the rim while the tap filled it.
+    let left = world
+        .released()
+        .find(|&(s, _)| s == Source::Container(cup))
+        .map(|(_, v)| v);
+    let left = left.expect("it overflowed");
+    assert!(left > 30e-6, "{left:e}");
+    assert!((over - left).abs() <= 1e-12 * left, "{over:e} {left:e}");
+}

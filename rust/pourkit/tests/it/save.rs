@@ -276,7 +276,7 @@ fn what_is_not_a_saved_world_of_this_version_is_refused_by_name() {
 }
 
 /// A small world of every part (a tap of a species, a cup on a filtered, turning track, falling
-/// liquid, droplets, a hole) saved by format version 1: what `tests/data/saved_v1.pourkit`
+/// liquid, droplets, a hole) saved by format version 2: what `tests/data/saved_v2.pourkit`
 /// holds.
 fn golden_world() -> World {
     let mut world = World::new(WorldParams {
@@ -321,20 +321,20 @@ fn golden_world() -> World {
 
 /// The format's promise: what this version wrote, this version loads, exactly. A change to the
 /// saved state's layout fails this test: bump `FORMAT_VERSION` and write the file anew
-/// (`POURKIT_WRITE_SAVED=1 cargo test -p pourkit --test it format_version_1`, renamed for the
+/// (`POURKIT_WRITE_SAVED=1 cargo test -p pourkit --test it format_version_2`, renamed for the
 /// version).
 #[test]
-fn a_file_saved_by_format_version_1_loads_and_saves_again_unchanged() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/saved_v1.pourkit");
+fn a_file_saved_by_format_version_2_loads_and_saves_again_unchanged() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/saved_v2.pourkit");
     if std::env::var_os("POURKIT_WRITE_SAVED").is_some() {
         std::fs::write(path, golden_world().save()).expect("write");
     }
-    let bytes = std::fs::read(path).expect("tests/data/saved_v1.pourkit");
+    let bytes = std::fs::read(path).expect("tests/data/saved_v2.pourkit");
     assert_eq!(
-        FORMAT_VERSION, 1,
+        FORMAT_VERSION, 2,
         "a new format version: write its file and test it here"
     );
-    let world = World::load(&bytes).expect("version 1 loads");
+    let world = World::load(&bytes).expect("version 2 loads");
     assert!(world.save() == bytes, "saved again, the bytes differ");
     assert!(world.key_particle_count() > 0 && world.containers().count() == 1);
 }
