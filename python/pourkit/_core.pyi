@@ -45,6 +45,12 @@ def render_image(
     """The world now as an (height, width, 4) RGBA8 image; see pourkit.render."""
 
 _Vec3 = tuple[float, float, float] | list[float] | NDArray[np.floating]
+#: One event of ``World.events``: ``kind``, ``time`` (s) and the kind's fields.
+_Event = dict[str, Any]
+#: Where liquid came from in ``World.transfers``: a tap, a container, or set-up.
+_Source = TapId | ContainerId | Literal["initial"]
+#: Where liquid went: a container, or the ground.
+_Sink = ContainerId | Literal["spilled"]
 _Rgba = tuple[float, float, float, float] | list[float] | NDArray[np.floating]
 class _AsQuat(Protocol):
     """A rotation object that gives its (x, y, z, w) quaternion, e.g. SciPy's ``Rotation``."""
@@ -228,8 +234,8 @@ class ContainerState:
 
 @final
 class StepStats:
-    """What one step did: particles and segments in flight after it, and the volumes (m³) it
-    emitted, spilled, caught, poured and splashed. Frozen; compared by value."""
+    """What one step did: particles and segments in flight after it, the volumes (m³) it
+    emitted, spilled, caught, poured and splashed, and its events. Frozen; compared by value."""
 
     @property
     def key_particles(self) -> int:
@@ -264,6 +270,10 @@ class StepStats:
     @property
     def break_ups(self) -> int:
         """Breaks of unfed segments into drops during the step (each adds a segment)."""
+    @property
+    def events(self) -> list[_Event]:
+        """The events of the step (of all ``steps`` of one call), oldest first, as
+        ``World.events`` gives them: dicts with ``kind``, ``time`` and the kind's fields."""
     def __eq__(self, value: object, /) -> bool: ...
 
 @final
@@ -496,6 +506,43 @@ class World:
         them. Returns what the steps did (volumes added up, counts after the last). Runs with the
         GIL released, so other Python threads (and other worlds) run meanwhile; the colour
         function, if set, is called after the last step, with the GIL."""
+    @property
+    def events(self) -> list[_Event]:
+        """Every event the log keeps (the newest ``MAX_EVENTS``, 1,000,000), oldest first: dicts
+        with ``kind`` (``"tap_opened"``, ``"tap_closed"``, ``"first_liquid"``, ``"poured"``,
+        ``"spilled"``, ``"overflowed"``, ``"mark_crossed"``, ``"emptied"``), ``time`` (s) and the
+        kind's fields (``tap``, ``container``, ``from``, ``into``, ``volume`` m³, ``mark``,
+        ``rising``). ``from`` is a ``TapId``, a ``ContainerId`` or ``"initial"``."""
+    def events_since(self, index: int) -> list[_Event]:
+        """The events numbered ``index`` on (events are numbered from 0 in the order they
+        happened, dropped ones included): ``events_since(n)`` after reading ``event_count`` n
+        gives what happened since."""
+    @property
+    def event_count(self) -> int:
+        """Events recorded since the world was made, dropped ones included."""
+    @property
+    def events_dropped(self) -> int:
+        """Events dropped from the front of the log to keep it within its limit."""
+    def transfers(self) -> dict[tuple[_Source, _Sink], float]:
+        """Volume moved from each source to each destination since the world was made, m³:
+        ``{(from, to): volume}`` with ``from`` a ``TapId``, a ``ContainerId`` or ``"initial"``
+        and ``to`` a ``ContainerId`` or ``"spilled"``. It balances with the ledger: the values
+        into ``"spilled"`` add up to its ``spilled``, those from ``"initial"`` to its
+        ``initial``; what each source let go (``released()``) is what it delivered here plus
+        what of it is still falling (``falling_by_source()``)."""
+    def released(self) -> dict[_Source, float]:
+        """Volume each source let go since the world was made, m³: ``{from: volume}`` (what a tap
+        emitted, what a container poured, what was put in at set-up as ``"initial"``)."""
+    def falling_by_source(self) -> dict[_Source, float]:
+        """Volume falling now by the source it left, m³: ``{from: volume}``, the ledger's
+        ``falling`` split."""
+    def add_mark(self, container: ContainerId, volume: float) -> int:
+        """Sets a mark at ``volume`` m³ on ``container`` (in [0, what its cavity holds]): each time
+        its held volume rises to the mark or falls below it during a step, a
+        ``"mark_crossed"`` event is recorded. Returns the mark's index among the container's
+        marks (at most 256)."""
+    def marks(self, container: ContainerId) -> list[float]:
+        """The volumes of ``container``'s marks, m³, in the order they were added."""
     @property
     def key_particle_count(self) -> int:
         """Key particles in flight in segments (splash droplets not counted)."""

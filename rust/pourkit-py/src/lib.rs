@@ -6,6 +6,7 @@ mod color;
 mod container;
 mod convert;
 mod errors;
+mod events;
 mod handles;
 mod ledger;
 mod mesh;

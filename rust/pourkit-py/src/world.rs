@@ -26,6 +26,7 @@ use crate::color::{self, ColorFunction};
 use crate::container::{PyCavity, PyOneEuro};
 use crate::convert;
 use crate::errors::{Error, Result, warn_if_unusual};
+use crate::events::Handles;
 use crate::handles::{PyContainerId, PyTapId, new_world_tag};
 use crate::ledger::PyLedger;
 use crate::mesh::PyMesh;
@@ -80,6 +81,19 @@ fn model_name(model: FallingModel) -> &'static str {
         FallingModel::KeyParticles => MODELS[0],
         FallingModel::DenseParticles => MODELS[1],
     }
+}
+
+/// `{from: volume}` of `pairs`, the sources as this world's handles.
+fn sources<'py>(
+    py: Python<'py>,
+    handles: Handles,
+    pairs: impl IntoIterator<Item = (pourkit::Source, f64)>,
+) -> Result<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (from, volume) in pairs {
+        d.set_item(handles.source(py, from)?, volume)?;
+    }
+    Ok(d)
 }
 
 /// What the mutex guards: the core world and the colour function's bookkeeping.
@@ -875,15 +889,110 @@ impl PyWorld {
     ) -> Result<PyStepStats> {
         let dt = args::real(dt, "dt")?;
         let steps = args::opt_count(steps, "steps")?.unwrap_or(1);
-        let (stats, colored) = py.detach(|| -> Result<_> {
+        let (stats, events, colored) = py.detach(|| -> Result<_> {
             let mut state = self.state.lock().map_err(|_| Error::Poisoned)?;
-            Ok((state.world.step_many(dt, steps)?, state.color.is_set()))
+            let seen = state.world.event_count();
+            let stats = state.world.step_many(dt, steps)?;
+            let events = state.world.events_since(seen).copied().collect();
+            Ok((stats, events, state.color.is_set()))
         })?;
         // Without a colour function the GIL is taken back once a step, not twice.
         if colored {
             color::apply(self, py)?;
         }
-        Ok(PyStepStats(stats))
+        Ok(PyStepStats {
+            stats,
+            events,
+            handles: Handles(self.tag),
+        })
+    }
+
+    /// Every event the log keeps (the newest ``MAX_EVENTS``, 1,000,000), oldest first: dicts
+    /// with ``kind`` (``"tap_opened"``, ``"tap_closed"``, ``"first_liquid"``, ``"poured"``,
+    /// ``"spilled"``, ``"overflowed"``, ``"mark_crossed"``, ``"emptied"``), ``time`` (s) and the
+    /// kind's fields (``tap``, ``container``, ``from``, ``into``, ``volume`` m³, ``mark``,
+    /// ``rising``). ``from`` is a ``TapId``, a ``ContainerId`` or ``"initial"``.
+    #[getter]
+    fn events<'py>(&self, py: Python<'py>) -> Result<Vec<Bound<'py, PyDict>>> {
+        let state = self.lock(py)?;
+        Handles(self.tag).events(py, state.world.events_since(0))
+    }
+
+    /// The events numbered ``index`` on (events are numbered from 0 in the order they
+    /// happened, dropped ones included): ``events_since(n)`` after reading ``event_count`` n
+    /// gives what happened since.
+    fn events_since<'py>(
+        &self,
+        py: Python<'py>,
+        index: &Bound<'py, PyAny>,
+    ) -> Result<Vec<Bound<'py, PyDict>>> {
+        let index = args::whole(index, "index", u64::MAX)?;
+        let state = self.lock(py)?;
+        Handles(self.tag).events(py, state.world.events_since(index))
+    }
+
+    /// Events recorded since the world was made, dropped ones included.
+    #[getter]
+    fn event_count(&self, py: Python<'_>) -> Result<u64> {
+        self.read(py, World::event_count)
+    }
+
+    /// Events dropped from the front of the log to keep it within its limit.
+    #[getter]
+    fn events_dropped(&self, py: Python<'_>) -> Result<u64> {
+        self.read(py, World::events_dropped)
+    }
+
+    /// Volume moved from each source to each destination since the world was made, m³:
+    /// ``{(from, to): volume}`` with ``from`` a ``TapId``, a ``ContainerId`` or ``"initial"``
+    /// and ``to`` a ``ContainerId`` or ``"spilled"``. It balances with the ledger: the values
+    /// into ``"spilled"`` add up to its ``spilled``, those from ``"initial"`` to its
+    /// ``initial``; what each source let go (``released()``) is what it delivered here plus
+    /// what of it is still falling (``falling_by_source()``).
+    fn transfers<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyDict>> {
+        let state = self.lock(py)?;
+        let handles = Handles(self.tag);
+        let d = PyDict::new(py);
+        for (from, to, volume) in state.world.transfers() {
+            let key = (handles.source(py, from)?, handles.sink(py, to)?);
+            d.set_item(key, volume)?;
+        }
+        Ok(d)
+    }
+
+    /// Volume each source let go since the world was made, m³: ``{from: volume}`` (what a tap
+    /// emitted, what a container poured, what was put in at set-up as ``"initial"``).
+    fn released<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyDict>> {
+        let state = self.lock(py)?;
+        sources(py, Handles(self.tag), state.world.released())
+    }
+
+    /// Volume falling now by the source it left, m³: ``{from: volume}``, the ledger's
+    /// ``falling`` split.
+    fn falling_by_source<'py>(&self, py: Python<'py>) -> Result<Bound<'py, PyDict>> {
+        let state = self.lock(py)?;
+        sources(py, Handles(self.tag), state.world.falling_by_source())
+    }
+
+    /// Sets a mark at ``volume`` m³ on ``container`` (in [0, what its cavity holds]): each time
+    /// its held volume rises to the mark or falls below it during a step, a
+    /// ``"mark_crossed"`` event is recorded. Returns the mark's index among the container's
+    /// marks (at most 256).
+    fn add_mark(
+        &self,
+        py: Python<'_>,
+        container: &Bound<'_, PyAny>,
+        volume: &Bound<'_, PyAny>,
+    ) -> Result<usize> {
+        let id = self.container_id(container)?;
+        let volume = args::real(volume, "volume")?;
+        Ok(self.write(py, |w| w.add_mark(id, volume))??)
+    }
+
+    /// The volumes of ``container``'s marks, m³, in the order they were added.
+    fn marks(&self, py: Python<'_>, container: &Bound<'_, PyAny>) -> Result<Vec<f64>> {
+        let id = self.container_id(container)?;
+        Ok(self.read(py, |w| w.marks(id))??)
     }
 
     /// Key particles in flight in segments (splash droplets not counted).
