@@ -45,12 +45,6 @@ def render_image(
     """The world now as an (height, width, 4) RGBA8 image; see pourkit.render."""
 
 _Vec3 = tuple[float, float, float] | list[float] | NDArray[np.floating]
-#: One event of ``World.events``: ``kind``, ``time`` (s) and the kind's fields.
-_Event = dict[str, Any]
-#: Where liquid came from in ``World.transfers``: a tap, a container, or set-up.
-_Source = TapId | ContainerId | Literal["initial"]
-#: Where liquid went: a container, or the ground.
-_Sink = ContainerId | Literal["spilled"]
 _Rgba = tuple[float, float, float, float] | list[float] | NDArray[np.floating]
 class _AsQuat(Protocol):
     """A rotation object that gives its (x, y, z, w) quaternion, e.g. SciPy's ``Rotation``."""
@@ -231,6 +225,13 @@ class ContainerState:
     def fresh_volume(self) -> float:
         """Volume that arrived and has not mixed in yet, m³."""
     def __eq__(self, value: object, /) -> bool: ...
+
+#: One event of ``World.events``: ``kind``, ``time`` (s) and the kind's fields.
+_Event = dict[str, Any]
+#: Where liquid came from in ``World.transfers``: a tap, a container, or set-up.
+_Source = TapId | ContainerId | Literal["initial"]
+#: Where liquid went: a container, or the ground.
+_Sink = ContainerId | Literal["spilled"]
 
 @final
 class StepStats:

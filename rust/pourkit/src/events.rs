@@ -188,6 +188,18 @@ impl Journal {
         self.log.push_back(Event { time, kind });
     }
 
+    /// Records a tap that was open (`was`) and is now `open` at `time`, if that changed it.
+    pub fn tap(&mut self, time: f64, tap: TapId, (was, open): (bool, bool)) {
+        if was != open {
+            let kind = if open {
+                EventKind::TapOpened { tap }
+            } else {
+                EventKind::TapClosed { tap }
+            };
+            self.record(time, kind);
+        }
+    }
+
     /// Books `volume` that `from` let go.
     pub fn left(&mut self, from: Source, volume: f64) {
         if volume != 0.0 {

@@ -10,7 +10,7 @@ use crate::collide::{Broadphase, Ground};
 use crate::container::{Container, ContainerParams};
 use crate::dense::DenseCloud;
 use crate::error::{self, PourError};
-use crate::events::{EventKind, Journal, Sink, Source};
+use crate::events::{Journal, Sink, Source};
 use crate::handles::{ContainerId, SegmentId, TapId};
 use crate::ledger::{self, Ledger, Total};
 use crate::mix::{Composition, Concentrations};
@@ -284,10 +284,7 @@ impl World {
         self.fix_origin(origin);
         let open = tap.params().open;
         let id = self.taps.insert(tap);
-        if open {
-            self.journal
-                .record(self.time(), EventKind::TapOpened { tap: id });
-        }
+        self.journal.tap(self.time(), id, (false, open));
         Ok(id)
     }
 
@@ -400,21 +397,15 @@ impl World {
     }
 
     /// Opens or closes a tap. Reopened, it starts a new segment. A change is an event
-    /// ([`EventKind::TapOpened`], [`EventKind::TapClosed`]).
+    /// ([`EventKind::TapOpened`](crate::EventKind), `TapClosed`).
     ///
     /// # Errors
     /// `UnknownTap`.
     pub fn set_tap_open(&mut self, id: TapId, open: bool) -> Result<(), PourError> {
         let tap = self.tap_mut(id)?;
-        if tap.params().open != open {
-            tap.set_open(open);
-            let kind = if open {
-                EventKind::TapOpened { tap: id }
-            } else {
-                EventKind::TapClosed { tap: id }
-            };
-            self.journal.record(self.time(), kind);
-        }
+        let was = tap.params().open;
+        tap.set_open(open);
+        self.journal.tap(self.time(), id, (was, open));
         Ok(())
     }
 

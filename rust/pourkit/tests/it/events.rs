@@ -8,8 +8,8 @@ use std::sync::Arc;
 
 use pourkit::glam::{Quat, Vec3};
 use pourkit::{
-    Cavity, ContainerId, ContainerParams, Event, EventKind, FallingModel, Pose, Sink, Source,
-    TapParams, World, WorldParams,
+    Cavity, ContainerId, Event, EventKind, FallingModel, Sink, Source, TapParams, World,
+    WorldParams,
 };
 
 /// The transfers balance with the ledger, to `1e-12` of what entered the world: what each
