@@ -91,8 +91,8 @@ pub enum EventKind {
         /// Volume, m³.
         volume: f64,
     },
-    /// Liquid left a container over its rim during a step in which liquid also joined it: it was
-    /// filled past what it holds.
+    /// Liquid left a container over its rim during a step in which liquid from elsewhere also
+    /// joined it: it was filled past what it holds.
     Overflowed {
         /// The container.
         container: ContainerId,
@@ -256,8 +256,12 @@ impl Journal {
             };
             self.record(time, kind);
         }
+        let fed_by_other = |id: ContainerId| {
+            step.keys()
+                .any(|&(from, to)| to == Sink::Container(id) && from != Source::Container(id))
+        };
         for &(container, volume) in over_rim {
-            if volume > 0.0 && fed(container) {
+            if volume > 0.0 && fed_by_other(container) {
                 self.record(time, EventKind::Overflowed { container, volume });
             }
         }
@@ -372,11 +376,12 @@ impl Journal {
     }
 
     /// Refuses a journal read from a saved world that no calls make: negative totals, a log
-    /// past its limit, marks past theirs or of a container the world has not, a step in
-    /// progress.
+    /// past its limit, a step in progress, marks past their limit, outside what their
+    /// container holds or of a container the world has not (`holds` gives what a known
+    /// container's cavity holds, m³).
     pub fn check_loaded(
         &self,
-        known: &dyn Fn(ContainerId) -> bool,
+        holds: &dyn Fn(ContainerId) -> Option<f64>,
     ) -> Result<(), crate::PourError> {
         let bad = |reason: &str| crate::PourError::BadSave {
             reason: reason.into(),
@@ -387,16 +392,19 @@ impl Journal {
         if self.log.len() > crate::limits::MAX_EVENTS || !self.step.is_empty() {
             return Err(bad("the event log is past its limit or mid-step"));
         }
-        let marks = self.marks.iter().all(|m| {
-            known(m.container)
-                && m.volume.is_finite()
-                && m.volume >= 0.0
-                && self.marks_of(m.container).count() <= crate::limits::MAX_MARKS
-        });
-        if !marks || !self.entered.iter().all(|&c| known(c)) {
-            return Err(bad(
-                "a mark or first liquid names a container the world has not",
-            ));
+        let mut counts: BTreeMap<ContainerId, usize> = BTreeMap::new();
+        for m in &self.marks {
+            let n = counts.entry(m.container).or_default();
+            *n += 1;
+            let fits = holds(m.container).is_some_and(|v| (0.0..=v).contains(&m.volume));
+            if !fits || *n > crate::limits::MAX_MARKS {
+                return Err(bad(
+                    "a mark is past its container's cavity or limit, or names none",
+                ));
+            }
+        }
+        if !self.entered.iter().all(|&c| holds(c).is_some()) {
+            return Err(bad("first liquid names a container the world has not"));
         }
         Ok(())
     }

@@ -156,8 +156,9 @@ impl World {
         self.dense
             .check_loaded(&known, &self.species)
             .map_err(in_part("dense particles"))?;
+        let holds = |id: ContainerId| containers.get(id).map(|c| c.cavity().volume());
         self.journal
-            .check_loaded(&known)
+            .check_loaded(&holds)
             .map_err(in_part("journal"))?;
         let flying = self.particles_in_flight();
         if flying > limits::MAX_PARTICLES {
