@@ -15,8 +15,8 @@ use std::collections::{BTreeMap, BTreeSet, VecDeque};
 use crate::handles::{ContainerId, TapId};
 use crate::ledger::Total;
 
-/// Below this a container counts as empty, m³ (a microlitre: less than a drop, more than the
-/// film a pour over a lip can leave in a step's rounding).
+/// Below this a container counts as empty, m³ (a microlitre: less than a drop), for
+/// [`EventKind::Emptied`].
 pub const EMPTY_VOLUME: f64 = 1e-9;
 
 /// Where liquid came from.
