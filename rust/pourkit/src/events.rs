@@ -409,3 +409,24 @@ impl Journal {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_log_drops_its_oldest_past_its_limit_and_counts_them() {
+        let mut journal = Journal::default();
+        let tap = TapId::default();
+        let limit = crate::limits::MAX_EVENTS;
+        for i in 0..limit + 3 {
+            journal.record(i as f64, EventKind::TapOpened { tap });
+        }
+        assert_eq!(journal.dropped(), 3);
+        assert_eq!(journal.count(), limit as u64 + 3);
+        // Numbers count the dropped ones: the oldest kept is number 3, recorded at t = 3.
+        assert_eq!(journal.since(0).next().map(|e| e.time), Some(3.0));
+        assert_eq!(journal.since(10).next().map(|e| e.time), Some(10.0));
+        assert_eq!(journal.since(journal.count()).count(), 0);
+    }
+}
