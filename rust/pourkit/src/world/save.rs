@@ -24,8 +24,9 @@ const MAGIC: [u8; 8] = *b"pourkit\0";
 const HEADER: usize = 16;
 
 /// The version of the saved-world format this pourkit writes and the only one it loads. It
-/// changes whenever the saved state's layout does.
-pub const FORMAT_VERSION: u32 = 1;
+/// changes whenever the saved state's layout does (2: falling liquid carries its source, and
+/// the world its journal of transfers, events and marks).
+pub const FORMAT_VERSION: u32 = 2;
 
 fn bad(reason: impl Into<String>) -> PourError {
     PourError::BadSave {
@@ -155,6 +156,10 @@ impl World {
         self.dense
             .check_loaded(&known, &self.species)
             .map_err(in_part("dense particles"))?;
+        let holds = |id: ContainerId| containers.get(id).map(|c| c.cavity().volume());
+        self.journal
+            .check_loaded(&holds)
+            .map_err(in_part("journal"))?;
         let flying = self.particles_in_flight();
         if flying > limits::MAX_PARTICLES {
             return Err(bad(format!(
