@@ -15,7 +15,7 @@
 use glam::Vec3;
 use slotmap::SlotMap;
 
-use crate::collide::{Broadphase, Ground, world_bounds};
+use crate::collide::{Broadphase, Ground, box_corners, world_bounds};
 use crate::container::Container;
 use crate::events::Source;
 use crate::handles::ContainerId;
@@ -110,15 +110,8 @@ fn moved(c: &Container) -> f32 {
     if before == now {
         return 0.0;
     }
-    let (lo, hi) = c.collider().bounds();
-    (0..8)
-        .map(|i| {
-            let pick = |bit: usize, l: f32, h: f32| if i & bit == 0 { l } else { h };
-            let corner = Vec3::new(
-                pick(1, lo.x, hi.x),
-                pick(2, lo.y, hi.y),
-                pick(4, lo.z, hi.z),
-            );
+    box_corners(c.collider().bounds())
+        .map(|corner| {
             before
                 .point_in_world(corner)
                 .distance(now.point_in_world(corner))

@@ -416,15 +416,22 @@ impl Broadphase {
     }
 }
 
-/// World bounds of local bounds `(lo, hi)` under `pose`.
-pub(crate) fn world_bounds(pose: &crate::Pose, (lo, hi): (Vec3, Vec3)) -> (Vec3, Vec3) {
-    let mut out = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-    for i in 0..8 {
-        let corner = Vec3::new(
+/// The eight corners of the box `(lo, hi)`: corner `i` takes x from bit 0, y from bit 1, z
+/// from bit 2 (low for 0, high for 1).
+pub(crate) fn box_corners((lo, hi): (Vec3, Vec3)) -> impl Iterator<Item = Vec3> {
+    (0..8).map(move |i| {
+        Vec3::new(
             if i & 1 == 0 { lo.x } else { hi.x },
             if i & 2 == 0 { lo.y } else { hi.y },
             if i & 4 == 0 { lo.z } else { hi.z },
-        );
+        )
+    })
+}
+
+/// World bounds of local bounds `(lo, hi)` under `pose`.
+pub(crate) fn world_bounds(pose: &crate::Pose, bounds: (Vec3, Vec3)) -> (Vec3, Vec3) {
+    let mut out = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+    for corner in box_corners(bounds) {
         let p = pose.point_in_world(corner);
         out = (out.0.min(p), out.1.max(p));
     }
