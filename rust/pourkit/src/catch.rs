@@ -98,6 +98,9 @@ pub(crate) struct Obstacles<'a> {
     /// The candidates of the path being resolved: one buffer for all paths of a step, not one
     /// allocation per path.
     near: Vec<u32>,
+    /// The most any container moved this step (m, at a corner of its bounds): below a
+    /// threshold, [`Obstacles::near_moving`] needs no query.
+    fastest: f32,
     pub ground: &'a Ground,
     pub gravity: Vec3,
     /// Length of the step just taken, s.
@@ -150,6 +153,7 @@ impl<'a> Obstacles<'a> {
             by_id: containers,
             broadphase,
             near: Vec::new(),
+            fastest: containers.values().map(moved).fold(0.0, f32::max),
             ground,
             gravity,
             step,
@@ -212,6 +216,9 @@ impl<'a> Obstacles<'a> {
         except: Option<ContainerId>,
         by: f32,
     ) -> bool {
+        if self.fastest <= by {
+            return false;
+        }
         let mut near = std::mem::take(&mut self.near);
         self.broadphase.overlapping(lo, hi, &mut near);
         let moving = near.iter().any(|&i| {

@@ -157,6 +157,9 @@ pub(crate) struct CavityCollider {
     normals: Vec<Vec3>,
     /// The mesh's bounds, grown a little: a path that misses them needs no ray cast.
     bounds: (Vec3, Vec3),
+    /// The mesh's bounds, grown only by rounding: a point outside them is not inside the
+    /// cavity, without a projection on the mesh (liquid probed just above a rim).
+    tight: (Vec3, Vec3),
     /// A box that no face comes near, if there is one (see [`clear_box`]): a path within it
     /// crosses no face either, so it needs no ray cast. Liquid falling through the middle of a
     /// cup toward its surface is about half the paths that a pour tests.
@@ -205,6 +208,7 @@ impl CavityCollider {
             |(lo, hi), &v| (lo.min(v), hi.max(v)),
         );
         let margin = Vec3::splat(1e-3 + 1e-4 * (hi - lo).max_element());
+        let rounding = Vec3::splat(1e-6 * (hi - lo).max_element().max(1.0));
         let faces: Vec<(Vec3, Vec3)> = triangles
             .iter()
             .map(|t| {
@@ -236,6 +240,7 @@ impl CavityCollider {
             opening,
             normals,
             bounds: (lo - margin, hi + margin),
+            tight: (lo - rounding, hi + rounding),
             clear,
         })
     }
@@ -258,7 +263,8 @@ impl CavityCollider {
     /// A ray cast can slip between two triangles exactly at their shared edge; this catches
     /// what did, so nothing ends a step inside a wall it did not come in through.
     pub fn inside(&self, point: Vec3) -> Option<(Vec3, Vec3, bool)> {
-        if !self.near(point, point) {
+        let (lo, hi) = self.tight;
+        if !(point.cmpge(lo).all() && point.cmple(hi).all()) {
             return None;
         }
         let (projection, (face, _)) = self.mesh.project_local_point_and_get_location(point, false);

@@ -443,9 +443,23 @@ pub struct Cavity {
     /// Per triangle, whether it is part of the opening.
     opening: Vec<bool>,
     rim: Vec<Vec3>,
+    /// The rim's plane, from `rim` ([`Cavity::opening_plane`]): asked for by every cut at an
+    /// opening, so made once.
+    opening_plane: (Vec3, Vec3),
     /// The mesh as parry sees it, made once with the cavity: every container of this shape
     /// shares it (it is most of a container's memory).
     collider: CavityCollider,
+}
+
+/// The centroid of the loop `rim` and its unit area normal (zero for a loop that encloses no
+/// area): [`Cavity::opening_plane`].
+fn plane_of(rim: &[Vec3]) -> (Vec3, Vec3) {
+    let centroid = rim.iter().copied().sum::<Vec3>() / rim.len().max(1) as f32;
+    let turns = rim.iter().zip(rim.iter().cycle().skip(1));
+    let area: Vec3 = turns
+        .map(|(&a, &b)| (a - centroid).cross(b - centroid))
+        .sum();
+    (centroid, area.normalize_or_zero())
 }
 
 /// Equal when the meshes and openings are (the rest is made from them).
@@ -508,6 +522,7 @@ impl Cavity {
         Ok(Self {
             solid,
             opening: flags,
+            opening_plane: plane_of(&rim),
             rim,
             collider,
         })
@@ -540,13 +555,7 @@ impl Cavity {
     /// outside); the normal is zero for a rim that encloses no area.
     #[must_use]
     pub fn opening_plane(&self) -> (Vec3, Vec3) {
-        let rim = &self.rim;
-        let centroid = rim.iter().copied().sum::<Vec3>() / rim.len().max(1) as f32;
-        let turns = rim.iter().zip(rim.iter().cycle().skip(1));
-        let area: Vec3 = turns
-            .map(|(&a, &b)| (a - centroid).cross(b - centroid))
-            .sum();
-        (centroid, area.normalize_or_zero())
+        self.opening_plane
     }
 
     /// The cavity as the particle paths meet it.
