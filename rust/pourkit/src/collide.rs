@@ -4,8 +4,6 @@
 //! steps; testing it in each container's moving frame is what lets a moving cup catch a stream.
 
 use glam::Vec3;
-use parry3d::bounding_volume::{Aabb, BoundingVolume};
-use parry3d::partitioning::{Bvh, BvhBuildStrategy};
 use parry3d::query::{PointQueryWithLocation, Ray, RayCast};
 use parry3d::shape::{FeatureId, HalfSpace, TriMesh, TriMeshFlags};
 
@@ -113,6 +111,52 @@ mod tests {
             g.hit_fraction(Vec3::new(0.0, 0.7, 0.0), Vec3::new(0.0, 0.6, 0.0)),
             None
         );
+    }
+
+    #[test]
+    fn the_grid_finds_exactly_the_boxes_a_path_overlaps() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(3);
+        // Cups on a grid, a few far off, one tank ten times their size, a few stacked.
+        let mut boxes: Vec<(Vec3, Vec3)> = (0..200)
+            .map(|i| {
+                let lo = Vec3::new((i % 15) as f32 * 0.2, 0.0, (i / 15) as f32 * 0.2);
+                (lo, lo + Vec3::new(0.08, 0.1, 0.08))
+            })
+            .collect();
+        boxes.push((Vec3::new(0.5, 0.0, 0.5), Vec3::new(1.5, 0.4, 1.3)));
+        boxes.push((Vec3::new(50.0, 1.0, -40.0), Vec3::new(50.1, 1.1, -39.9)));
+        boxes.push((Vec3::new(0.0, 0.2, 0.0), Vec3::new(0.08, 0.3, 0.08)));
+        let mut broadphase = Broadphase::default();
+        broadphase.update(boxes.iter().copied());
+        assert!(!broadphase.is_exhaustive());
+        let mut out = Vec::new();
+        for _ in 0..20_000 {
+            let mut point = || {
+                let s = Vec3::new(rng.random(), rng.random(), rng.random());
+                Vec3::new(-1.0, -0.2, -1.0) + s * Vec3::new(5.0, 0.8, 5.0)
+            };
+            let (from, other, far) = (point(), point(), point().x < 0.0);
+            // Mostly a step's short path; now and then one across the world.
+            let to = if far {
+                other
+            } else {
+                from + (other - from) * 0.02
+            };
+            broadphase.candidates(from, to, &mut out);
+            let path = (from.min(to), from.max(to));
+            let expected: Vec<u32> = (0..boxes.len() as u32)
+                .filter(|&i| overlap(boxes[i as usize], path))
+                .collect();
+            assert_eq!(out, expected, "{from} -> {to}");
+        }
+        // A path to the far cup finds it.
+        let far = (
+            Vec3::new(50.05, 1.5, -39.95),
+            Vec3::new(50.05, 1.05, -39.95),
+        );
+        broadphase.candidates(far.0, far.1, &mut out);
+        assert_eq!(out, vec![201]);
     }
 
     #[test]
@@ -351,46 +395,161 @@ fn largest(fits: impl Fn(f32) -> bool) -> Option<f32> {
 }
 
 /// Which containers a particle's path may meet, so a world of many cups tests each path against
-/// the few near it rather than all of them: a parry BVH over each container's bounds swept from
-/// its previous to its current pose. The world keeps it from step to step and rebuilds it only
-/// when some bounds change, since containers mostly stand still.
+/// the few near it rather than all of them: a grid over the ground (x and z) of each container's
+/// bounds swept from its previous to its current pose. The world keeps it from step to step and
+/// rebuilds it only when some bounds change, since containers mostly stand still.
+///
+/// A grid rather than a tree: a path's candidates are then the few containers listed in the one
+/// to four cells under its box, found in constant time however many containers there are (a
+/// tree's walk grows with their number, and was a sixth of a step of 1,000 taps into 1,000
+/// cups), and it is rebuilt in linear time when containers move.
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Broadphase {
-    /// The bounds the tree was built over, in container order.
+    /// The bounds the grid was built over, in container order.
     swept: Vec<(Vec3, Vec3)>,
-    /// The tree, and the bounds of all its leaves (a path outside them needs no walk).
-    bvh: Option<(Bvh, Aabb)>,
+    /// The grid, when there are enough containers for one.
+    grid: Option<Grid>,
 }
 
-/// Below this many containers, testing each is cheaper than building a tree.
+/// Below this many containers, testing each is cheaper than building a grid.
 const BROADPHASE_MIN_CONTAINERS: usize = 8;
+
+/// Cells a grid may have, per container: a world of a few cups far apart gets coarse cells
+/// rather than a large empty grid.
+const CELLS_PER_CONTAINER: usize = 4;
+
+/// Entries (a container listed in a cell) a grid may have, per container, before its cells are
+/// made coarser: a container much larger than the rest is listed in few cells.
+const ENTRIES_PER_CONTAINER: usize = 16;
+
+/// Containers listed by the cells of a square grid over x and z: cell `(i, k)` covers
+/// `origin + cell · (i..i+1, k..k+1)`; `starts[c]..starts[c + 1]` are cell `c`'s entries in
+/// `entries` (cells row by row, `c = k · columns + i`).
+#[derive(Debug, Clone)]
+struct Grid {
+    /// The bounds of all containers (a path outside them has no candidates).
+    all: (Vec3, Vec3),
+    origin: (f32, f32),
+    cell: f32,
+    columns: usize,
+    rows: usize,
+    starts: Vec<u32>,
+    entries: Vec<u32>,
+}
+
+impl Grid {
+    /// The grid of `swept` (at least one box), its cell the median container's width, made
+    /// coarser until it is within [`CELLS_PER_CONTAINER`] and [`ENTRIES_PER_CONTAINER`].
+    fn new(swept: &[(Vec3, Vec3)]) -> Self {
+        let all = swept.iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), &(a, b)| (lo.min(a), hi.max(b)),
+        );
+        let mut widths: Vec<f32> = swept
+            .iter()
+            .map(|&(lo, hi)| (hi - lo).x.max((hi - lo).z))
+            .collect();
+        let middle = widths.len() / 2;
+        let median = *widths.select_nth_unstable_by(middle, f32::total_cmp).1;
+        let span = (all.1 - all.0).x.max((all.1 - all.0).z);
+        // Neither finer than a millionth of the whole (so the counts fit) nor zero.
+        let mut cell = median.max(span * 1e-6).max(f32::MIN_POSITIVE);
+        let n = swept.len();
+        loop {
+            let grid = Self::with_cell(swept, all, cell, n * CELLS_PER_CONTAINER);
+            if let Some(grid) = grid.filter(|g| g.entries.len() <= n * ENTRIES_PER_CONTAINER) {
+                return grid;
+            }
+            cell *= 2.0;
+        }
+    }
+
+    /// The grid of cell `cell`, or `None` if it would have more than `most` cells (or more
+    /// entries than [`ENTRIES_PER_CONTAINER`] allows, counted before they are listed).
+    fn with_cell(
+        swept: &[(Vec3, Vec3)],
+        all: (Vec3, Vec3),
+        cell: f32,
+        most: usize,
+    ) -> Option<Self> {
+        let count = |extent: f32| (extent / cell).floor() as usize + 1;
+        let (columns, rows) = (count((all.1 - all.0).x), count((all.1 - all.0).z));
+        if columns.checked_mul(rows).is_none_or(|cells| cells > most) {
+            return None;
+        }
+        let mut grid = Self {
+            all,
+            origin: (all.0.x, all.0.z),
+            cell,
+            columns,
+            rows,
+            starts: vec![0; columns * rows + 1],
+            entries: Vec::new(),
+        };
+        let mut listed = 0usize;
+        for &(lo, hi) in swept {
+            let ((i0, i1), (k0, k1)) = grid.cells(lo, hi);
+            listed += (i1 - i0 + 1) * (k1 - k0 + 1);
+            for c in (k0..=k1).flat_map(|k| (i0..=i1).map(move |i| k * columns + i)) {
+                grid.starts[c + 1] += 1;
+            }
+        }
+        if listed > swept.len() * ENTRIES_PER_CONTAINER {
+            return None;
+        }
+        for c in 0..columns * rows {
+            grid.starts[c + 1] += grid.starts[c];
+        }
+        let mut next = grid.starts.clone();
+        grid.entries = vec![0; listed];
+        for (index, &(lo, hi)) in swept.iter().enumerate() {
+            let ((i0, i1), (k0, k1)) = grid.cells(lo, hi);
+            for c in (k0..=k1).flat_map(|k| (i0..=i1).map(move |i| k * columns + i)) {
+                grid.entries[next[c] as usize] = index as u32;
+                next[c] += 1;
+            }
+        }
+        Some(grid)
+    }
+
+    /// The columns and rows (first and last, inclusive) that the box `lo..hi` touches, clamped
+    /// to the grid.
+    fn cells(&self, lo: Vec3, hi: Vec3) -> ((usize, usize), (usize, usize)) {
+        // Truncation is the floor of a number at least 0 (and needs no call to libm), and `as`
+        // saturates: a coordinate far outside (or not a number) clamps to an edge.
+        let index = |v: f32, origin: f32, last: usize| {
+            (((v - origin) / self.cell).max(0.0) as usize).min(last)
+        };
+        let (x0, z0) = self.origin;
+        (
+            (
+                index(lo.x, x0, self.columns - 1),
+                index(hi.x, x0, self.columns - 1),
+            ),
+            (
+                index(lo.z, z0, self.rows - 1),
+                index(hi.z, z0, self.rows - 1),
+            ),
+        )
+    }
+}
 
 impl Broadphase {
     /// Takes each container's world bounds over the step, in container order, and rebuilds the
-    /// tree unless they equal those it was built over. The candidates of a path depend only on
-    /// the bounds (they are sorted), not on the shape of the tree, so keeping it changes nothing.
+    /// grid unless they equal those it was built over. The candidates of a path depend only on
+    /// the bounds (they are sorted), not on the grid's cells, so keeping it changes nothing.
     pub fn update(&mut self, swept: impl Iterator<Item = (Vec3, Vec3)>) {
         let swept: Vec<(Vec3, Vec3)> = swept.collect();
         if swept == self.swept {
             return;
         }
         self.swept = swept;
-        self.bvh = (self.swept.len() >= BROADPHASE_MIN_CONTAINERS).then(|| {
-            let leaves: Vec<Aabb> = self
-                .swept
-                .iter()
-                .map(|&(lo, hi)| Aabb::new(lo, hi))
-                .collect();
-            let all = leaves
-                .iter()
-                .fold(Aabb::new_invalid(), |all, leaf| all.merged(leaf));
-            (Bvh::from_leaves(BvhBuildStrategy::Binned, &leaves), all)
-        });
+        self.grid = (self.swept.len() >= BROADPHASE_MIN_CONTAINERS).then(|| Grid::new(&self.swept));
     }
 
-    /// Whether every container is a candidate (too few for a tree).
+    /// Whether every container is a candidate (too few for a grid).
     pub fn is_exhaustive(&self) -> bool {
-        self.bvh.is_none()
+        self.grid.is_none()
     }
 
     /// The indices (in container order, ascending) of containers whose bounds overlap the box
@@ -398,9 +557,8 @@ impl Broadphase {
     /// also when there are few.
     pub fn overlapping(&self, lo: Vec3, hi: Vec3, out: &mut Vec<u32>) {
         self.candidates(lo, hi, out);
-        if self.bvh.is_none() {
-            let apart = |&(a, b): &(Vec3, Vec3)| b.cmplt(lo).any() || a.cmpgt(hi).any();
-            out.retain(|&i| !apart(&self.swept[i as usize]));
+        if self.grid.is_none() {
+            out.retain(|&i| overlap(self.swept[i as usize], (lo, hi)));
         }
     }
 
@@ -408,18 +566,33 @@ impl Broadphase {
     /// `from -> to` overlaps; every container when there are few.
     pub fn candidates(&self, from: Vec3, to: Vec3, out: &mut Vec<u32>) {
         out.clear();
-        match &self.bvh {
-            None => out.extend(0..self.swept.len() as u32),
-            Some((bvh, all)) => {
-                let path = Aabb::new(from.min(to), from.max(to));
-                if !all.intersects(&path) {
-                    return; // Far from every container (most of a stream): no walk.
-                }
-                out.extend(bvh.intersect_aabb(&path));
-                out.sort_unstable();
-            }
+        let Some(grid) = &self.grid else {
+            out.extend(0..self.swept.len() as u32);
+            return;
+        };
+        let path = (from.min(to), from.max(to));
+        if !overlap(grid.all, path) {
+            return; // Far from every container (most of a stream): no cells.
+        }
+        let ((i0, i1), (k0, k1)) = grid.cells(path.0, path.1);
+        for k in k0..=k1 {
+            let row = k * grid.columns;
+            let listed = grid.starts[row + i0] as usize..grid.starts[row + i1 + 1] as usize;
+            let near = grid.entries[listed].iter().copied();
+            out.extend(near.filter(|&i| overlap(self.swept[i as usize], path)));
+        }
+        if (i0, k0) != (i1, k1) {
+            // A cell lists its containers in order; a container listed in more than one of the
+            // cells is listed once.
+            out.sort_unstable();
+            out.dedup();
         }
     }
+}
+
+/// Whether the boxes `a` and `b` overlap (touching counts).
+fn overlap(a: (Vec3, Vec3), b: (Vec3, Vec3)) -> bool {
+    a.0.cmple(b.1).all() && b.0.cmple(a.1).all()
 }
 
 /// The eight corners of the box `(lo, hi)`: corner `i` takes x from bit 0, y from bit 1, z

@@ -241,9 +241,19 @@ impl Journal {
         over_rim: &[(ContainerId, f64)],
     ) {
         let step = core::mem::take(&mut self.step);
-        let fed = |id: ContainerId| step.keys().any(|&(_, to)| to == Sink::Container(id));
+        // Which containers liquid reached this step, and which from another source: sets, so
+        // a world of many containers asks each in log time rather than walking every landing.
+        let (mut fed, mut fed_by_other) = (BTreeSet::new(), BTreeSet::new());
+        for &(from, to) in step.keys() {
+            if let Sink::Container(id) = to {
+                fed.insert(id);
+                if from != Source::Container(id) {
+                    fed_by_other.insert(id);
+                }
+            }
+        }
         for &(id, _) in now {
-            if fed(id) && self.entered.insert(id) {
+            if fed.contains(&id) && self.entered.insert(id) {
                 self.record(time, EventKind::FirstLiquid { container: id });
             }
         }
@@ -256,12 +266,8 @@ impl Journal {
             };
             self.record(time, kind);
         }
-        let fed_by_other = |id: ContainerId| {
-            step.keys()
-                .any(|&(from, to)| to == Sink::Container(id) && from != Source::Container(id))
-        };
         for &(container, volume) in over_rim {
-            if volume > 0.0 && fed_by_other(container) {
+            if volume > 0.0 && fed_by_other.contains(&container) {
                 self.record(time, EventKind::Overflowed { container, volume });
             }
         }
