@@ -160,6 +160,73 @@ mod tests {
     }
 
     #[test]
+    fn a_path_in_the_column_meets_the_opening_where_a_ray_cast_does() {
+        use crate::container::Cavity;
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg64Mcg::seed_from_u64(11);
+        let shapes = [
+            ("cup", Cavity::cup(0.04, 0.1, 64).expect("cup"), true),
+            (
+                "cone",
+                Cavity::cone(0.02, 0.05, 0.1, 32).expect("cone"),
+                true,
+            ),
+            (
+                "box",
+                Cavity::cuboid(Vec3::new(0.1, 0.05, 0.2)).expect("box"),
+                true,
+            ),
+            // Its rim dips at the spout: no one plane.
+            (
+                "beaker",
+                Cavity::beaker(0.045, 0.1, 0.008, 64).expect("beaker"),
+                false,
+            ),
+        ];
+        for (name, cavity, has) in &shapes {
+            let collider = cavity.collider();
+            assert_eq!(collider.column.is_some(), *has, "{name}");
+            let Some(column) = collider.column else {
+                continue;
+            };
+            let top = collider.bounds().1.y + 0.05;
+            let (mut met, mut left) = (0, 0);
+            for _ in 0..4000 {
+                let mut point = || {
+                    let s = Vec3::new(rng.random(), rng.random(), rng.random());
+                    let hi = Vec3::new(column.hi.x, top, column.hi.z);
+                    column.lo + (hi - column.lo) * s
+                };
+                let (from, to) = (point(), point());
+                let expected = {
+                    let ray = Ray::new(from, to - from);
+                    collider
+                        .mesh
+                        .cast_local_ray_and_get_normal(&ray, 1.0, false)
+                };
+                let hit = collider.first_hit(from, to);
+                assert_eq!(hit.is_some(), expected.is_some(), "{name}: {from} -> {to}");
+                let (Some(hit), Some(expected)) = (hit, expected) else {
+                    continue;
+                };
+                let FeatureId::Face(face) = expected.feature else {
+                    panic!("a face");
+                };
+                let face = face as usize % collider.normals.len();
+                assert!(collider.opening[face] && hit.opening, "{name}: the opening");
+                assert!(
+                    (hit.fraction - expected.time_of_impact).abs() < 1e-5,
+                    "{name}"
+                );
+                assert!(hit.normal.dot(collider.normals[face]) > 0.9999, "{name}");
+                assert_eq!(hit.entering, (to - from).dot(collider.normals[face]) < 0.0);
+                if hit.entering { met += 1 } else { left += 1 }
+            }
+            assert!(met > 200 && left > 200, "{name}: {met} in, {left} out");
+        }
+    }
+
+    #[test]
     fn no_ray_cast_is_skipped_that_would_hit() {
         use crate::container::Cavity;
         use rand::{Rng, SeedableRng};
@@ -208,6 +275,82 @@ pub(crate) struct CavityCollider {
     /// crosses no face either, so it needs no ray cast. Liquid falling through the middle of a
     /// cup toward its surface is about half the paths that a pour tests.
     clear: Option<(Vec3, Vec3)>,
+    /// Where the opening is flat, the clear box's column up through it, if no wall comes near
+    /// it: see [`Column`].
+    column: Option<Column>,
+}
+
+/// The column over a cavity's clear box (its x and z, from its bottom up), when no wall face's
+/// bounds come within the margin of it and the opening is one plane: a path in it can meet only
+/// the opening, and meets it where it crosses that plane, found without a ray cast. Liquid
+/// falling into a cup through its opening, the paths a pour tests most, takes this way.
+#[derive(Debug, Clone, Copy)]
+struct Column {
+    lo: Vec3,
+    /// Its top, far above the cavity: only x and z bound it.
+    hi: Vec3,
+    /// A point of the opening's plane, and its unit outward normal.
+    point: Vec3,
+    normal: Vec3,
+}
+
+impl Column {
+    /// The column of `clear` in the cavity of `faces` (with their bounds and whether each is
+    /// opening), if there is one (see [`Column`]). Normals are the faces' outward unit normals.
+    fn new(
+        clear: (Vec3, Vec3),
+        faces: &[(Vec3, Vec3)],
+        (opening, normals): (&[bool], &[Vec3]),
+        corners: impl Iterator<Item = Vec3> + Clone,
+        margin: f32,
+    ) -> Option<Self> {
+        let first = opening.iter().position(|&o| o)?;
+        let normal = normals[first];
+        let point = faces[first].0;
+        let flat = opening
+            .iter()
+            .zip(normals)
+            .all(|(&o, n)| !o || n.dot(normal) > 1.0 - 1e-6)
+            && corners
+                .clone()
+                .all(|c| (c - point).dot(normal).abs() <= margin * 1e-2);
+        let (lo, hi) = (clear.0, Vec3::new(clear.1.x, f32::MAX, clear.1.z));
+        let walls_apart = faces.iter().zip(opening).all(|(&(a, b), &o)| {
+            o || (a - Vec3::splat(margin)).cmpgt(hi).any()
+                || (b + Vec3::splat(margin)).cmplt(lo).any()
+        });
+        (flat && walls_apart && normal.length() > 0.5).then_some(Self {
+            lo,
+            hi,
+            point,
+            normal,
+        })
+    }
+
+    /// Whether the path `from -> to` lies in the column.
+    fn holds(&self, from: Vec3, to: Vec3) -> bool {
+        from.min(to).cmpge(self.lo).all() && from.max(to).cmple(self.hi).all()
+    }
+
+    /// Where the path `from -> to`, in the column, crosses the opening, if it does.
+    fn hit(&self, from: Vec3, to: Vec3) -> Option<SurfaceHit> {
+        let (a, b) = (
+            (from - self.point).dot(self.normal),
+            (to - self.point).dot(self.normal),
+        );
+        if a == b || (a > 0.0 && b > 0.0) || (a < 0.0 && b < 0.0) {
+            return None;
+        }
+        let fraction = (a / (a - b)).clamp(0.0, 1.0);
+        let dir = to - from;
+        Some(SurfaceHit {
+            fraction,
+            point: from + dir * fraction,
+            normal: self.normal,
+            opening: true,
+            entering: dir.dot(self.normal) < 0.0,
+        })
+    }
 }
 
 /// Where a path first meets a cavity's surface.
@@ -239,7 +382,7 @@ impl CavityCollider {
     ) -> Result<Self, crate::PourError> {
         let vertices = vertices.to_vec();
         let triangles = triangles.to_vec();
-        let normals = triangles
+        let normals: Vec<Vec3> = triangles
             .iter()
             .map(|t| {
                 let [a, b, c] = t.map(|i| vertices[i as usize]);
@@ -261,6 +404,15 @@ impl CavityCollider {
             })
             .collect();
         let clear = clear_box(&faces, (lo, hi), 1e-4 * (hi - lo).max_element());
+        let opening_corners = triangles
+            .iter()
+            .zip(&opening)
+            .filter(|&(_, &o)| o)
+            .flat_map(|(t, _)| t.map(|i| vertices[i as usize]));
+        let column = clear.and_then(|clear| {
+            let margin = 1e-4 * (hi - lo).max_element();
+            Column::new(clear, &faces, (&opening, &normals), opening_corners, margin)
+        });
         // Oriented: parry keeps pseudo-normals, so it can tell a point inside the cavity.
         let mesh =
             TriMesh::with_flags(vertices, triangles, TriMeshFlags::ORIENTED).map_err(|e| {
@@ -286,6 +438,7 @@ impl CavityCollider {
             bounds: (lo - margin, hi + margin),
             tight: (lo - rounding, hi + rounding),
             clear,
+            column,
         })
     }
 
@@ -328,6 +481,11 @@ impl CavityCollider {
             && from.max(to).cmple(hi).all()
         {
             return None;
+        }
+        if let Some(column) = &self.column
+            && column.holds(from, to)
+        {
+            return column.hit(from, to);
         }
         let dir = to - from;
         let ray = Ray::new(from, dir);
