@@ -1,6 +1,10 @@
 //! Cost of one 1280×720 frame of a small scene: a cup holding 250 mL of liquid, a tap's stream
-//! falling into it, the ground. `render` is [`Renderer::render`] alone (upload, 4× MSAA draw,
-//! resolve, read-back, unpadding); `world_meshes` is building the meshes from the world.
+//! falling into it, the ground. `render` is [`Renderer::render`] alone, frame after frame on
+//! one renderer as a user renders a sequence (upload, draw, read-back), with the adapter's
+//! default multisampling (none on a software adapter, 4× on a GPU); `render_multisampled` the
+//! same with 4× multisampling; `first_frame` a new renderer and its first frame (opening the
+//! device, building the pipelines, the driver compiling its shaders on first use);
+//! `world_meshes` is building the meshes from the world.
 //! The adapter (lavapipe on the CPU, or a GPU) is printed first: quote it with every figure.
 //!
 //! `cargo bench -p pourkit-render`
@@ -57,13 +61,29 @@ fn render_720p(c: &mut Criterion) {
     let mut group = c.benchmark_group("frame_1280x720");
     group.sample_size(20);
     group.measurement_time(Duration::from_secs(10));
-    group.bench_function("render", |b| {
+    let mut multisampled = Renderer::with_multisampling(true).expect("an adapter");
+    for (name, renderer) in [
+        ("render", &mut renderer),
+        ("render_multisampled", &mut multisampled),
+    ] {
+        group.bench_function(name, |b| {
+            b.iter(|| {
+                renderer
+                    .render(black_box(&camera), black_box(&refs), background)
+                    .expect("the frame renders")
+            });
+        });
+    }
+    group.sample_size(10);
+    group.bench_function("first_frame", |b| {
         b.iter(|| {
-            renderer
+            Renderer::new()
+                .expect("an adapter")
                 .render(black_box(&camera), black_box(&refs), background)
                 .expect("the frame renders")
         });
     });
+    group.sample_size(20);
     group.bench_function("world_meshes", |b| {
         b.iter(|| world_meshes(black_box(&world), black_box(&camera), 0.004));
     });

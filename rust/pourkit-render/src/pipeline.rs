@@ -1,4 +1,5 @@
-//! The two render pipelines (opaque, transparent), their vertex layout and uniforms.
+//! The render pipelines (one a material's shading and, for closed surfaces, a side), their
+//! vertex layout and uniforms.
 
 use bytemuck::{Pod, Zeroable};
 
@@ -7,8 +8,8 @@ use bytemuck::{Pod, Zeroable};
 pub(crate) const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
 /// Depth buffer format.
 pub(crate) const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-/// Multisampling: 4× (resolved into the output texture).
-pub(crate) const SAMPLES: u32 = 4;
+/// Samples a pixel with multisampling (resolved into the output texture).
+pub(crate) const MSAA_SAMPLES: u32 = 4;
 
 /// Material ids as `shader.wgsl` reads them.
 pub(crate) mod material_id {
@@ -52,24 +53,35 @@ pub(crate) struct Globals {
     pub(crate) fade: [f32; 4],
 }
 
-/// The pipelines and the uniform buffer they share.
+/// A closed surface's two pipelines: the faces turned away from the eye first, so a surface's
+/// far side is under its near side whatever the order of its triangles, then those turned
+/// towards it.
+pub(crate) struct Sides {
+    pub(crate) back: wgpu::RenderPipeline,
+    pub(crate) front: wgpu::RenderPipeline,
+}
+
+/// The pipelines and the uniform buffer they share: one a shading (the shader's `SHADING`,
+/// fixed when each pipeline is made, so each compiles to its own material's branch alone).
 pub(crate) struct Pipelines {
-    /// Ground and solids: depth test and write, no blending.
-    pub(crate) opaque: wgpu::RenderPipeline,
-    /// Shadows and particles: alpha blending, depth test on, depth write off, both faces.
-    pub(crate) transparent: wgpu::RenderPipeline,
-    /// Glass and liquid, first pass: [`Self::transparent`] drawing only the faces turned away
-    /// from the eye, so a closed surface's far side is under its near side whatever the order
-    /// of its triangles.
-    pub(crate) transparent_back: wgpu::RenderPipeline,
-    /// Glass and liquid, second pass: only the faces turned towards the eye.
-    pub(crate) transparent_front: wgpu::RenderPipeline,
+    /// The ground: depth test and write, no blending.
+    pub(crate) ground: wgpu::RenderPipeline,
+    /// Solids (taps, marks): as the ground.
+    pub(crate) solid: wgpu::RenderPipeline,
+    /// Shadows and particles, flat colour: alpha blending, depth test on, depth write off,
+    /// both faces.
+    pub(crate) flat: wgpu::RenderPipeline,
+    /// Liquid: blended as [`Self::flat`], back faces then front faces.
+    pub(crate) liquid: Sides,
+    /// Glass (both halves): as liquid.
+    pub(crate) glass: Sides,
     pub(crate) globals: wgpu::Buffer,
     pub(crate) bind_group: wgpu::BindGroup,
 }
 
 impl Pipelines {
-    pub(crate) fn new(device: &wgpu::Device) -> Pipelines {
+    /// The pipelines for targets of `samples` samples a pixel (1 or [`MSAA_SAMPLES`]).
+    pub(crate) fn new(device: &wgpu::Device, samples: u32) -> Pipelines {
         let shader = device.create_shader_module(wgpu::ShaderModuleDescriptor {
             label: Some("pourkit-render shader"),
             source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()),
@@ -107,9 +119,11 @@ impl Pipelines {
             immediate_size: 0,
         });
         let make = |label: &str,
+                    shading: u32,
                     blend: Option<wgpu::BlendState>,
                     depth_write: bool,
                     cull_mode: Option<wgpu::Face>| {
+            let constants = [("SHADING", f64::from(shading))];
             device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
                 label: Some(label),
                 layout: Some(&pipeline_layout),
@@ -139,14 +153,17 @@ impl Pipelines {
                     bias: wgpu::DepthBiasState::default(),
                 }),
                 multisample: wgpu::MultisampleState {
-                    count: SAMPLES,
+                    count: samples,
                     mask: !0,
                     alpha_to_coverage_enabled: false,
                 },
                 fragment: Some(wgpu::FragmentState {
                     module: &shader,
                     entry_point: Some("fs_main"),
-                    compilation_options: wgpu::PipelineCompilationOptions::default(),
+                    compilation_options: wgpu::PipelineCompilationOptions {
+                        constants: &constants,
+                        ..Default::default()
+                    },
                     targets: &[Some(wgpu::ColorTargetState {
                         format: COLOR_FORMAT,
                         blend,
@@ -157,7 +174,6 @@ impl Pipelines {
                 cache: None,
             })
         };
-        let opaque = make("opaque", None, true, None);
         // Straight alpha over; the destination alpha accumulates coverage.
         let over = wgpu::BlendState {
             color: wgpu::BlendComponent {
@@ -171,16 +187,18 @@ impl Pipelines {
                 operation: wgpu::BlendOperation::Add,
             },
         };
-        let transparent = make("transparent", Some(over), false, None);
-        let back = Some(wgpu::Face::Front);
-        let transparent_back = make("transparent, back faces", Some(over), false, back);
-        let front = Some(wgpu::Face::Back);
-        let transparent_front = make("transparent, front faces", Some(over), false, front);
+        use material_id::{GLASS_FAR, GROUND, LIQUID, PARTICLES, SOLID};
+        let over = Some(over);
+        let sides = |label: &str, shading| Sides {
+            back: make(label, shading, over, false, Some(wgpu::Face::Front)),
+            front: make(label, shading, over, false, Some(wgpu::Face::Back)),
+        };
         Pipelines {
-            opaque,
-            transparent,
-            transparent_back,
-            transparent_front,
+            ground: make("ground", GROUND, None, true, None),
+            solid: make("solid", SOLID, None, true, None),
+            flat: make("shadows and particles", PARTICLES, over, false, None),
+            liquid: sides("liquid", LIQUID),
+            glass: sides("glass", GLASS_FAR),
             globals,
             bind_group,
         }

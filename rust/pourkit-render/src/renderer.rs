@@ -10,7 +10,7 @@ use crate::error::RenderError;
 use crate::gpu::Gpu;
 use crate::image::Image;
 use crate::pipeline::{
-    COLOR_FORMAT, DEPTH_FORMAT, Globals, Pipelines, SAMPLES, Vertex, material_id,
+    COLOR_FORMAT, DEPTH_FORMAT, Globals, MSAA_SAMPLES, Pipelines, Vertex, material_id,
 };
 
 /// How a mesh is drawn.
@@ -42,15 +42,18 @@ const FADE: (f32, f32) = (0.45, 1.6);
 struct Targets {
     width: u32,
     height: u32,
-    multisampled: wgpu::TextureView,
+    /// The multisampled colour, resolved into `resolved`; None without multisampling (the
+    /// frame is drawn into `resolved` itself).
+    multisampled: Option<wgpu::TextureView>,
     depth: wgpu::TextureView,
     resolved: wgpu::Texture,
+    resolved_view: wgpu::TextureView,
     readback: wgpu::Buffer,
     padded_row: u32,
 }
 
 impl Targets {
-    fn new(device: &wgpu::Device, width: u32, height: u32) -> Targets {
+    fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Targets {
         let size = wgpu::Extent3d {
             width,
             height,
@@ -69,9 +72,11 @@ impl Targets {
             })
         };
         let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let multisampled = texture("colour (4× MSAA)", SAMPLES, COLOR_FORMAT, attachment)
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        let depth = texture("depth", SAMPLES, DEPTH_FORMAT, attachment)
+        let multisampled = (samples > 1).then(|| {
+            texture("colour (multisampled)", samples, COLOR_FORMAT, attachment)
+                .create_view(&wgpu::TextureViewDescriptor::default())
+        });
+        let depth = texture("depth", samples, DEPTH_FORMAT, attachment)
             .create_view(&wgpu::TextureViewDescriptor::default());
         let resolved = texture(
             "colour (resolved)",
@@ -87,16 +92,31 @@ impl Targets {
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
+        let resolved_view = resolved.create_view(&wgpu::TextureViewDescriptor::default());
         Targets {
             width,
             height,
             multisampled,
             depth,
             resolved,
+            resolved_view,
             readback,
             padded_row,
         }
     }
+}
+
+/// Which pipelines draw a mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Shade {
+    Ground,
+    Solid,
+    /// Shadows and particles: flat colour, both faces in one pass.
+    Flat,
+    /// Closed surfaces, drawn in two passes: the faces turned away from the eye, then those
+    /// turned towards it.
+    Liquid,
+    Glass,
 }
 
 /// One draw call: a range of the frame's index buffer.
@@ -104,9 +124,7 @@ struct Draw {
     indices: std::ops::Range<u32>,
     /// Distance to the eye that orders transparent draws, m (farthest first).
     distance: f32,
-    /// A closed surface, drawn in two passes: the faces turned away from the eye, then those
-    /// turned towards it.
-    closed: bool,
+    shade: Shade,
 }
 
 /// The draws of a frame, in the order they are made.
@@ -135,12 +153,17 @@ struct Draws {
 /// ```
 pub struct Renderer {
     gpu: Gpu,
+    /// Samples a pixel: 1, or [`MSAA_SAMPLES`] with multisampling.
+    samples: u32,
     pipelines: Pipelines,
     targets: Option<Targets>,
 }
 
 impl Renderer {
-    /// Opens a device (a GPU if there is one, else Mesa's lavapipe) and builds the pipelines.
+    /// Opens a device (a GPU if there is one, else Mesa's lavapipe) and builds the pipelines:
+    /// with 4× multisampling on a GPU, without on a software adapter, where it would cost
+    /// three times the frame (1280×720 on llvmpipe: see the README's benchmarks).
+    /// [`Renderer::with_multisampling`] chooses.
     ///
     /// # Errors
     /// [`RenderError::NoAdapter`] when there is no adapter at all (the message says to install
@@ -148,12 +171,34 @@ impl Renderer {
     /// adapter will not open a device.
     pub fn new() -> Result<Renderer, RenderError> {
         let gpu = Gpu::open()?;
-        let pipelines = Pipelines::new(&gpu.device);
-        Ok(Renderer {
+        let multisampling = !gpu.is_software();
+        Ok(Renderer::build(gpu, multisampling))
+    }
+
+    /// [`Renderer::new`] with 4× multisampling (smooth edges) or without, whatever the
+    /// adapter.
+    ///
+    /// # Errors
+    /// As [`Renderer::new`].
+    pub fn with_multisampling(multisampling: bool) -> Result<Renderer, RenderError> {
+        Ok(Renderer::build(Gpu::open()?, multisampling))
+    }
+
+    fn build(gpu: Gpu, multisampling: bool) -> Renderer {
+        let samples = if multisampling { MSAA_SAMPLES } else { 1 };
+        let pipelines = Pipelines::new(&gpu.device, samples);
+        Renderer {
             gpu,
+            samples,
             pipelines,
             targets: None,
-        })
+        }
+    }
+
+    /// Whether frames are drawn with 4× multisampling.
+    #[must_use]
+    pub fn multisampling(&self) -> bool {
+        self.samples > 1
     }
 
     /// The adapter in use, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)": print it
@@ -208,7 +253,7 @@ impl Renderer {
             .as_ref()
             .is_none_or(|t| t.width != width || t.height != height)
         {
-            self.targets = Some(Targets::new(device, width, height));
+            self.targets = Some(Targets::new(device, width, height, self.samples));
         }
         let targets = self.targets.as_ref().expect("targets were just made");
 
@@ -246,19 +291,22 @@ impl Renderer {
             label: Some("frame"),
         });
         {
-            let resolved_view = targets
-                .resolved
-                .create_view(&wgpu::TextureViewDescriptor::default());
+            // Multisampled: drawn there and resolved, the samples discarded; else drawn into
+            // the resolved texture itself, and kept.
+            let (view, resolve_target, store) = match &targets.multisampled {
+                Some(view) => (view, Some(&targets.resolved_view), wgpu::StoreOp::Discard),
+                None => (&targets.resolved_view, None, wgpu::StoreOp::Store),
+            };
             let [r, g, b, a] = background.map(f64::from);
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("frame"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &targets.multisampled,
+                    view,
                     depth_slice: None,
-                    resolve_target: Some(&resolved_view),
+                    resolve_target,
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                        store: wgpu::StoreOp::Discard,
+                        store,
                     },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
@@ -276,24 +324,12 @@ impl Renderer {
             pass.set_bind_group(0, &self.pipelines.bind_group, &[]);
             pass.set_vertex_buffer(0, vertex_buffer.slice(..));
             pass.set_index_buffer(index_buffer.slice(..), wgpu::IndexFormat::Uint32);
-            pass.set_pipeline(&self.pipelines.opaque);
-            for draw in &draws.opaque {
-                pass.draw_indexed(draw.indices.clone(), 0, 0..1);
-            }
-            pass.set_pipeline(&self.pipelines.transparent);
-            for draw in &draws.shadows {
-                pass.draw_indexed(draw.indices.clone(), 0, 0..1);
-            }
-            for draw in &draws.transparent {
-                if draw.closed {
-                    pass.set_pipeline(&self.pipelines.transparent_back);
-                    pass.draw_indexed(draw.indices.clone(), 0, 0..1);
-                    pass.set_pipeline(&self.pipelines.transparent_front);
-                } else {
-                    pass.set_pipeline(&self.pipelines.transparent);
-                }
-                pass.draw_indexed(draw.indices.clone(), 0, 0..1);
-            }
+            let draws = draws
+                .opaque
+                .iter()
+                .chain(&draws.shadows)
+                .chain(&draws.transparent);
+            record(&mut pass, &self.pipelines, draws);
         }
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
@@ -369,6 +405,32 @@ impl Renderer {
     }
 }
 
+/// Records `draws` in order, each with its pipelines (a closed surface's back faces, then its
+/// front faces), setting a pipeline only where it changes.
+fn record<'a>(
+    pass: &mut wgpu::RenderPass<'_>,
+    pipelines: &Pipelines,
+    draws: impl Iterator<Item = &'a Draw>,
+) {
+    let mut current = None;
+    for d in draws {
+        let (first, second) = match d.shade {
+            Shade::Ground => (&pipelines.ground, None),
+            Shade::Solid => (&pipelines.solid, None),
+            Shade::Flat => (&pipelines.flat, None),
+            Shade::Liquid => (&pipelines.liquid.back, Some(&pipelines.liquid.front)),
+            Shade::Glass => (&pipelines.glass.back, Some(&pipelines.glass.front)),
+        };
+        for pipeline in std::iter::once(first).chain(second) {
+            if current != Some(pipeline) {
+                pass.set_pipeline(pipeline);
+                current = Some(pipeline);
+            }
+            pass.draw_indexed(d.indices.clone(), 0, 0..1);
+        }
+    }
+}
+
 /// Centre (vertex centroid) and bounding radius about it of a mesh's vertices.
 struct Bounds {
     centre: Vec3,
@@ -411,38 +473,42 @@ impl Frame {
             };
             let distance = bounds.centre.distance(eye);
             let mut push =
-                |id, distance, closed| frame.push(mesh, id, bounds.centre, distance, closed);
+                |id, distance, shade| frame.push(mesh, id, bounds.centre, distance, shade);
             match material {
-                Material::Ground => draws
-                    .opaque
-                    .extend(push(material_id::GROUND, distance, false)),
-                Material::Solid => draws
-                    .opaque
-                    .extend(push(material_id::SOLID, distance, false)),
+                Material::Ground => {
+                    draws
+                        .opaque
+                        .extend(push(material_id::GROUND, distance, Shade::Ground))
+                }
+                Material::Solid => {
+                    draws
+                        .opaque
+                        .extend(push(material_id::SOLID, distance, Shade::Solid))
+                }
                 Material::Shadow => {
                     draws
                         .shadows
-                        .extend(push(material_id::SHADOW, distance, false))
+                        .extend(push(material_id::SHADOW, distance, Shade::Flat))
                 }
                 Material::Liquid => {
                     draws
                         .transparent
-                        .extend(push(material_id::LIQUID, distance, true));
+                        .extend(push(material_id::LIQUID, distance, Shade::Liquid));
                 }
                 Material::Particles => {
                     draws
                         .transparent
-                        .extend(push(material_id::PARTICLES, distance, false));
+                        .extend(push(material_id::PARTICLES, distance, Shade::Flat));
                 }
                 Material::Glass => {
                     let far = distance + bounds.radius;
                     let near = distance - bounds.radius;
                     draws
                         .transparent
-                        .extend(push(material_id::GLASS_FAR, far, true));
+                        .extend(push(material_id::GLASS_FAR, far, Shade::Glass));
                     draws
                         .transparent
-                        .extend(push(material_id::GLASS_NEAR, near, true));
+                        .extend(push(material_id::GLASS_NEAR, near, Shade::Glass));
                 }
             }
         }
@@ -459,7 +525,7 @@ impl Frame {
         material: u32,
         centre: Vec3,
         distance: f32,
-        closed: bool,
+        shade: Shade,
     ) -> Option<Draw> {
         let count = mesh.positions.len();
         let base = u32::try_from(self.vertices.len()).ok()?;
@@ -485,7 +551,7 @@ impl Frame {
         (end > start).then_some(Draw {
             indices: start..end,
             distance,
-            closed,
+            shade,
         })
     }
 }
@@ -550,8 +616,9 @@ mod tests {
         assert!(draws.opaque.is_empty() && draws.shadows.is_empty());
         assert_eq!(draws.transparent.len(), 1);
         assert_eq!(draws.transparent[0].indices, 0..6);
-        assert!(
-            !draws.transparent[0].closed,
+        assert_eq!(
+            draws.transparent[0].shade,
+            Shade::Flat,
             "particles are drawn in one pass"
         );
         assert!(frame.vertices.iter().all(|v| v.color == [1.0; 4]));

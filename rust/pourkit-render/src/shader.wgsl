@@ -20,7 +20,7 @@ struct Globals {
 
 @group(0) @binding(0) var<uniform> globals: Globals;
 
-// Material ids, as `pipeline::MaterialId` writes them.
+// Material ids, as `pipeline::material_id` writes them.
 const GROUND: u32 = 0u;
 const GLASS_FAR: u32 = 1u;
 const GLASS_NEAR: u32 = 2u;
@@ -28,6 +28,12 @@ const LIQUID: u32 = 3u;
 const PARTICLES: u32 = 4u;
 const SHADOW: u32 = 5u;
 const SOLID: u32 = 6u;
+
+// The shading this pipeline does (`pipeline::Shading`), fixed when the pipeline is made so the
+// driver compiles only that branch (a software rasteriser runs every branch of a shader whose
+// branches depend on a vertex attribute): GROUND, SOLID, LIQUID, GLASS_FAR (both halves of
+// a glass, told apart by the vertex's material), or PARTICLES (flat: particles and shadows).
+override SHADING: u32 = GLASS_FAR;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
@@ -68,13 +74,13 @@ fn schlick(f0: f32, cos_theta: f32) -> f32 {
 @fragment
 fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let eye = globals.eye.xyz;
-    if in.material == GLASS_FAR || in.material == GLASS_NEAR {
+    if SHADING == GLASS_FAR {
         let in_front = dot(in.world - in.centre, eye - in.centre) > 0.0;
         if in_front != (in.material == GLASS_NEAR) {
             discard;
         }
     }
-    if in.material == PARTICLES || in.material == SHADOW {
+    if SHADING == PARTICLES {
         return in.color;
     }
     let v = normalize(eye - in.world);
@@ -88,13 +94,13 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let diffuse = max(dot(n, l), 0.0);
     let n_dot_v = max(dot(n, v), 0.0);
     let ambient = 0.35;
-    if in.material == GROUND {
+    if SHADING == GROUND {
         // A table top that fades into the background with distance: no horizon.
         let lit = in.color.rgb * (ambient + 0.65 * diffuse);
         let far = smoothstep(globals.fade.z, globals.fade.w, distance(in.world.xz, globals.fade.xy));
         return vec4<f32>(mix(lit, globals.background.rgb, far), 1.0);
     }
-    if in.material == SOLID {
+    if SHADING == SOLID {
         // Brushed steel: the colour lit, a highlight, and the room reflected (bright above,
         // dimmer below).
         let r = reflect(-v, n);
@@ -103,7 +109,7 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         let rgb = in.color.rgb * (0.2 * ambient + 0.3 * diffuse + 0.6 * room) + vec3<f32>(specular);
         return vec4<f32>(rgb, 1.0);
     }
-    if in.material == LIQUID {
+    if SHADING == LIQUID {
         let fresnel = schlick(0.02, n_dot_v);
         let specular = pow(max(dot(n, h), 0.0), 80.0) * 0.8;
         let rgb = in.color.rgb * (ambient + 0.65 * diffuse) + vec3<f32>(specular + 0.5 * fresnel);

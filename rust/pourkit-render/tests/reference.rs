@@ -17,12 +17,31 @@ use pourkit::MeshBuffers;
 use pourkit_render::{Image, Material, Renderer};
 use support::reference_scene::{BACKGROUND, camera, decode_gz};
 
-/// Mean absolute difference over all colour channels of all pixels, levels of 255.
-const MEAN_TOLERANCE: f64 = 0.5;
-/// Levels of 255 a pixel's colour channel may differ by without counting as off.
-const OFF_LEVELS: u8 = 8;
-/// Fraction of pixels allowed off by more than [`OFF_LEVELS`] in some colour channel.
-const OFF_FRACTION: f64 = 0.005;
+/// Tolerances of a picture against the reference: the mean absolute difference over all
+/// colour channels of all pixels, levels of 255; the levels a pixel's colour channel may differ
+/// by without counting as off; the fraction of pixels allowed off.
+#[derive(Clone, Copy)]
+struct Tolerance {
+    mean: f64,
+    levels: u8,
+    off: f64,
+}
+
+/// With 4× multisampling, as the reference was drawn: the same picture but for rounding.
+const MULTISAMPLED: Tolerance = Tolerance {
+    mean: 0.05,
+    levels: 2,
+    off: 0.001,
+};
+
+/// Without multisampling (the default on a software adapter): the pixels on the silhouettes
+/// of the glass, the tap, the stream and the particles, and only those, differ (aliased edges
+/// against smoothed ones): 0.6 % of the pixels here, the mean 0.13 levels (on llvmpipe).
+const SINGLE_SAMPLED: Tolerance = Tolerance {
+    mean: 0.2,
+    levels: 8,
+    off: 0.01,
+};
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -75,17 +94,17 @@ fn difference_map(a: &Image, b: &Image, levels: u8) -> Image {
     Image { rgba, ..a.clone() }
 }
 
-#[test]
-fn the_lab_scene_is_drawn_as_before_within_a_small_tolerance() {
+/// Draws the reference scene twice (the first frame, then one on the targets kept from it)
+/// and checks each against the reference.
+fn check(renderer: &mut Renderer, tolerance: &Tolerance, name: &str) {
     let bytes = std::fs::read(data("lab_meshes.bin.gz")).expect("the meshes exist");
     let meshes = decode_gz(&bytes);
     assert_eq!(meshes.len(), 11, "the scene of make_reference");
     let refs: Vec<(&MeshBuffers, Material)> = meshes.iter().map(|(m, k)| (m, *k)).collect();
     let reference = read_png(&data("lab_reference.png"));
-    let mut renderer = Renderer::new().expect("a Vulkan adapter (install mesa-vulkan-drivers)");
     eprintln!("adapter: {}", renderer.adapter_description());
     let camera = camera();
-    // Twice: the first frame and one on targets kept from it.
+    let Tolerance { mean, levels, off } = *tolerance;
     for frame in 0..2 {
         let image = renderer
             .render(&camera, &refs, BACKGROUND)
@@ -96,32 +115,56 @@ fn the_lab_scene_is_drawn_as_before_within_a_small_tolerance() {
         );
         if let Some(folder) = std::env::var_os("POURKIT_RENDER_TEST_OUT") {
             let folder = PathBuf::from(folder);
-            image.save_png(&folder.join("lab.png")).expect("written");
-            difference_map(&image, &reference, OFF_LEVELS)
-                .save_png(&folder.join("lab_difference.png"))
+            image
+                .save_png(&folder.join(format!("{name}.png")))
+                .expect("written");
+            difference_map(&image, &reference, levels)
+                .save_png(&folder.join(format!("{name}_difference.png")))
                 .expect("written");
         }
-        let (mean, off) = compare(&image, &reference, OFF_LEVELS);
+        let (got_mean, got_off) = compare(&image, &reference, levels);
         eprintln!(
-            "frame {frame}: mean difference {mean:.3} levels, {:.3} % off by > {OFF_LEVELS}",
-            100.0 * off
+            "{name}, frame {frame}: mean difference {got_mean:.3} levels, {:.3} % of pixels off by more than {levels}",
+            100.0 * got_off
         );
         assert!(
-            mean <= MEAN_TOLERANCE && off <= OFF_FRACTION,
-            "frame {frame}: mean difference {mean:.3} levels (at most {MEAN_TOLERANCE}), \
-             {:.3} % of pixels off by more than {OFF_LEVELS} (at most {:.1} %)",
-            100.0 * off,
-            100.0 * OFF_FRACTION
+            got_mean <= mean && got_off <= off,
+            "{name}, frame {frame}: mean difference {got_mean:.3} levels (at most {mean}), \
+             {:.3} % of pixels off by more than {levels} (at most {:.1} %)",
+            100.0 * got_off,
+            100.0 * off
         );
     }
-    // Not trivially equal: the picture holds the scene, not the background.
-    let (mean, _) = compare(
-        &reference,
-        &Image {
-            rgba: vec![255; reference.rgba.len()],
-            ..reference.clone()
-        },
-        OFF_LEVELS,
+    // Not trivially close: the picture holds the scene, not only the background.
+    let white = Image {
+        rgba: vec![255; reference.rgba.len()],
+        ..reference.clone()
+    };
+    let (from_white, _) = compare(&reference, &white, levels);
+    assert!(
+        from_white > 5.0,
+        "the reference is mostly background: {from_white}"
     );
-    assert!(mean > 5.0, "the reference is mostly background: {mean}");
+}
+
+#[test]
+fn the_lab_scene_multisampled_is_drawn_as_before() {
+    let mut renderer =
+        Renderer::with_multisampling(true).expect("a Vulkan adapter (install mesa-vulkan-drivers)");
+    assert!(renderer.multisampling());
+    check(&mut renderer, &MULTISAMPLED, "lab_multisampled");
+}
+
+#[test]
+fn the_lab_scene_single_sampled_differs_from_before_only_on_edges() {
+    let mut renderer = Renderer::with_multisampling(false)
+        .expect("a Vulkan adapter (install mesa-vulkan-drivers)");
+    assert!(!renderer.multisampling());
+    check(&mut renderer, &SINGLE_SAMPLED, "lab_single_sampled");
+}
+
+#[test]
+fn a_software_adapter_draws_single_sampled_and_a_gpu_multisampled() {
+    let renderer = Renderer::new().expect("a Vulkan adapter (install mesa-vulkan-drivers)");
+    assert_eq!(renderer.multisampling(), !renderer.is_software());
 }
