@@ -11,8 +11,9 @@
 //! Drawing: the ground (a table top fading into the background) and the taps opaque, the
 //! shadows over them, then glass, liquid and particles alpha-blended back to front, each
 //! closed surface's far faces before its near ones;
-//! 4× MSAA resolved into an `Rgba8UnormSrgb` texture, so linear vertex colours come out as
-//! sRGB bytes. Lighting: a directional light plus ambient, Blinn-Phong highlights and a
+//! into an `Rgba8UnormSrgb` texture (4× MSAA resolved into it on a GPU, single-sampled on a
+//! software adapter, where multisampling would cost three times the frame:
+//! [`Renderer::with_multisampling`] chooses), so linear vertex colours come out as sRGB bytes. Lighting: a directional light plus ambient, Blinn-Phong highlights and a
 //! Schlick Fresnel term that makes glass and water brighter and more opaque at grazing angles.
 //!
 //! ```no_run

@@ -3,7 +3,6 @@
 use bytemuck::Zeroable;
 use glam::{Vec3, Vec4};
 use pourkit::MeshBuffers;
-use wgpu::util::DeviceExt;
 
 use crate::camera::Camera;
 use crate::error::RenderError;
@@ -119,6 +118,13 @@ enum Shade {
     Glass,
 }
 
+/// A half of a glass (the shader's `GLASS_FAR` and `GLASS_NEAR`).
+#[derive(Clone, Copy)]
+enum Half {
+    Far,
+    Near,
+}
+
 /// One draw call: a range of the frame's index buffer.
 struct Draw {
     indices: std::ops::Range<u32>,
@@ -157,6 +163,10 @@ pub struct Renderer {
     samples: u32,
     pipelines: Pipelines,
     targets: Option<Targets>,
+    /// The vertex and index buffers, kept between frames and made larger when a frame needs
+    /// more.
+    vertices: Option<wgpu::Buffer>,
+    indices: Option<wgpu::Buffer>,
 }
 
 impl Renderer {
@@ -192,6 +202,8 @@ impl Renderer {
             samples,
             pipelines,
             targets: None,
+            vertices: None,
+            indices: None,
         }
     }
 
@@ -226,8 +238,10 @@ impl Renderer {
     /// where it is seen from above or below, in whatever order its triangles come). A glass
     /// is drawn in two halves, the one behind its centroid first and the one in front of it
     /// last (sorted by its far and near bounding-sphere distances), so liquid inside it and a
-    /// stream in front of it blend in the right order. Triangles with an index out of range
-    /// are skipped; a missing normal is +Y and a missing colour white.
+    /// stream in front of it blend in the right order; each half draws only the triangles that
+    /// reach its side. Each material is drawn by pipelines of its own shading alone. Triangles
+    /// with an index out of range are skipped; a missing normal is +Y and a missing colour
+    /// white.
     ///
     /// # Errors
     /// [`RenderError::Device`] for a width or height of 0 or above the device's limit, or when
@@ -276,16 +290,12 @@ impl Renderer {
             frame.vertices.push(Vertex::zeroed());
             frame.indices.push(0);
         }
-        let vertex_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("vertices"),
-            contents: bytemuck::cast_slice(&frame.vertices),
-            usage: wgpu::BufferUsages::VERTEX,
-        });
-        let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("indices"),
-            contents: bytemuck::cast_slice(&frame.indices),
-            usage: wgpu::BufferUsages::INDEX,
-        });
+        let queue = &self.gpu.queue;
+        use wgpu::BufferUsages as Usage;
+        let vertices = bytemuck::cast_slice(&frame.vertices);
+        let vertex_buffer = upload(device, queue, &mut self.vertices, vertices, Usage::VERTEX);
+        let indices = bytemuck::cast_slice(&frame.indices);
+        let index_buffer = upload(device, queue, &mut self.indices, indices, Usage::INDEX);
 
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame"),
@@ -392,8 +402,12 @@ impl Renderer {
                     return Err(RenderError::Device(format!("reading back: {error}")));
                 }
             };
-            for padded in view.chunks_exact(targets.padded_row as usize) {
-                rgba.extend_from_slice(&padded[..row]);
+            if targets.padded_row as usize == row {
+                rgba.extend_from_slice(&view[..row * height as usize]);
+            } else {
+                for padded in view.chunks_exact(targets.padded_row as usize) {
+                    rgba.extend_from_slice(&padded[..row]);
+                }
             }
         }
         targets.readback.unmap();
@@ -403,6 +417,35 @@ impl Renderer {
             rgba,
         })
     }
+}
+
+/// Writes `bytes` (a multiple of 4 long) at the start of the buffer kept in `slot`, made first
+/// or made again larger (a power of two bytes, at least 64 kB, for `usage`) when it is too
+/// small.
+fn upload<'a>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    slot: &'a mut Option<wgpu::Buffer>,
+    bytes: &[u8],
+    usage: wgpu::BufferUsages,
+) -> &'a wgpu::Buffer {
+    let needed = bytes.len() as u64;
+    if slot.as_ref().is_none_or(|b| b.size() < needed) {
+        let label = if usage == wgpu::BufferUsages::VERTEX {
+            "vertices"
+        } else {
+            "indices"
+        };
+        *slot = Some(device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: needed.max(1 << 16).next_power_of_two(),
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        }));
+    }
+    let buffer = slot.as_ref().expect("the buffer was just made");
+    queue.write_buffer(buffer, 0, bytes);
+    buffer
 }
 
 /// Records `draws` in order, each with its pipelines (a closed surface's back faces, then its
@@ -472,8 +515,28 @@ impl Frame {
                 continue;
             };
             let distance = bounds.centre.distance(eye);
-            let mut push =
-                |id, distance, shade| frame.push(mesh, id, bounds.centre, distance, shade);
+            let mut push = |id, distance, shade| {
+                let half = match id {
+                    material_id::GLASS_FAR => Some(Half::Far),
+                    material_id::GLASS_NEAR => Some(Half::Near),
+                    _ => None,
+                };
+                let centre = bounds.centre;
+                let keep = |triangle: &[u32; 3]| {
+                    // Whether each corner is in front of the glass's centre seen from the eye,
+                    // as the shader tells each fragment (`fs_main`).
+                    let front = triangle
+                        .map(|i| (mesh.positions[i as usize] - centre).dot(eye - centre) > 0.0);
+                    match half {
+                        None => true,
+                        // A triangle wholly in front of the centre is all discarded from the
+                        // far half, one wholly behind it from the near half: left out.
+                        Some(Half::Far) => !front.iter().all(|&f| f),
+                        Some(Half::Near) => front.iter().any(|&f| f),
+                    }
+                };
+                frame.push(mesh, id, centre, distance, shade, keep)
+            };
             match material {
                 Material::Ground => {
                     draws
@@ -518,7 +581,8 @@ impl Frame {
         (frame, draws)
     }
 
-    /// Appends `mesh` with material id `material`; None when no triangle of it is valid.
+    /// Appends `mesh` with material id `material`, its triangles that are valid and `keep`s;
+    /// None when there are none.
     fn push(
         &mut self,
         mesh: &MeshBuffers,
@@ -526,6 +590,7 @@ impl Frame {
         centre: Vec3,
         distance: f32,
         shade: Shade,
+        keep: impl Fn(&[u32; 3]) -> bool,
     ) -> Option<Draw> {
         let count = mesh.positions.len();
         let base = u32::try_from(self.vertices.len()).ok()?;
@@ -543,7 +608,7 @@ impl Frame {
             });
         }
         for triangle in &mesh.indices {
-            if triangle.iter().all(|&i| (i as usize) < count) {
+            if triangle.iter().all(|&i| (i as usize) < count) && keep(triangle) {
                 self.indices.extend(triangle.map(|i| base + i));
             }
         }
@@ -603,6 +668,29 @@ mod tests {
         let last = &transparent[3];
         let first = frame.indices[last.indices.start as usize] as usize;
         assert!(frame.vertices[first].position[2] > 0.09);
+        // Each half of the glass leaves out the triangles wholly on the other side of its
+        // centre (all their fragments would be discarded), and keeps every one that reaches it.
+        let whole = wall.indices.len() as u32 * 3;
+        let (far, near) = (transparent[0].indices.len(), transparent[2].indices.len());
+        assert!(
+            far < whole as usize && near < whole as usize,
+            "{far}, {near} of {whole}"
+        );
+        assert!(far + near >= whole as usize);
+        let centre = Bounds::of(&wall).expect("a glass").centre;
+        let in_front = |draw: &Draw| {
+            draw.indices.clone().step_by(3).map(|k| {
+                (0..3).any(|j| {
+                    let v = &frame.vertices[frame.indices[k as usize + j] as usize];
+                    (Vec3::from(v.position) - centre).dot(eye - centre) > 0.0
+                })
+            })
+        };
+        assert!(
+            in_front(&transparent[2]).all(|f| f),
+            "the near half reaches the front"
+        );
+        assert!(in_front(&transparent[0]).any(|f| !f));
     }
 
     #[test]
