@@ -4,7 +4,9 @@
 //! default multisampling (none on a software adapter, 4× on a GPU); `render_multisampled` the
 //! same with 4× multisampling; `first_frame` a new renderer and its first frame (opening the
 //! device, building the pipelines, the driver compiling its shaders on first use);
-//! `world_meshes` is building the meshes from the world.
+//! `world_meshes` is building the meshes from the world. `lab/render` is a sequence's frame of
+//! the lab-like scene of `tests/reference.rs` (a tap pouring into a tilted cup, splashes, a
+//! beaker, 60 dense-particle spheres; 11 meshes, 10774 triangles) at 1280×720.
 //! The adapter (lavapipe on the CPU, or a GPU) is printed first: quote it with every figure.
 //!
 //! `cargo bench -p pourkit-render`
@@ -90,5 +92,35 @@ fn render_720p(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, render_720p);
+#[path = "../tests/support/reference_scene.rs"]
+mod reference_scene;
+
+fn render_lab_720p(c: &mut Criterion) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/lab_meshes.bin.gz");
+    let meshes = reference_scene::decode_gz(&std::fs::read(path).expect("the lab's meshes"));
+    let refs: Vec<(&MeshBuffers, Material)> = meshes.iter().map(|(m, k)| (m, *k)).collect();
+    let camera = Camera {
+        width: 1280,
+        height: 720,
+        ..reference_scene::camera()
+    };
+    let mut renderer = Renderer::new().expect("an adapter (install mesa-vulkan-drivers)");
+    let mut group = c.benchmark_group("lab_1280x720");
+    group.sample_size(20);
+    group.measurement_time(Duration::from_secs(10));
+    group.bench_function("render", |b| {
+        b.iter(|| {
+            renderer
+                .render(
+                    black_box(&camera),
+                    black_box(&refs),
+                    reference_scene::BACKGROUND,
+                )
+                .expect("the frame renders")
+        });
+    });
+    group.finish();
+}
+
+criterion_group!(benches, render_720p, render_lab_720p);
 criterion_main!(benches);
