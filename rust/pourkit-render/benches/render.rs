@@ -4,7 +4,7 @@
 //! default multisampling (none on a software adapter, 4× on a GPU); `render_multisampled` the
 //! same with 4× multisampling; `first_frame` a new renderer and its first frame (opening the
 //! device, building the pipelines, the driver compiling its shaders on first use);
-//! `world_meshes` is building the meshes from the world. `lab/render` is a sequence's frame of
+//! `world_meshes` is building the meshes from the world. `lab_1280x720/render` is a sequence's frame of
 //! the lab-like scene of `tests/reference.rs` (a tap pouring into a tilted cup, splashes, a
 //! beaker, 60 dense-particle spheres; 11 meshes, 10774 triangles) at 1280×720.
 //! The adapter (lavapipe on the CPU, or a GPU) is printed first: quote it with every figure.
@@ -12,53 +12,24 @@
 //! `cargo bench -p pourkit-render`
 
 use std::hint::black_box;
-use std::sync::Arc;
 use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use pourkit::glam::{Vec3, Vec4};
-use pourkit::{Cavity, ContainerParams, MeshBuffers, TapParams, World, WorldParams};
+use pourkit::MeshBuffers;
 use pourkit_render::{Camera, Material, Renderer, world_meshes};
 
-/// A tap 30 cm above a cup of 250 mL, stepped for a third of a second so the stream has landed.
-fn scene() -> World {
-    let color = Vec4::new(0.1, 0.4, 0.9, 0.6);
-    let mut world = World::new(WorldParams::default()).expect("default parameters are valid");
-    world
-        .add_tap(TapParams {
-            position: Vec3::new(0.0, 0.3, 0.0),
-            color,
-            ..Default::default()
-        })
-        .expect("a valid tap");
-    let cavity = Arc::new(Cavity::cup(0.04, 0.1, 64).expect("a valid cup"));
-    let mut cup = ContainerParams::new(cavity);
-    cup.volume = 250e-6;
-    cup.color = color;
-    world.add_container(cup).expect("a valid container");
-    for _ in 0..20 {
-        world.step(1.0 / 60.0).expect("the step succeeds");
-    }
-    world
-}
+#[path = "../tests/support/bench_scene.rs"]
+mod bench_scene;
 
 fn render_720p(c: &mut Criterion) {
-    let world = scene();
-    let camera = Camera {
-        position: Vec3::new(0.0, 0.3, 0.4),
-        target: Vec3::new(0.0, 0.1, 0.0),
-        up: Vec3::Y,
-        fov_y_degrees: 40.0,
-        width: 1280,
-        height: 720,
-    };
-    let mut renderer = Renderer::new().expect("an adapter (install mesa-vulkan-drivers)");
-    println!("adapter: {}", renderer.adapter_description());
-    let meshes = world_meshes(&world, &camera, 0.004).expect("a valid particle size");
+    let world = bench_scene::scene();
+    let camera = bench_scene::camera();
+    let mut renderer = bench_scene::renderer();
+    let meshes = bench_scene::meshes(&world, &camera);
     let refs: Vec<(&MeshBuffers, Material)> = meshes.iter().map(|(m, k)| (m, *k)).collect();
     let triangles: usize = meshes.iter().map(|(m, _)| m.indices.len()).sum();
     println!("scene: {} meshes, {triangles} triangles", meshes.len());
-    let background = [0.8, 0.85, 0.9, 1.0];
+    let background = bench_scene::BACKGROUND;
 
     let mut group = c.benchmark_group("frame_1280x720");
     group.sample_size(20);
