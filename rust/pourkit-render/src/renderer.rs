@@ -3,14 +3,13 @@
 use bytemuck::Zeroable;
 use glam::{Vec3, Vec4};
 use pourkit::MeshBuffers;
-use wgpu::util::DeviceExt;
 
 use crate::camera::Camera;
 use crate::error::RenderError;
 use crate::gpu::Gpu;
 use crate::image::Image;
 use crate::pipeline::{
-    COLOR_FORMAT, DEPTH_FORMAT, Globals, Pipelines, SAMPLES, Vertex, material_id,
+    COLOR_FORMAT, DEPTH_FORMAT, Globals, MSAA_SAMPLES, Pipelines, Vertex, material_id,
 };
 
 /// How a mesh is drawn.
@@ -42,15 +41,18 @@ const FADE: (f32, f32) = (0.45, 1.6);
 struct Targets {
     width: u32,
     height: u32,
-    multisampled: wgpu::TextureView,
+    /// The multisampled colour, resolved into `resolved`; None without multisampling (the
+    /// frame is drawn into `resolved` itself).
+    multisampled: Option<wgpu::TextureView>,
     depth: wgpu::TextureView,
     resolved: wgpu::Texture,
+    resolved_view: wgpu::TextureView,
     readback: wgpu::Buffer,
     padded_row: u32,
 }
 
 impl Targets {
-    fn new(device: &wgpu::Device, width: u32, height: u32) -> Targets {
+    fn new(device: &wgpu::Device, width: u32, height: u32, samples: u32) -> Targets {
         let size = wgpu::Extent3d {
             width,
             height,
@@ -69,9 +71,11 @@ impl Targets {
             })
         };
         let attachment = wgpu::TextureUsages::RENDER_ATTACHMENT;
-        let multisampled = texture("colour (4× MSAA)", SAMPLES, COLOR_FORMAT, attachment)
-            .create_view(&wgpu::TextureViewDescriptor::default());
-        let depth = texture("depth", SAMPLES, DEPTH_FORMAT, attachment)
+        let multisampled = (samples > 1).then(|| {
+            texture("colour (multisampled)", samples, COLOR_FORMAT, attachment)
+                .create_view(&wgpu::TextureViewDescriptor::default())
+        });
+        let depth = texture("depth", samples, DEPTH_FORMAT, attachment)
             .create_view(&wgpu::TextureViewDescriptor::default());
         let resolved = texture(
             "colour (resolved)",
@@ -87,16 +91,38 @@ impl Targets {
             usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
             mapped_at_creation: false,
         });
+        let resolved_view = resolved.create_view(&wgpu::TextureViewDescriptor::default());
         Targets {
             width,
             height,
             multisampled,
             depth,
             resolved,
+            resolved_view,
             readback,
             padded_row,
         }
     }
+}
+
+/// Which pipelines draw a mesh.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Shade {
+    Ground,
+    Solid,
+    /// Shadows and particles: flat colour, both faces in one pass.
+    Flat,
+    /// Closed surfaces, drawn in two passes: the faces turned away from the eye, then those
+    /// turned towards it.
+    Liquid,
+    Glass,
+}
+
+/// A half of a glass (the shader's `GLASS_FAR` and `GLASS_NEAR`).
+#[derive(Clone, Copy)]
+enum Half {
+    Far,
+    Near,
 }
 
 /// One draw call: a range of the frame's index buffer.
@@ -104,9 +130,7 @@ struct Draw {
     indices: std::ops::Range<u32>,
     /// Distance to the eye that orders transparent draws, m (farthest first).
     distance: f32,
-    /// A closed surface, drawn in two passes: the faces turned away from the eye, then those
-    /// turned towards it.
-    closed: bool,
+    shade: Shade,
 }
 
 /// The draws of a frame, in the order they are made.
@@ -135,12 +159,21 @@ struct Draws {
 /// ```
 pub struct Renderer {
     gpu: Gpu,
+    /// Samples a pixel: 1, or [`MSAA_SAMPLES`] with multisampling.
+    samples: u32,
     pipelines: Pipelines,
     targets: Option<Targets>,
+    /// The vertex and index buffers, kept between frames and made larger when a frame needs
+    /// more.
+    vertices: Option<wgpu::Buffer>,
+    indices: Option<wgpu::Buffer>,
 }
 
 impl Renderer {
-    /// Opens a device (a GPU if there is one, else Mesa's lavapipe) and builds the pipelines.
+    /// Opens a device (a GPU if there is one, else Mesa's lavapipe) and builds the pipelines:
+    /// with 4× multisampling on a GPU, without on a software adapter, where it would cost
+    /// three times the frame (1280×720 on llvmpipe: see the README's benchmarks).
+    /// [`Renderer::with_multisampling`] chooses.
     ///
     /// # Errors
     /// [`RenderError::NoAdapter`] when there is no adapter at all (the message says to install
@@ -148,12 +181,36 @@ impl Renderer {
     /// adapter will not open a device.
     pub fn new() -> Result<Renderer, RenderError> {
         let gpu = Gpu::open()?;
-        let pipelines = Pipelines::new(&gpu.device);
-        Ok(Renderer {
+        let multisampling = !gpu.is_software();
+        Ok(Renderer::build(gpu, multisampling))
+    }
+
+    /// [`Renderer::new`] with 4× multisampling (smooth edges) or without, whatever the
+    /// adapter.
+    ///
+    /// # Errors
+    /// As [`Renderer::new`].
+    pub fn with_multisampling(multisampling: bool) -> Result<Renderer, RenderError> {
+        Ok(Renderer::build(Gpu::open()?, multisampling))
+    }
+
+    fn build(gpu: Gpu, multisampling: bool) -> Renderer {
+        let samples = if multisampling { MSAA_SAMPLES } else { 1 };
+        let pipelines = Pipelines::new(&gpu.device, samples);
+        Renderer {
             gpu,
+            samples,
             pipelines,
             targets: None,
-        })
+            vertices: None,
+            indices: None,
+        }
+    }
+
+    /// Whether frames are drawn with 4× multisampling.
+    #[must_use]
+    pub fn multisampling(&self) -> bool {
+        self.samples > 1
     }
 
     /// The adapter in use, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) (Vulkan, Cpu)": print it
@@ -181,8 +238,10 @@ impl Renderer {
     /// where it is seen from above or below, in whatever order its triangles come). A glass
     /// is drawn in two halves, the one behind its centroid first and the one in front of it
     /// last (sorted by its far and near bounding-sphere distances), so liquid inside it and a
-    /// stream in front of it blend in the right order. Triangles with an index out of range
-    /// are skipped; a missing normal is +Y and a missing colour white.
+    /// stream in front of it blend in the right order; each half draws only the triangles that
+    /// reach its side. Each material is drawn by pipelines of its own shading alone. Triangles
+    /// with an index out of range are skipped; a missing normal is +Y and a missing colour
+    /// white.
     ///
     /// # Errors
     /// [`RenderError::Device`] for a width or height of 0 or above the device's limit, or when
@@ -208,7 +267,7 @@ impl Renderer {
             .as_ref()
             .is_none_or(|t| t.width != width || t.height != height)
         {
-            self.targets = Some(Targets::new(device, width, height));
+            self.targets = Some(Targets::new(device, width, height, self.samples));
         }
         let targets = self.targets.as_ref().expect("targets were just made");
 
@@ -231,34 +290,33 @@ impl Renderer {
             frame.vertices.push(Vertex::zeroed());
             frame.indices.push(0);
         }
-        let vertex_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("vertices"),
-            contents: bytemuck::cast_slice(&frame.vertices),
-            usage: wgpu::BufferUsages::VERTEX,
-        });
-        let index_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("indices"),
-            contents: bytemuck::cast_slice(&frame.indices),
-            usage: wgpu::BufferUsages::INDEX,
-        });
+        let queue = &self.gpu.queue;
+        use wgpu::BufferUsages as Usage;
+        let vertices = bytemuck::cast_slice(&frame.vertices);
+        let vertex_buffer = upload(device, queue, &mut self.vertices, vertices, Usage::VERTEX);
+        let indices = bytemuck::cast_slice(&frame.indices);
+        let index_buffer = upload(device, queue, &mut self.indices, indices, Usage::INDEX);
 
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("frame"),
         });
         {
-            let resolved_view = targets
-                .resolved
-                .create_view(&wgpu::TextureViewDescriptor::default());
+            // Multisampled: drawn there and resolved, the samples discarded; else drawn into
+            // the resolved texture itself, and kept.
+            let (view, resolve_target, store) = match &targets.multisampled {
+                Some(view) => (view, Some(&targets.resolved_view), wgpu::StoreOp::Discard),
+                None => (&targets.resolved_view, None, wgpu::StoreOp::Store),
+            };
             let [r, g, b, a] = background.map(f64::from);
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("frame"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &targets.multisampled,
+                    view,
                     depth_slice: None,
-                    resolve_target: Some(&resolved_view),
+                    resolve_target,
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                        store: wgpu::StoreOp::Discard,
+                        store,
                     },
                 })],
                 depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
@@ -276,24 +334,12 @@ impl Renderer {
             pass.set_bind_group(0, &self.pipelines.bind_group, &[]);
             pass.set_vertex_buffer(0, vertex_buffer.slice(..));
             pass.set_index_buffer(index_buffer.slice(..), wgpu::IndexFormat::Uint32);
-            pass.set_pipeline(&self.pipelines.opaque);
-            for draw in &draws.opaque {
-                pass.draw_indexed(draw.indices.clone(), 0, 0..1);
-            }
-            pass.set_pipeline(&self.pipelines.transparent);
-            for draw in &draws.shadows {
-                pass.draw_indexed(draw.indices.clone(), 0, 0..1);
-            }
-            for draw in &draws.transparent {
-                if draw.closed {
-                    pass.set_pipeline(&self.pipelines.transparent_back);
-                    pass.draw_indexed(draw.indices.clone(), 0, 0..1);
-                    pass.set_pipeline(&self.pipelines.transparent_front);
-                } else {
-                    pass.set_pipeline(&self.pipelines.transparent);
-                }
-                pass.draw_indexed(draw.indices.clone(), 0, 0..1);
-            }
+            let draws = draws
+                .opaque
+                .iter()
+                .chain(&draws.shadows)
+                .chain(&draws.transparent);
+            record(&mut pass, &self.pipelines, draws);
         }
         encoder.copy_texture_to_buffer(
             wgpu::TexelCopyTextureInfo {
@@ -356,8 +402,12 @@ impl Renderer {
                     return Err(RenderError::Device(format!("reading back: {error}")));
                 }
             };
-            for padded in view.chunks_exact(targets.padded_row as usize) {
-                rgba.extend_from_slice(&padded[..row]);
+            if targets.padded_row as usize == row {
+                rgba.extend_from_slice(&view[..row * height as usize]);
+            } else {
+                for padded in view.chunks_exact(targets.padded_row as usize) {
+                    rgba.extend_from_slice(&padded[..row]);
+                }
             }
         }
         targets.readback.unmap();
@@ -366,6 +416,61 @@ impl Renderer {
             height,
             rgba,
         })
+    }
+}
+
+/// Writes `bytes` (a multiple of 4 long) at the start of the buffer kept in `slot`, made first
+/// or made again larger (a power of two bytes, at least 64 kB, for `usage`) when it is too
+/// small.
+fn upload<'a>(
+    device: &wgpu::Device,
+    queue: &wgpu::Queue,
+    slot: &'a mut Option<wgpu::Buffer>,
+    bytes: &[u8],
+    usage: wgpu::BufferUsages,
+) -> &'a wgpu::Buffer {
+    let needed = bytes.len() as u64;
+    if slot.as_ref().is_none_or(|b| b.size() < needed) {
+        let label = if usage == wgpu::BufferUsages::VERTEX {
+            "vertices"
+        } else {
+            "indices"
+        };
+        *slot = Some(device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some(label),
+            size: needed.max(1 << 16).next_power_of_two(),
+            usage: usage | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        }));
+    }
+    let buffer = slot.as_ref().expect("the buffer was just made");
+    queue.write_buffer(buffer, 0, bytes);
+    buffer
+}
+
+/// Records `draws` in order, each with its pipelines (a closed surface's back faces, then its
+/// front faces), setting a pipeline only where it changes.
+fn record<'a>(
+    pass: &mut wgpu::RenderPass<'_>,
+    pipelines: &Pipelines,
+    draws: impl Iterator<Item = &'a Draw>,
+) {
+    let mut current = None;
+    for d in draws {
+        let (first, second) = match d.shade {
+            Shade::Ground => (&pipelines.ground, None),
+            Shade::Solid => (&pipelines.solid, None),
+            Shade::Flat => (&pipelines.flat, None),
+            Shade::Liquid => (&pipelines.liquid.back, Some(&pipelines.liquid.front)),
+            Shade::Glass => (&pipelines.glass.back, Some(&pipelines.glass.front)),
+        };
+        for pipeline in std::iter::once(first).chain(second) {
+            if current != Some(pipeline) {
+                pass.set_pipeline(pipeline);
+                current = Some(pipeline);
+            }
+            pass.draw_indexed(d.indices.clone(), 0, 0..1);
+        }
     }
 }
 
@@ -410,39 +515,63 @@ impl Frame {
                 continue;
             };
             let distance = bounds.centre.distance(eye);
-            let mut push =
-                |id, distance, closed| frame.push(mesh, id, bounds.centre, distance, closed);
+            let mut push = |id, distance, shade| {
+                let half = match id {
+                    material_id::GLASS_FAR => Some(Half::Far),
+                    material_id::GLASS_NEAR => Some(Half::Near),
+                    _ => None,
+                };
+                let centre = bounds.centre;
+                let keep = |triangle: &[u32; 3]| {
+                    // Whether each corner is in front of the glass's centre seen from the eye,
+                    // as the shader tells each fragment (`fs_main`).
+                    let front = triangle
+                        .map(|i| (mesh.positions[i as usize] - centre).dot(eye - centre) > 0.0);
+                    match half {
+                        None => true,
+                        // A triangle wholly in front of the centre is all discarded from the
+                        // far half, one wholly behind it from the near half: left out.
+                        Some(Half::Far) => !front.iter().all(|&f| f),
+                        Some(Half::Near) => front.iter().any(|&f| f),
+                    }
+                };
+                frame.push(mesh, id, centre, distance, shade, keep)
+            };
             match material {
-                Material::Ground => draws
-                    .opaque
-                    .extend(push(material_id::GROUND, distance, false)),
-                Material::Solid => draws
-                    .opaque
-                    .extend(push(material_id::SOLID, distance, false)),
+                Material::Ground => {
+                    draws
+                        .opaque
+                        .extend(push(material_id::GROUND, distance, Shade::Ground))
+                }
+                Material::Solid => {
+                    draws
+                        .opaque
+                        .extend(push(material_id::SOLID, distance, Shade::Solid))
+                }
                 Material::Shadow => {
                     draws
                         .shadows
-                        .extend(push(material_id::SHADOW, distance, false))
+                        .extend(push(material_id::SHADOW, distance, Shade::Flat))
                 }
                 Material::Liquid => {
                     draws
                         .transparent
-                        .extend(push(material_id::LIQUID, distance, true));
+                        .extend(push(material_id::LIQUID, distance, Shade::Liquid));
                 }
                 Material::Particles => {
                     draws
                         .transparent
-                        .extend(push(material_id::PARTICLES, distance, false));
+                        .extend(push(material_id::PARTICLES, distance, Shade::Flat));
                 }
                 Material::Glass => {
                     let far = distance + bounds.radius;
                     let near = distance - bounds.radius;
                     draws
                         .transparent
-                        .extend(push(material_id::GLASS_FAR, far, true));
+                        .extend(push(material_id::GLASS_FAR, far, Shade::Glass));
                     draws
                         .transparent
-                        .extend(push(material_id::GLASS_NEAR, near, true));
+                        .extend(push(material_id::GLASS_NEAR, near, Shade::Glass));
                 }
             }
         }
@@ -452,14 +581,16 @@ impl Frame {
         (frame, draws)
     }
 
-    /// Appends `mesh` with material id `material`; None when no triangle of it is valid.
+    /// Appends `mesh` with material id `material`, its triangles that are valid and `keep`s;
+    /// None when there are none.
     fn push(
         &mut self,
         mesh: &MeshBuffers,
         material: u32,
         centre: Vec3,
         distance: f32,
-        closed: bool,
+        shade: Shade,
+        keep: impl Fn(&[u32; 3]) -> bool,
     ) -> Option<Draw> {
         let count = mesh.positions.len();
         let base = u32::try_from(self.vertices.len()).ok()?;
@@ -477,7 +608,7 @@ impl Frame {
             });
         }
         for triangle in &mesh.indices {
-            if triangle.iter().all(|&i| (i as usize) < count) {
+            if triangle.iter().all(|&i| (i as usize) < count) && keep(triangle) {
                 self.indices.extend(triangle.map(|i| base + i));
             }
         }
@@ -485,7 +616,7 @@ impl Frame {
         (end > start).then_some(Draw {
             indices: start..end,
             distance,
-            closed,
+            shade,
         })
     }
 }
@@ -537,6 +668,29 @@ mod tests {
         let last = &transparent[3];
         let first = frame.indices[last.indices.start as usize] as usize;
         assert!(frame.vertices[first].position[2] > 0.09);
+        // Each half of the glass leaves out the triangles wholly on the other side of its
+        // centre (all their fragments would be discarded), and keeps every one that reaches it.
+        let whole = wall.indices.len() as u32 * 3;
+        let (far, near) = (transparent[0].indices.len(), transparent[2].indices.len());
+        assert!(
+            far < whole as usize && near < whole as usize,
+            "{far}, {near} of {whole}"
+        );
+        assert!(far + near >= whole as usize);
+        let centre = Bounds::of(&wall).expect("a glass").centre;
+        let in_front = |draw: &Draw| {
+            draw.indices.clone().step_by(3).map(|k| {
+                (0..3).any(|j| {
+                    let v = &frame.vertices[frame.indices[k as usize + j] as usize];
+                    (Vec3::from(v.position) - centre).dot(eye - centre) > 0.0
+                })
+            })
+        };
+        assert!(
+            in_front(&transparent[2]).all(|f| f),
+            "the near half reaches the front"
+        );
+        assert!(in_front(&transparent[0]).any(|f| !f));
     }
 
     #[test]
@@ -550,8 +704,9 @@ mod tests {
         assert!(draws.opaque.is_empty() && draws.shadows.is_empty());
         assert_eq!(draws.transparent.len(), 1);
         assert_eq!(draws.transparent[0].indices, 0..6);
-        assert!(
-            !draws.transparent[0].closed,
+        assert_eq!(
+            draws.transparent[0].shade,
+            Shade::Flat,
             "particles are drawn in one pass"
         );
         assert!(frame.vertices.iter().all(|v| v.color == [1.0; 4]));
