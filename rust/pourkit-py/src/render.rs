@@ -14,7 +14,10 @@ use crate::args;
 use crate::errors::{Error, Result};
 use crate::world::PyWorld;
 
-/// One renderer per process: making a device costs tens of milliseconds on lavapipe.
+/// One renderer per process: making a device costs tens of milliseconds on lavapipe. It draws
+/// with 4× multisampling on any adapter: Python's pictures are stills and videos written to
+/// files, where smooth edges matter more than the frame's cost (on llvmpipe, about three times
+/// a single-sampled frame's); `Renderer::new`'s choice is for a caller drawing frame after frame.
 static RENDERER: Mutex<Option<Renderer>> = Mutex::new(None);
 
 fn with_renderer<T>(
@@ -22,7 +25,7 @@ fn with_renderer<T>(
 ) -> Result<T> {
     let mut guard = RENDERER.lock().map_err(|_| Error::Poisoned)?;
     if guard.is_none() {
-        *guard = Some(Renderer::new()?);
+        *guard = Some(Renderer::with_multisampling(true)?);
     }
     let renderer = guard.as_mut().expect("the renderer was just made");
     Ok(f(renderer)?)
