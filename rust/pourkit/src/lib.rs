@@ -50,6 +50,7 @@ mod integrate;
 mod ledger;
 pub mod limits;
 pub mod mesh;
+pub mod mesh_cache;
 pub mod meshing;
 mod mix;
 pub mod origin;

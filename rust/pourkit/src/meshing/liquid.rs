@@ -5,10 +5,12 @@
 
 use std::collections::HashMap;
 use std::hash::{BuildHasherDefault, Hasher};
+use std::sync::Arc;
 
 use glam::{Vec3, Vec4};
 
 use super::clip::*;
+use super::held::held_liquid;
 use super::meniscus::Meniscus;
 use super::normals::*;
 use crate::container::Container;
@@ -165,7 +167,8 @@ pub fn container_liquid(container: &Container, surface_spacing: f32) -> MeshBuff
 /// [`meniscus`](super::meniscus)): the surface no coarser than [`Meniscus::spacing`], lifted by
 /// the meniscus's closed form near the wall and moved along its normal so the mesh still
 /// encloses the held volume. `None` draws [`container_liquid`]'s mesh, bit for bit. The
-/// meniscus is not checked here ([`Meniscus::validate`]).
+/// meniscus is not checked here ([`Meniscus::validate`]). A copy of [`held_liquid`]'s mesh:
+/// made again only when something that shapes it has changed.
 ///
 /// ```
 /// use std::sync::Arc;
@@ -181,6 +184,15 @@ pub fn container_liquid(container: &Container, surface_spacing: f32) -> MeshBuff
 /// ```
 #[must_use]
 pub fn container_liquid_with(
+    container: &Container,
+    surface_spacing: f32,
+    meniscus: Option<Meniscus>,
+) -> MeshBuffers {
+    Arc::unwrap_or_clone(held_liquid(container, surface_spacing, meniscus).mesh)
+}
+
+/// [`container_liquid_with`]'s mesh built afresh (what [`held_liquid`] keeps).
+pub(super) fn fresh_container_liquid(
     container: &Container,
     surface_spacing: f32,
     meniscus: Option<Meniscus>,

@@ -54,11 +54,14 @@
 //! [`normals`]; [`liquid`] puts the body together; [`glass`] is the wall around a cavity. The
 //! mesher reads a container (its cavity's solid and its surface), never the world.
 //! [`nozzle`] is the tap itself, as drawn; [`marks`] the graduation marks on the glass;
-//! [`meniscus`] the liquid's meniscus at the wall, drawn on the held body when asked.
+//! [`meniscus`] the liquid's meniscus at the wall, drawn on the held body when asked;
+//! [`held_liquid`] keeps each container's last held mesh and reuses it while nothing that shapes
+//! it has changed.
 
 mod clip;
 mod ear_clip;
 pub mod glass;
+mod held;
 mod lawson;
 pub mod liquid;
 mod loops;
@@ -71,6 +74,7 @@ mod predicates;
 mod refine;
 
 pub use glass::glass;
+pub use held::held_liquid;
 pub use liquid::{container_liquid, container_liquid_with, liquid_body, liquid_under};
 pub use marks::{MarkParams, graduation_marks};
 pub use meniscus::Meniscus;

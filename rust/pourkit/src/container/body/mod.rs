@@ -18,6 +18,7 @@ use super::surface::{self, Paraboloid, Surface};
 use crate::collide::CavityCollider;
 use crate::error::{self, PourError};
 use crate::ledger::Total;
+use crate::mesh_cache::MeshCache;
 use crate::mix::{Composition, Concentrations, MAX_SPECIES};
 use crate::outlet::OutletState;
 use crate::params::LiquidParams;
@@ -149,6 +150,9 @@ pub struct Container {
     /// the next step's start is that step's end (a cache).
     #[serde(skip)]
     capacity_at: Option<([u32; 3], f64)>,
+    /// The held liquid's last mesh and its key (a cache of `meshing::container_liquid_with`).
+    #[serde(skip)]
+    pub(crate) held_mesh: MeshCache,
 }
 
 /// Equal when every part of the state is equal. Every field is named, so a new one cannot be
@@ -192,6 +196,8 @@ impl PartialEq for Container {
             // `cavity`.
             lowest_rim: _,
             capacity_at: _,
+            // A cache: the held liquid's last mesh and its key.
+            held_mesh: _,
         } = self;
         *name == other.name
             && *cavity == other.cavity
@@ -289,6 +295,7 @@ impl Container {
             heads: [Vec::new(), Vec::new()],
             lowest_rim: None,
             capacity_at: None,
+            held_mesh: MeshCache::default(),
         };
         Ok(container)
     }
