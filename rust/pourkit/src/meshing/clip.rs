@@ -343,8 +343,11 @@ impl<'a> Clip<'a> {
         let boundary = pts.len();
         let mut planar = Planar::new(pts);
         let loops = chain_loops(&local_edges, &planar.pts);
-        planar.triangulate(loops);
-        planar.refine(self.spacing);
+        let single = (loops.len() == 1).then(|| loops[0].clone());
+        if !single.is_some_and(|ring| planar.lattice(&ring, self.spacing)) {
+            planar.triangulate(loops);
+            planar.refine(self.spacing);
+        }
         for q in &planar.pts[boundary..] {
             let mut p = plane.to_3d(*q);
             if let Some(bend) = self.bend {

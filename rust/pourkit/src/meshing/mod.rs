@@ -62,6 +62,7 @@ mod clip;
 mod ear_clip;
 pub mod glass;
 mod held;
+mod lattice;
 mod lawson;
 pub mod liquid;
 mod loops;

@@ -95,29 +95,49 @@ pub(super) fn relink(tris: &[[u32; 3]], adj: &mut [[u32; 3]], n: u32, a: u32, b:
 
 /// Per triangle and edge, the triangle across it ([`NONE`] on the boundary). `None` when the
 /// triangles are not an oriented manifold: a directed edge used twice, a repeated vertex, or
-/// an edge shared by more than two triangles.
+/// an edge shared by more than two triangles. Each vertex's outgoing edges are listed first
+/// (compressed rows), so an edge's partner is looked for among a few edges, with no sort.
 pub(super) fn neighbours(tris: &[[u32; 3]]) -> Option<Vec<[u32; 3]>> {
-    // (lower vertex, higher vertex, whether it runs upward, triangle, slot)
-    let mut edges: Vec<(u32, u32, bool, u32, u8)> = Vec::with_capacity(3 * tris.len());
+    let vertices = tris
+        .iter()
+        .flatten()
+        .map(|&v| v as usize + 1)
+        .max()
+        .unwrap_or(0);
+    let mut start = vec![0u32; vertices + 1];
+    for tri in tris {
+        if tri[0] == tri[1] || tri[1] == tri[2] || tri[2] == tri[0] {
+            return None;
+        }
+        tri.iter().for_each(|&v| start[v as usize + 1] += 1);
+    }
+    for v in 0..vertices {
+        start[v + 1] += start[v];
+    }
+    // Per outgoing edge: where it goes, and its triangle.
+    let mut fill = start.clone();
+    let mut out = vec![(0u32, 0u32); 3 * tris.len()];
+    for (t, tri) in tris.iter().enumerate() {
+        for k in 0..3 {
+            let a = tri[k] as usize;
+            out[fill[a] as usize] = (tri[(k + 1) % 3], t as u32);
+            fill[a] += 1;
+        }
+    }
+    let from = |v: u32| &out[start[v as usize] as usize..start[v as usize + 1] as usize];
+    let mut adj = vec![[NONE; 3]; tris.len()];
     for (t, tri) in tris.iter().enumerate() {
         for k in 0..3 {
             let (a, b) = (tri[k], tri[(k + 1) % 3]);
-            if a == b {
+            if from(a).iter().filter(|e| e.0 == b).count() > 1 {
                 return None;
             }
-            edges.push((a.min(b), a.max(b), a < b, t as u32, k as u8));
-        }
-    }
-    edges.sort_unstable();
-    let mut adj = vec![[NONE; 3]; tris.len()];
-    for group in edges.chunk_by(|x, y| (x.0, x.1) == (y.0, y.1)) {
-        match group {
-            [_] => {}
-            [e, f] if e.2 != f.2 => {
-                adj[e.3 as usize][e.4 as usize] = f.3;
-                adj[f.3 as usize][f.4 as usize] = e.3;
+            let mut across = from(b).iter().filter(|e| e.0 == a);
+            match (across.next(), across.next()) {
+                (Some(&(_, u)), None) => adj[t][k] = u,
+                (None, _) => {}
+                (Some(_), Some(_)) => return None,
             }
-            _ => return None,
         }
     }
     Some(adj)

@@ -16,14 +16,23 @@ impl Planar {
     /// spacing already. Does nothing to a triangulation that is not a manifold (only a broken
     /// ring makes one).
     pub(super) fn refine(&mut self, spacing: f64) {
+        let stack: Vec<Slot> = (0..self.tris.len() as u32)
+            .flat_map(|t| (0..3).map(move |k| (t, k)))
+            .collect();
+        self.refine_from(spacing, stack);
+    }
+
+    /// [`refine`](Self::refine) with the flips started from the slots on `stack` only: the
+    /// other triangles' edges must be locally Delaunay and no longer than √2 × `spacing`
+    /// already (the lattice's even triangles).
+    pub(super) fn refine_from(&mut self, spacing: f64, mut stack: Vec<Slot>) {
         let Some(mut adj) = neighbours(&self.tris) else {
             return;
         };
         let mut flips_left = 64 * (self.tris.len() + 16);
-        let mut stack: Vec<Slot> = (0..self.tris.len() as u32)
-            .flat_map(|t| (0..3).map(move |k| (t, k)))
-            .collect();
-        let mut touched = Vec::new();
+        // Long edges can only be where the flips start or where they flip: the triangles on
+        // the stack and those the flips touch (the others' edges are as they were given).
+        let mut touched: Vec<u32> = stack.iter().map(|s| s.0).collect();
         self.legalize(&mut adj, &mut stack, &mut touched, &mut flips_left);
         if !spacing.is_finite() {
             return;
@@ -43,10 +52,12 @@ impl Planar {
                 .then(|| (u64::from((l as f32).to_bits()) << 32) | u64::from(t) << 2 | k as u64)
         };
         let mut heap: BinaryHeap<u64> = BinaryHeap::new();
-        for (t, across) in adj.iter().enumerate() {
-            for (k, &n) in across.iter().enumerate() {
+        touched.sort_unstable();
+        touched.dedup();
+        for &t in &touched {
+            for (k, &n) in adj[t as usize].iter().enumerate() {
                 if n != NONE {
-                    heap.extend(key(&self.tris, &self.pts, t as u32, k));
+                    heap.extend(key(&self.tris, &self.pts, t, k));
                 }
             }
         }
