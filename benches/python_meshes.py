@@ -26,6 +26,7 @@ class Costs:
     frame: list[float]
     step: list[float]
     held: list[float]
+    held_again: list[float]
     streams: list[float]
     droplets: list[float]
     glass: list[float]
@@ -41,8 +42,9 @@ def timed(call: Callable[[], object]) -> float:
 def run() -> Costs:
     """Two passes over the same (deterministic) run: the frame as the demo asks for it, step
     and scene together; then the parts, each on its own after its frame's step (the held liquid
-    first, so it is built, not reused from the scene's call)."""
-    costs = Costs([], [], [], [], [], [])
+    first, so it is built, not reused from the scene's call; then asked again, unchanged, which
+    the container's cache answers)."""
+    costs = Costs([], [], [], [], [], [], [])
     frames = round(DURATION * HZ)
     scene = lab_scene("key_particles", join_distance=0.02)
     world = scene.world
@@ -59,6 +61,7 @@ def run() -> Costs:
     for _ in range(frames):
         costs.step.append(timed(lambda: world.step(1 / HZ)))
         costs.held.append(timed(lambda: [world.liquid_mesh(c) for c in containers]))
+        costs.held_again.append(timed(lambda: [world.liquid_mesh(c) for c in containers]))
         costs.streams.append(timed(world.stream_meshes))
         costs.droplets.append(timed(world.droplet_mesh))
         costs.glass.append(timed(lambda: [world.glass_mesh(c) for c in containers]))
@@ -74,6 +77,7 @@ def main() -> None:
         ("step + scene_meshes(ground=False, glass=False)", costs.frame),
         ("step", costs.step),
         ("held liquid (cup and beaker, liquid_mesh)", costs.held),
+        ("held liquid asked again in the same frame", costs.held_again),
         ("streams (stream_meshes)", costs.streams),
         ("droplets (droplet_mesh)", costs.droplets),
         ("glass (cup and beaker, glass_mesh)", costs.glass),
