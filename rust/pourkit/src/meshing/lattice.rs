@@ -73,7 +73,7 @@ impl Planar {
             });
         let first = ((low + margin) / height).ceil() as i64;
         let last = ((high - margin) / height).floor() as i64;
-        if last < first || last - first > 1 << 16 {
+        if last < first || last.saturating_sub(first) > 1 << 16 {
             return None;
         }
         // Row r's three scanlines, y = (first + r)·height + (w − 1)·margin for w = 0, 1, 2: each
@@ -123,7 +123,7 @@ impl Planar {
                 }
                 continue;
             }
-            if rows.last().is_some_and(Vec::is_empty) || to - from > 1 << 16 {
+            if rows.last().is_some_and(Vec::is_empty) || to.saturating_sub(from) > 1 << 16 {
                 return None;
             }
             let mut row = Vec::with_capacity((to - from + 1) as usize);
@@ -205,4 +205,81 @@ fn stitch(pts: &[P2], ring: &[u32], outline: &[u32], eps: f64, tris: &mut Vec<[u
         }
     }
     true
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::meshing::liquid::LONGEST_EDGE;
+
+    /// A polygon's points (counter-clockwise) and the ring over them.
+    fn planar(points: &[P2]) -> (Planar, Vec<u32>) {
+        (
+            Planar::new(points.to_vec()),
+            (0..points.len() as u32).collect(),
+        )
+    }
+
+    #[test]
+    fn a_disc_is_filled_by_the_lattice_and_tiled_exactly_once() {
+        let (r, spacing, n) = (0.04, 0.005, 56);
+        let disc: Vec<P2> = (0..n)
+            .map(|k| {
+                let a = std::f64::consts::TAU * f64::from(k) / f64::from(n);
+                [r * a.cos() + 0.003, 0.8 * r * a.sin() - 0.001]
+            })
+            .collect();
+        let (mut p, ring) = planar(&disc);
+        let area = 0.5 * ring_area(&ring, &p.pts);
+        assert!(p.lattice(&ring, spacing));
+        let mut sum = 0.0;
+        let mut longest = 0.0f64;
+        for t in &p.tris {
+            let q = t.map(|i| p.pts[i as usize]);
+            let twice = orient(q[0], q[1], q[2]);
+            assert!(twice > 0.0, "a triangle turns clockwise: {t:?}");
+            sum += 0.5 * twice;
+            for k in 0..3 {
+                longest = longest.max(distance_squared(q[k], q[(k + 1) % 3]).sqrt());
+            }
+        }
+        // Positive triangles whose areas add up to the disc's cover it once (and the mesh
+        // they make is closed: neighbours finds a manifold).
+        assert!((sum - area).abs() < 1e-9 * area, "{sum} vs {area}");
+        assert!(neighbours(&p.tris).is_some());
+        assert!(
+            longest <= LONGEST_EDGE * spacing * (1.0 + 1e-9),
+            "{longest}"
+        );
+        // About one interior vertex per lattice cell, less the margin's strip.
+        let interior = (p.pts.len() - disc.len()) as f64;
+        let cells = area / (3f64.sqrt() / 2.0 * spacing * spacing);
+        assert!(
+            interior > 0.75 * cells && interior < 1.05 * cells,
+            "{interior} vs {cells}"
+        );
+    }
+
+    #[test]
+    fn a_region_a_scanline_crosses_four_times_is_left_to_the_general_path() {
+        // A U: every row through its legs meets the loop four times.
+        let u = [
+            [0.0, 0.0],
+            [0.1, 0.0],
+            [0.1, 0.1],
+            [0.07, 0.1],
+            [0.07, 0.03],
+            [0.03, 0.03],
+            [0.03, 0.1],
+            [0.0, 0.1],
+        ];
+        let (mut p, ring) = planar(&u);
+        assert!(!p.lattice(&ring, 0.005));
+        assert_eq!(p.pts.len(), u.len());
+        assert!(p.tris.is_empty());
+        // Too coarse a spacing (no lattice rows) or none at all: the general path too.
+        assert!(!p.lattice(&ring, 1.0));
+        assert!(!p.lattice(&ring, f64::INFINITY));
+        assert_eq!(p.pts.len(), u.len());
+    }
 }

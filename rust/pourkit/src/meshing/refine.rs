@@ -32,8 +32,11 @@ impl Planar {
         let mut flips_left = 64 * (self.tris.len() + 16);
         // Long edges can only be where the flips start or where they flip: the triangles on
         // the stack and those the flips touch (the others' edges are as they were given).
-        let mut touched: Vec<u32> = stack.iter().map(|s| s.0).collect();
+        let mut first = vec![false; self.tris.len()];
+        stack.iter().for_each(|s| first[s.0 as usize] = true);
+        let mut touched = Vec::new();
         self.legalize(&mut adj, &mut stack, &mut touched, &mut flips_left);
+        touched.iter().for_each(|&t| first[t as usize] = true);
         if !spacing.is_finite() {
             return;
         }
@@ -52,12 +55,10 @@ impl Planar {
                 .then(|| (u64::from((l as f32).to_bits()) << 32) | u64::from(t) << 2 | k as u64)
         };
         let mut heap: BinaryHeap<u64> = BinaryHeap::new();
-        touched.sort_unstable();
-        touched.dedup();
-        for &t in &touched {
-            for (k, &n) in adj[t as usize].iter().enumerate() {
+        for t in (0..self.tris.len()).filter(|&t| first[t]) {
+            for (k, &n) in adj[t].iter().enumerate() {
                 if n != NONE {
-                    heap.extend(key(&self.tris, &self.pts, t, k));
+                    heap.extend(key(&self.tris, &self.pts, t as u32, k));
                 }
             }
         }
