@@ -261,18 +261,13 @@ mod tests {
     }
 
     #[test]
-    fn a_region_a_scanline_crosses_four_times_is_left_to_the_general_path() {
-        // A U: every row through its legs meets the loop four times.
-        let u = [
-            [0.0, 0.0],
-            [0.1, 0.0],
-            [0.1, 0.1],
-            [0.07, 0.1],
-            [0.07, 0.03],
-            [0.03, 0.03],
-            [0.03, 0.1],
-            [0.0, 0.1],
-        ];
+    fn a_region_a_scanline_crosses_more_than_twice_is_left_to_the_general_path() {
+        // A comb of three teeth: every row through the teeth meets the loop six times.
+        let mut u: Vec<P2> = vec![[0.0, 0.0], [0.1, 0.0], [0.1, 0.1]];
+        for x in [0.08, 0.04] {
+            u.extend([[x, 0.1], [x, 0.03], [x - 0.02, 0.03], [x - 0.02, 0.1]]);
+        }
+        u.push([0.0, 0.1]);
         let (mut p, ring) = planar(&u);
         assert!(!p.lattice(&ring, 0.005));
         assert_eq!(p.pts.len(), u.len());
