@@ -449,6 +449,10 @@ pub struct Cavity {
     /// The mesh as parry sees it, made once with the cavity: every container of this shape
     /// shares it (it is most of a container's memory).
     collider: CavityCollider,
+    /// The last glass drawn around it ([`crate::meshing::glass`]), under its thickness and
+    /// colour: a frame's scene draws every container's glass, which does not change in the
+    /// cavity's frame.
+    pub(crate) glass: crate::mesh_cache::MeshCache,
 }
 
 /// The centroid of the loop `rim` and its unit area normal (zero for a loop that encloses no
@@ -525,6 +529,7 @@ impl Cavity {
             opening_plane: plane_of(&rim),
             rim,
             collider,
+            glass: crate::mesh_cache::MeshCache::default(),
         })
     }
 

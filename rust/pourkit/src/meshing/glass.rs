@@ -55,8 +55,24 @@ const REGULARISATION: f64 = 1e-9;
 /// assert!((wall.enclosed_volume() - want).abs() < 0.01 * want);
 /// # Ok::<(), pourkit::PourError>(())
 /// ```
+///
+/// The cavity keeps the last glass made, so asking again with the same thickness and colour
+/// (every frame of a scene) copies it instead of building it again.
 #[must_use]
 pub fn glass(cavity: &Cavity, thickness: f32, color: Vec4) -> MeshBuffers {
+    let key = [thickness.to_bits()]
+        .into_iter()
+        .chain(color.to_array().map(f32::to_bits))
+        .map(u64::from)
+        .collect::<Vec<u64>>();
+    let kept = cavity
+        .glass
+        .get_or_build(&key, || build(cavity, thickness, color));
+    MeshBuffers::clone(&kept.mesh)
+}
+
+/// [`glass`], built.
+fn build(cavity: &Cavity, thickness: f32, color: Vec4) -> MeshBuffers {
     let solid = cavity.solid();
     let thickness = f64::from(thickness);
     let thickness = if thickness.is_finite() && thickness > 0.0 {
@@ -212,6 +228,20 @@ mod tests {
     use std::f64::consts::PI;
 
     const TINT: Vec4 = Vec4::new(0.9, 0.95, 1.0, 0.2);
+
+    #[test]
+    fn the_kept_glass_is_the_one_asked_for() {
+        let cup = Cavity::cup(0.04, 0.1, 32).expect("cup");
+        let first = glass(&cup, 0.003, TINT);
+        assert_eq!(first, build(&cup, 0.003, TINT));
+        assert_eq!(glass(&cup, 0.003, TINT), first, "kept");
+        let thicker = glass(&cup, 0.005, TINT);
+        assert_eq!(thicker, build(&cup, 0.005, TINT));
+        assert_ne!(thicker, first);
+        let red = Vec4::new(1.0, 0.0, 0.0, 0.5);
+        assert_eq!(glass(&cup, 0.005, red), build(&cup, 0.005, red));
+        assert_eq!(glass(&cup, 0.003, TINT), first, "rebuilt as it was");
+    }
 
     fn well_formed(name: &str, mesh: &MeshBuffers) {
         assert!(mesh.is_closed(), "{name}: not closed");
