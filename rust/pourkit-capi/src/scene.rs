@@ -171,6 +171,7 @@ pub unsafe extern "C" fn pourkit_scene_create(
                         sides: p.sides,
                         rings_between: p.rings_between,
                         cap_rings: p.cap_rings,
+                        ..EnvelopeParams::default()
                     },
                     particle_radius: p.particle_radius,
                     // Not in the C ABI yet: marks and the meniscus are drawn from Rust and Python.

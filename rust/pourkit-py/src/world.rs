@@ -1845,6 +1845,7 @@ fn envelope_params(
         sides: args::opt_count(sides, "sides")?.unwrap_or(d.sides),
         rings_between: args::opt_count(rings_between, "rings_between")?.unwrap_or(d.rings_between),
         cap_rings: args::opt_count(cap_rings, "cap_rings")?.unwrap_or(d.cap_rings),
+        ..d
     })
 }
 

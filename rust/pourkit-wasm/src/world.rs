@@ -542,6 +542,7 @@ impl World {
                 sides: o.count("sides")?.unwrap_or(e.sides),
                 rings_between: o.count("rings_between")?.unwrap_or(e.rings_between),
                 cap_rings: o.count("cap_rings")?.unwrap_or(e.cap_rings),
+                ..e
             },
             particle_radius: o.number32("particle_radius")?.unwrap_or(d.particle_radius),
             ..d

@@ -153,6 +153,32 @@ impl Span {
             + self.end_tangent * (u3 - u2)
     }
 
+    /// How far the span strays from the polyline through its points at `n` equal steps of
+    /// `u`: about this over `n²`, m. Linear interpolation's error is at most `max |x''| / 8`
+    /// over `n²`, and `x''` is linear in `u` for a cubic, so largest at an end; only its part
+    /// across the chord takes the curve off the polyline (the part along it, a parcel speeding
+    /// up over emission time, slides the points along the curve), so that part is taken (all
+    /// of it for a span whose ends coincide).
+    pub fn sag_per_step_squared(&self) -> f32 {
+        let chord = self.end - self.start;
+        let (m0, m1) = (self.start_tangent, self.end_tangent);
+        let ends = [
+            chord * 6.0 - m0 * 4.0 - m1 * 2.0,
+            m0 * 2.0 + m1 * 4.0 - chord * 6.0,
+        ];
+        // |a - ĉ (a·ĉ)|² = |a|² - (a·c)²/|c|², without normalising the chord.
+        let c2 = chord.length_squared();
+        let across2 = |a: Vec3| {
+            let along = if c2 > 0.0 {
+                a.dot(chord).powi(2) / c2
+            } else {
+                0.0
+            };
+            (a.length_squared() - along).max(0.0)
+        };
+        across2(ends[0]).max(across2(ends[1])).sqrt() / 8.0
+    }
+
     /// Derivative at `u` (zero on a span whose ends coincide).
     pub fn derivative(&self, u: f32) -> Vec3 {
         let u2 = u * u;

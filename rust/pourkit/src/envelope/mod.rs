@@ -95,8 +95,8 @@ pub struct Outlet {
     pub radius: f32,
 }
 
-/// How finely envelopes are meshed. Vertices per segment are about
-/// `sides × (key particles × (rings_between + 1) + 2 cap_rings)`.
+/// How finely envelopes are meshed. Vertices per segment are at most
+/// `sides × (key particles × (rings_between + 1) + 2 cap_rings)`, fewer with `adaptive`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct EnvelopeParams {
     /// S: sides of the tube's polygonal cross-section, in `[3, 256]`. Default 12.
@@ -109,7 +109,17 @@ pub struct EnvelopeParams {
     /// Rings in each rounded end cap; 0 = a single cone from the control point (the seed's
     /// look). At most 64. Default 3.
     pub cap_rings: u32,
+    /// Rings between key particles only where the curve's bend or the radius's change needs
+    /// them: on each stretch, as few of the `rings_between` as keep the drawn surface within
+    /// [`ADAPTIVE_TOLERANCE`] of the local radius of the surface with all of them (a straight
+    /// stretch of even radius gets none); false puts all `rings_between` on every stretch.
+    /// Default true.
+    pub adaptive: bool,
 }
+
+/// How far the surface with [adaptive](EnvelopeParams::adaptive) rings may stand off the one
+/// with every ring, as a fraction of the tube's local radius: 5 %.
+pub const ADAPTIVE_TOLERANCE: f32 = 0.05;
 
 impl Default for EnvelopeParams {
     fn default() -> Self {
@@ -117,6 +127,7 @@ impl Default for EnvelopeParams {
             sides: 12,
             rings_between: 4,
             cap_rings: 3,
+            adaptive: true,
         }
     }
 }
@@ -148,6 +159,7 @@ impl EnvelopeParams {
             sides: self.sides.clamp(3, MAX_SIDES),
             rings_between: self.rings_between.min(MAX_RINGS),
             cap_rings: self.cap_rings.min(MAX_RINGS),
+            adaptive: self.adaptive,
         }
     }
 }

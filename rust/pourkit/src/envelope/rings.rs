@@ -21,6 +21,19 @@ pub(crate) struct Ring {
     pub color: Vec4,
 }
 
+impl Ring {
+    /// The ring at `knot`, along `tangent`.
+    fn at_knot(knot: &Knot, tangent: Vec3) -> Self {
+        Self {
+            centre: knot.position,
+            tangent,
+            radius: knot.radius,
+            slope: 0.0,
+            color: knot.color,
+        }
+    }
+}
+
 /// A key particle or the outlet, as a point the centre line passes through.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Knot {
@@ -90,11 +103,13 @@ impl Stretch {
         })
     }
 
-    /// Centre, unit tangent (None where the span's derivative vanishes) and polygon radius at
-    /// fraction `u` of the emission time: the flux linear in `u`, the speed the span's own
-    /// (`|dx/du| / Δτ`, exact on a steady stream's parabola), within [`Stretch::speeds`].
-    fn ring(&self, u: f32, polygon_scale: f32) -> (Vec3, Option<Vec3>, f32) {
-        let d = self.span.derivative(u);
+    /// The polygon radius at fraction `u` of the emission time, as [`Stretch::ring`] has it.
+    fn radius(&self, u: f32, polygon_scale: f32) -> f32 {
+        self.radius_along(self.span.derivative(u), u, polygon_scale)
+    }
+
+    /// The polygon radius where the span's derivative is `d`, at fraction `u`.
+    fn radius_along(&self, d: Vec3, u: f32, polygon_scale: f32) -> f32 {
         let read = d.length() / self.duration;
         let (lo, hi) = self.speeds;
         let speed = if read.is_finite() {
@@ -103,7 +118,15 @@ impl Stretch {
             0.5 * (lo + hi)
         };
         let flux = self.flux.0 + (self.flux.1 - self.flux.0) * u;
-        let radius = radius::continuity(flux, speed) * polygon_scale;
+        radius::continuity(flux, speed) * polygon_scale
+    }
+
+    /// Centre, unit tangent (None where the span's derivative vanishes) and polygon radius at
+    /// fraction `u` of the emission time: the flux linear in `u`, the speed the span's own
+    /// (`|dx/du| / Δτ`, exact on a steady stream's parabola), within [`Stretch::speeds`].
+    fn ring(&self, u: f32, polygon_scale: f32) -> (Vec3, Option<Vec3>, f32) {
+        let d = self.span.derivative(u);
+        let radius = self.radius_along(d, u, polygon_scale);
         (self.span.position(u), unit(d), radius)
     }
 }
@@ -115,6 +138,9 @@ pub(super) struct Layout<'k> {
     /// one after, to the outlet.
     pub(super) key_spans: usize,
     pub(super) rings_between: u32,
+    /// With a tolerance (a fraction of the local radius), each span gets only as many of its
+    /// `rings_between` rings as keep the drawn surface that close to the curve ([`rings_for`]).
+    pub(super) tolerance: Option<f32>,
     /// The head cap's control point, and the point beyond the last knot: the end spans'
     /// tangents where they are Catmull-Rom's.
     pub(super) ends: (Vec3, Vec3),
@@ -122,19 +148,21 @@ pub(super) struct Layout<'k> {
     pub(super) polygon_scale: f32,
 }
 
-/// The tube's rings, knot by knot: `rings_between` rings on each span from a knot to the next,
-/// then the last knot's ring, appended to `rings`. Between two key particles of a continuous
+/// The tube's rings, knot by knot: `rings_between` rings on each span from a knot to the next
+/// (fewer with a [`Layout::tolerance`]), then the last knot's ring, appended to `rings`; returns
+/// the index in `rings` of the last key particle's ring (knot `key_spans`). Between two key particles of a continuous
 /// segment the span is the liquid's own path over emission time and the radius continuity's
 /// ([`Stretch`]); elsewhere the span is centripetal Catmull-Rom (the chord from the head's
 /// control point to the first knot, and from the last knot on beyond, give the end spans their
 /// tangents) and the radius follows the knots' (linear in area along key spans, in radius
 /// towards the outlet). A ring's tangent is the span's derivative, or a mitre where that
 /// vanishes.
-pub(super) fn tube_rings(layout: &Layout<'_>, rings: &mut Vec<Ring>) {
+pub(super) fn tube_rings(layout: &Layout<'_>, rings: &mut Vec<Ring>) -> usize {
     let Layout {
         knots,
         key_spans,
         rings_between: rb,
+        tolerance,
         ends: (head_point, after),
         head_axis,
         polygon_scale,
@@ -163,20 +191,20 @@ pub(super) fn tube_rings(layout: &Layout<'_>, rings: &mut Vec<Ring>) {
         Some(&[a, b, c]) => [a, b, c],
         _ => [chord(k), chord(k + 1), chord(k + 2)],
     };
+    let mut last_key_ring = rings.len();
     for k in 0..knots.len() {
         let knot = knots[k];
+        last_key_ring = if k == key_spans {
+            rings.len()
+        } else {
+            last_key_ring
+        };
         let Some(next) = knots.get(k + 1).copied() else {
             // The last knot: the end of the last span.
             let tangent = last_span
                 .and_then(|span| unit(span.derivative(1.0)))
                 .unwrap_or_else(|| mitre_at(k, previous_tangent));
-            rings.push(Ring {
-                centre: knot.position,
-                tangent,
-                radius: knot.radius,
-                slope: 0.0,
-                color: knot.color,
-            });
+            rings.push(Ring::at_knot(&knot, tangent));
             break;
         };
         let stretch = (rb > 0 && k < key_spans)
@@ -192,8 +220,15 @@ pub(super) fn tube_rings(layout: &Layout<'_>, rings: &mut Vec<Ring>) {
         };
         last_span = span;
         let linear_in_radius = k >= key_spans;
-        for j in 0..=rb {
-            let u = j as f32 / (rb + 1) as f32;
+        let on = On {
+            stretch: stretch.as_ref(),
+            span: span.as_ref(),
+            knots: (&knot, &next),
+            linear_in_radius,
+        };
+        let count = rings_for(&on, rb, tolerance, polygon_scale);
+        for j in 0..=count {
+            let u = j as f32 / (count + 1) as f32;
             let along = |tangent: Option<Vec3>| {
                 tangent.unwrap_or_else(|| {
                     if j == 0 {
@@ -203,13 +238,7 @@ pub(super) fn tube_rings(layout: &Layout<'_>, rings: &mut Vec<Ring>) {
                     }
                 })
             };
-            let at = On {
-                stretch: stretch.as_ref(),
-                span: span.as_ref(),
-                knots: (&knot, &next),
-                linear_in_radius,
-            };
-            let (centre, tangent, radius) = match at.ring(u, j == 0, polygon_scale) {
+            let (centre, tangent, radius) = match on.ring(u, j == 0, polygon_scale) {
                 Some((centre, tangent, radius)) => (centre, along(tangent), radius),
                 None => (knot.position, mitre_at(k, previous_tangent), knot.radius),
             };
@@ -222,6 +251,34 @@ pub(super) fn tube_rings(layout: &Layout<'_>, rings: &mut Vec<Ring>) {
                 color: knot.color.lerp(next.color, u),
             });
         }
+    }
+    last_key_ring
+}
+
+/// How many of `most` rings the span `on` needs between its knots for the polyline of rings to
+/// stay within `tolerance` times the smaller end radius of the curve: the centre line's chord
+/// error ([`Span::sag_per_step_squared`]) plus the radius's (its midpoint's distance from the
+/// straight line between the end radii, which for a smooth radius falls as the square of the
+/// pieces, like the chord's) fall as `1/n²` with `n` pieces, so `n = ⌈√(error / allowed)⌉`.
+/// `most` where the error is not finite, or without a tolerance; none on a straight span of
+/// linear radius.
+fn rings_for(on: &On<'_>, most: u32, tolerance: Option<f32>, polygon_scale: f32) -> u32 {
+    let Some(tolerance) = tolerance else {
+        return most;
+    };
+    let Some(span) = on.span else {
+        return 0;
+    };
+    // The next knot's radius, as the ring the next span starts with has it.
+    let (r0, r1) = (on.knots.0.radius, on.knots.1.radius);
+    let bulge = (on.radius(0.5, polygon_scale) - 0.5 * (r0 + r1)).abs();
+    let error = span.sag_per_step_squared() + bulge;
+    let pieces = (error / (tolerance * r0.min(r1))).sqrt().ceil();
+    if pieces.is_finite() {
+        // The cast saturates: below 1 is one piece, none between.
+        (pieces as u32).clamp(1, most + 1) - 1
+    } else {
+        most
     }
 }
 
@@ -240,19 +297,33 @@ impl On<'_> {
     /// from the first knot (`first`: the knot's own ring, which keeps the knot's radius); None
     /// where there is no curve.
     fn ring(&self, u: f32, first: bool, polygon_scale: f32) -> Option<(Vec3, Option<Vec3>, f32)> {
-        let (knot, next) = self.knots;
+        let (knot, _) = self.knots;
         if let Some(st) = self.stretch {
             let (centre, tangent, radius) = st.ring(u, polygon_scale);
             return Some((centre, tangent, if first { knot.radius } else { radius }));
         }
         let s = self.span?;
-        let radius = if self.linear_in_radius {
+        Some((s.position(u), unit(s.derivative(u)), self.knots_radius(u)))
+    }
+
+    /// The radius at fraction `u` where it follows the knots' (no stretch): linear in radius
+    /// towards the outlet, else in area.
+    fn knots_radius(&self, u: f32) -> f32 {
+        let (knot, next) = self.knots;
+        if self.linear_in_radius {
             knot.radius + (next.radius - knot.radius) * u
         } else {
             let (a, b) = (knot.radius * knot.radius, next.radius * next.radius);
             (a + (b - a) * u).max(0.0).sqrt()
-        };
-        Some((s.position(u), unit(s.derivative(u)), radius))
+        }
+    }
+
+    /// The radius at fraction `u` as [`On::ring`] has it, without the centre and tangent.
+    fn radius(&self, u: f32, polygon_scale: f32) -> f32 {
+        match self.stretch {
+            Some(st) => st.radius(u, polygon_scale),
+            None => self.knots_radius(u),
+        }
     }
 }
 

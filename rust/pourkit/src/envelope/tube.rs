@@ -8,7 +8,12 @@
 //!    ([`Span::over_emission`]), rings at equal steps of emission time. Elsewhere (points
 //!    without flux, a stretch whose emission times do not increase, the stretch from an open
 //!    end to its outlet) it is straight or a centripetal Catmull-Rom curve
-//!    ([`crate::curve`]); `rings_between = 0` is straight throughout. Ahead of the head
+//!    ([`crate::curve`]); `rings_between = 0` is straight throughout. With
+//!    [`adaptive`](EnvelopeParams::adaptive) rings (the default) each stretch gets only as
+//!    many of its `rings_between` rings as its bend and the change of its radius need to stay
+//!    within [`ADAPTIVE_TOLERANCE`](super::ADAPTIVE_TOLERANCE) of the local radius of the
+//!    curve (`rings_for` in [`super::rings`]): a steady stream's straight lower stretches get
+//!    none, its slow, bent top a few. Ahead of the head
 //!    sits a control point along its velocity; behind the tail one against its velocity, or,
 //!    while the segment hangs from an outlet, the outlet itself, where a flat disc of the
 //!    outlet's radius closes the tube. A velocity more than 45° off the stream's own direction
@@ -140,7 +145,10 @@ pub fn append_segment_envelope(
 /// particle's ring in the envelope built with the default parameters and no outlet
 /// ([`MIN_RADIUS`] for a point without a finite position, which the envelope leaves out).
 pub(crate) fn key_ring_radii(points: &[StreamPoint]) -> Vec<f32> {
-    let shape = Shape::new(&EnvelopeParams::default());
+    let shape = Shape::new(&EnvelopeParams {
+        adaptive: false,
+        ..EnvelopeParams::default()
+    });
     let Some(skeleton) = Skeleton::new(points, None, &shape) else {
         return vec![MIN_RADIUS; points.len()];
     };
@@ -171,6 +179,8 @@ pub(crate) struct Shape {
     /// Cap length over the end's radius, for a cap mesh that holds `2/3 π r³`.
     cap_length: f32,
     rings_between: u32,
+    /// [`ADAPTIVE_TOLERANCE`](super::ADAPTIVE_TOLERANCE) where the rings between are adaptive.
+    tolerance: Option<f32>,
 }
 
 impl Shape {
@@ -213,6 +223,7 @@ impl Shape {
             cap,
             cap_length: (2.0 / 3.0 / fill) as f32,
             rings_between: params.rings_between,
+            tolerance: params.adaptive.then_some(super::ADAPTIVE_TOLERANCE),
         }
     }
 
@@ -435,11 +446,12 @@ impl Skeleton {
             knots: &knots,
             key_spans: n - 1,
             rings_between: shape.rings_between,
+            tolerance: shape.tolerance,
             ends: (head_point, after),
             head_axis,
             polygon_scale: scale,
         };
-        tube_rings(&layout, &mut rings);
+        let last_key_ring = tube_rings(&layout, &mut rings);
         let tube = &mut rings[caps..];
         if continuous {
             let volume = points.iter().map(|p| p.volume).sum();
@@ -460,7 +472,7 @@ impl Skeleton {
             ring.slope = (r0 / head_length * tan).min(MAX_SLOPE);
         }
 
-        let rt = rings[caps + (n - 1) * step].radius;
+        let rt = rings[last_key_ring].radius;
         let tail_end = (last, tail_axis, cap_length(rt));
         let tail = tail_pole(
             outlet_local,
@@ -729,6 +741,7 @@ mod tests {
                     rng.random_range(1..=6)
                 },
                 cap_rings: rng.random_range(0..=4),
+                adaptive: rng.random_bool(0.5),
             };
             let mesh = segment_envelope(&points, outlet.as_ref(), &params);
             let what = format!(
@@ -853,6 +866,7 @@ mod tests {
                 rings_between: 0,
                 cap_rings: 0,
                 sides: 3,
+                adaptive: false,
             },
         ] {
             for (name, points, tolerance) in &cases {
@@ -1008,6 +1022,7 @@ mod tests {
                 sides: 5,
                 rings_between: 0,
                 cap_rings: 0,
+                adaptive: false,
             },
         ] {
             for outlet in [None, Some(&outlet)] {
@@ -1021,12 +1036,111 @@ mod tests {
         }
     }
 
+    /// Each vertex of `from` (made from `skeleton` by `shape`) to the surface of `to`, over
+    /// the local radius (its ring's; in a cap, the cap's equator's): the largest.
+    fn farthest_over_radius(
+        from: &MeshBuffers,
+        (skeleton, shape): (&Skeleton, &Shape),
+        to: &MeshBuffers,
+    ) -> f32 {
+        use parry3d::query::PointQuery;
+        let surface = parry3d::shape::TriMesh::new(to.positions.clone(), to.indices.clone())
+            .expect("a mesh parry takes");
+        let (caps, rings) = (shape.cap.len(), skeleton.rings.len());
+        let radius = |i: usize| {
+            let ring = ((i - 1) / shape.sides()).clamp(caps, rings - 1 - caps);
+            skeleton.rings[ring].radius
+        };
+        (1..from.positions.len() - 1)
+            .map(|i| {
+                let p = from.positions[i];
+                let on = surface.project_local_point(p, false).point;
+                p.distance(on) / radius(i)
+            })
+            .fold(0.0, f32::max)
+    }
+
+    #[test]
+    fn adaptive_rings_stay_within_their_tolerance_of_every_ring() {
+        // The reference is the tube with all `rings_between` rings on every stretch, which the
+        // adaptive mesher does not build; the distance is measured both ways, vertex to
+        // surface, over the tube's local radius.
+        let bench: Vec<StreamPoint> = (0..50)
+            .rev()
+            .map(|i| {
+                let tau = i as f32 / 60.0;
+                StreamPoint {
+                    flux: 30e-6,
+                    emitted: -f64::from(tau),
+                    ..point(
+                        Vec3::new(0.5 * tau, 1.0 - 0.5 * 9.81 * tau * tau, 0.0),
+                        Vec3::new(0.5, -9.81 * tau, 0.0),
+                        30e-6 / 60.0,
+                    )
+                }
+            })
+            .collect();
+        let lumped: Vec<StreamPoint> = bench
+            .iter()
+            .map(|p| StreamPoint { flux: 0.0, ..*p })
+            .collect();
+        let helix: Vec<StreamPoint> = (0..40)
+            .map(|i| {
+                let a = i as f32 / 40.0 * 2.0 * TAU;
+                let p = Vec3::new(0.05 * a.cos(), -0.1 * a / TAU, 0.05 * a.sin());
+                point(
+                    p,
+                    Vec3::new(0.05 * a.sin(), 0.1 / TAU, -0.05 * a.cos()),
+                    2e-7,
+                )
+            })
+            .rev()
+            .collect();
+        for (name, points) in [
+            ("bench stream", &bench),
+            ("lumped", &lumped),
+            ("sideways", &sideways_stream()),
+            ("helix", &helix),
+        ] {
+            let dense = EnvelopeParams {
+                adaptive: false,
+                ..EnvelopeParams::default()
+            };
+            let adaptive = EnvelopeParams::default();
+            let (dense_shape, shape) = (Shape::new(&dense), Shape::new(&adaptive));
+            let reference = Skeleton::new(points, None, &dense_shape).expect("finite");
+            let drawn = Skeleton::new(points, None, &shape).expect("finite");
+            let (mut a, mut b) = (MeshBuffers::default(), MeshBuffers::default());
+            reference.append_to(&mut a, &dense_shape);
+            drawn.append_to(&mut b, &shape);
+            assert_sound(&b, name);
+            let out = farthest_over_radius(&b, (&drawn, &shape), &a);
+            let back = farthest_over_radius(&a, (&reference, &dense_shape), &b);
+            let ratio = b.enclosed_volume() / a.enclosed_volume();
+            eprintln!(
+                "{name}: {} of {} vertices; farthest off the every-ring surface {out:.4} r, of it from the adaptive one {back:.4} r; volume ratio {ratio:.6}",
+                b.positions.len(),
+                a.positions.len()
+            );
+            assert!(b.positions.len() <= a.positions.len(), "{name}");
+            assert!(
+                out.max(back) <= super::super::ADAPTIVE_TOLERANCE,
+                "{name}: {out}, {back}"
+            );
+            assert!((ratio - 1.0).abs() < 0.005, "{name}: {ratio}");
+        }
+    }
+
     #[test]
     fn colours_are_interpolated_between_key_particles() {
         let mut points = column(2, Vec3::Y, 0.1, Vec3::NEG_Y, 1e-6);
         points[0].color = Vec4::new(1.0, 0.0, 0.0, 1.0);
         points[1].color = Vec4::new(0.0, 0.0, 1.0, 1.0);
-        let mesh = segment_envelope(&points, None, &EnvelopeParams::default());
+        let every_ring = EnvelopeParams {
+            adaptive: false,
+            ..EnvelopeParams::default()
+        };
+        let mesh = segment_envelope(&points, None, &every_ring);
         let blended = mesh
             .colors
             .iter()

@@ -422,6 +422,7 @@ fn the_envelope_bound_is_at_least_what_is_meshed() {
             sides,
             rings_between,
             cap_rings,
+            ..pourkit::EnvelopeParams::default()
         };
         let scene = pourkit::SceneParams {
             envelope,
