@@ -6,7 +6,7 @@
 use glam::{Vec2, Vec3, Vec4};
 
 use crate::envelope::{
-    EnvelopeParams, Outlet, billboards, droplet_envelopes, segment_envelopes, spheres,
+    EnvelopeParams, Outlet, billboards, droplet_envelopes, segment_envelopes_into, spheres,
 };
 use crate::error::{self, PourError};
 use crate::handles::SegmentId;
@@ -237,9 +237,21 @@ pub fn ground_quad(centre: Vec3, size: f32, color: Vec4) -> MeshBuffers {
 }
 
 /// The envelope of every segment of `world`, in [`World::segments`] order, each with its
-/// segment's id ([`segment_envelopes`] with the world's velocities and flowing outlets).
+/// segment's id ([`segment_envelopes`](crate::envelope::segment_envelopes) with the world's velocities and flowing outlets).
 #[must_use]
 pub fn world_envelopes(world: &World, params: &EnvelopeParams) -> Vec<(SegmentId, MeshBuffers)> {
+    let mut meshes = Vec::new();
+    world_envelopes_into(world, params, &mut meshes);
+    meshes
+}
+
+/// [`world_envelopes`] into `meshes` kept from the last frame, their buffers refilled
+/// ([`segment_envelopes_into`](crate::envelope::segment_envelopes_into)).
+pub fn world_envelopes_into(
+    world: &World,
+    params: &EnvelopeParams,
+    meshes: &mut Vec<(SegmentId, MeshBuffers)>,
+) {
     let outlets: Vec<(SegmentId, Outlet)> = world
         .flowing_outlets()
         .map(|(id, position, velocity, radius)| {
@@ -252,7 +264,7 @@ pub fn world_envelopes(world: &World, params: &EnvelopeParams) -> Vec<(SegmentId
         })
         .collect();
     let velocity = |p: &crate::stream::KeyParticle| world.key_particle_velocity(p);
-    segment_envelopes(world.segments(), &outlets, velocity, params)
+    segment_envelopes_into(world.segments(), &outlets, velocity, params, meshes);
 }
 
 /// Vertices of one icosphere of `subdivisions` (`10·4ˢ + 2`).

@@ -167,7 +167,8 @@ impl EnvelopeParams {
 /// The envelope of each of `segments`, in order, each with its segment's id: every key
 /// particle's velocity from `velocity`; a segment that an outlet of `outlets` is still feeding
 /// hangs from that outlet (closed there by a disc of the stream's radius), every other end is
-/// rounded. [`scene::world_envelopes`](crate::scene::world_envelopes) gives it a world's.
+/// rounded. [`scene::world_envelopes`](crate::scene::world_envelopes) gives it a world's;
+/// [`segment_envelopes_into`] refills meshes kept from the last frame.
 #[must_use]
 pub fn segment_envelopes(
     segments: &[Segment],
@@ -175,24 +176,59 @@ pub fn segment_envelopes(
     velocity: impl Fn(&KeyParticle) -> Vec3,
     params: &EnvelopeParams,
 ) -> Vec<(SegmentId, MeshBuffers)> {
+    let mut meshes = Vec::with_capacity(segments.len());
+    segment_envelopes_into(segments, outlets, velocity, params, &mut meshes);
+    meshes
+}
+
+/// [`segment_envelopes`] into `meshes`, whose buffers (from the last frame) are cleared and
+/// refilled in order, so a renderer that hands its meshes back each frame allocates only where
+/// a mesh outgrows its buffers or there are more segments than before (meshes beyond the
+/// segments' number are dropped).
+///
+/// ```
+/// use pourkit::envelope::segment_envelopes_into;
+/// use pourkit::{EnvelopeParams, TapParams, World, WorldParams};
+/// let mut world = World::new(WorldParams::default())?;
+/// world.add_tap(TapParams::default())?;
+/// let mut meshes = Vec::new();
+/// for _ in 0..30 {
+///     world.step(1.0 / 60.0)?;
+///     let velocity = |p: &pourkit::KeyParticle| world.key_particle_velocity(p);
+///     segment_envelopes_into(world.segments(), &[], velocity, &EnvelopeParams::default(), &mut meshes);
+/// }
+/// assert_eq!(meshes.len(), world.segments().len());
+/// # Ok::<(), pourkit::PourError>(())
+/// ```
+pub fn segment_envelopes_into(
+    segments: &[Segment],
+    outlets: &[(SegmentId, Outlet)],
+    velocity: impl Fn(&KeyParticle) -> Vec3,
+    params: &EnvelopeParams,
+    meshes: &mut Vec<(SegmentId, MeshBuffers)>,
+) {
     let mut points = Vec::new();
-    segments
-        .iter()
-        .map(|segment| {
-            points.clear();
-            points.extend(
-                segment
-                    .particles()
-                    .iter()
-                    .map(|p| StreamPoint::of(p, velocity(p))),
-            );
-            let outlet = outlets
+    meshes.truncate(segments.len());
+    for (i, segment) in segments.iter().enumerate() {
+        points.clear();
+        points.extend(
+            segment
+                .particles()
                 .iter()
-                .find(|(id, _)| *id == segment.id())
-                .map(|(_, outlet)| outlet);
-            (segment.id(), segment_envelope(&points, outlet, params))
-        })
-        .collect()
+                .map(|p| StreamPoint::of(p, velocity(p))),
+        );
+        let outlet = outlets
+            .iter()
+            .find(|(id, _)| *id == segment.id())
+            .map(|(_, outlet)| outlet);
+        if i == meshes.len() {
+            meshes.push((segment.id(), MeshBuffers::default()));
+        }
+        let (id, mesh) = &mut meshes[i];
+        *id = segment.id();
+        mesh.clear();
+        append_segment_envelope(mesh, &points, outlet, params);
+    }
 }
 
 /// Every one of `droplets` as one mesh: each the envelope of a lone key particle, a closed
@@ -277,6 +313,30 @@ mod tests {
                 );
                 assert!((ratio - 1.0).abs() < 0.005, "{ratio}");
             }
+        }
+    }
+
+    #[test]
+    fn meshes_handed_back_are_refilled_in_place_as_fresh_ones() {
+        let world = steady_stream();
+        let params = EnvelopeParams::default();
+        let velocity = |p: &KeyParticle| world.key_particle_velocity(p);
+        let fresh = segment_envelopes(world.segments(), &[], velocity, &params);
+        // Kept from a frame with a spare mesh, which is dropped.
+        let mut kept = fresh.clone();
+        kept.push(kept[0].clone());
+        let buffers: Vec<*const Vec3> = kept.iter().map(|(_, m)| m.positions.as_ptr()).collect();
+        segment_envelopes_into(world.segments(), &[], velocity, &params, &mut kept);
+        assert_eq!(
+            kept,
+            segment_envelopes(world.segments(), &[], velocity, &params)
+        );
+        for ((_, mesh), before) in kept.iter().zip(&buffers) {
+            assert_eq!(
+                mesh.positions.as_ptr(),
+                *before,
+                "the same buffer, not a new one"
+            );
         }
     }
 
