@@ -24,6 +24,11 @@ pub(crate) struct OutletState {
     /// Where and how liquid last left it: (position m, velocity m/s, stream radius m). The
     /// envelope of the segment it feeds hangs from here.
     pub mouth: Option<(Vec3, Vec3, f32)>,
+    /// A lip's: the sheet over its wetted crest (the crest's chord and head) as liquid last
+    /// left it, for the mesher. Not saved (drawing only): a loaded world draws its stream round
+    /// at the lip until its next step.
+    #[serde(skip)]
+    pub sheet: Option<Sheet>,
     /// Key particles: the emission time of the open end of the segment it feeds, s (see
     /// [`crate::stream`]'s generation rule).
     pub open_end: Option<f64>,
@@ -46,6 +51,40 @@ impl OutletState {
         self.flowed_last_step = false;
         self.segment = None;
         self.mouth = None;
+        self.sheet = None;
         self.open_end = None;
+    }
+}
+
+/// The sheet a lip hands the mesher (`envelope`'s sheet): what the outlet saw of its wetted
+/// crest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sheet {
+    /// The wetted crest's chord along the rim, world, m: from where the surface meets the rim on
+    /// one side of the lip to the other; the sheet's width is its length.
+    pub crest: Vec3,
+    /// The deepest head over the crest (the held surface's height over the rim), m.
+    pub head: f32,
+    /// World up (unit): the sheet lies above the rim.
+    pub up: Vec3,
+}
+
+impl Sheet {
+    /// The sheet over a crest of chord `crest` under `head`, with world up `up`; None where there
+    /// is no crest (the rim wet all round, or dry) or no head, or `up` is zero.
+    #[must_use]
+    pub fn over(crest: Vec3, head: f32, up: Vec3) -> Option<Self> {
+        let sheet = Self {
+            crest,
+            head,
+            up: up.try_normalize()?,
+        };
+        (sheet.is_finite() && crest.length_squared() > 0.0 && head > 0.0).then_some(sheet)
+    }
+
+    /// Whether every field is finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        self.crest.is_finite() && self.head.is_finite() && self.up.is_finite()
     }
 }

@@ -6,7 +6,7 @@
 use glam::{Vec2, Vec3, Vec4};
 
 use crate::envelope::{
-    EnvelopeParams, Outlet, billboards, droplet_envelopes, segment_envelopes_into, spheres,
+    EnvelopeParams, billboards, droplet_envelopes, segment_envelopes_into, spheres,
 };
 use crate::error::{self, PourError};
 use crate::handles::SegmentId;
@@ -252,17 +252,7 @@ pub fn world_envelopes_into(
     params: &EnvelopeParams,
     meshes: &mut Vec<(SegmentId, MeshBuffers)>,
 ) {
-    let outlets: Vec<(SegmentId, Outlet)> = world
-        .flowing_outlets()
-        .map(|(id, position, velocity, radius)| {
-            let outlet = Outlet {
-                position,
-                velocity,
-                radius,
-            };
-            (id, outlet)
-        })
-        .collect();
+    let outlets = world.outlets_for_meshes();
     let velocity = |p: &crate::stream::KeyParticle| world.key_particle_velocity(p);
     segment_envelopes_into(world.segments(), &outlets, velocity, params, meshes);
 }

@@ -154,6 +154,10 @@ pub(crate) struct Flow {
     pub orifice: (f64, f64),
     /// The rim point under the deepest head.
     pub lip: usize,
+    /// The wetted crest: where the surface meets the rim on either side of the lip (cavity
+    /// frame, m; both zero where the rim is wet all round or dry), and the deepest head over
+    /// it, m. For the mesher: the sheet over the lip is as wide as the chord between them.
+    pub crest: ([Vec3; 2], f64),
     /// The middle of the submerged part of the opening, cavity frame, m.
     pub window: Vec3,
     /// The orifice jet's mean speed by volume over the speed at its mean head (≥ 1): each part
@@ -224,11 +228,10 @@ impl Step<'_> {
         let head = |i: usize| h0[i] + (h1[i] - h0[i]) * s + lift;
         let n = h0.len();
         let centre_head = lerp(a.centre_head, b.centre_head) + lift;
-        let (mut flux, mut depth, mut crest) = (0.0_f64, 0.0_f64, 0.0_f64);
-        let mut square = 0.0_f64;
+        let (mut flux, mut depth, mut crest, mut square) = (0.0_f64, 0.0_f64, 0.0_f64, 0.0_f64);
         let (mut deepest, mut lip) = (0.0_f64, 0);
         let (mut wet, mut moment, mut flooded) = (0.0_f64, 0.0_f64, true);
-        let (mut centroid, mut weights) = (Vec3::ZERO, 0.0_f64);
+        let (mut centroid, mut weights, mut wet_ends) = (Vec3::ZERO, 0.0_f64, [Vec3::ZERO; 2]);
         let mut head_a = head(0);
         for i in 0..n {
             let j = if i + 1 == n { 0 } else { i + 1 };
@@ -236,6 +239,11 @@ impl Step<'_> {
             if head_a > deepest {
                 (deepest, lip) = (head_a, i);
             }
+            wet_end(
+                &mut wet_ends,
+                (self.points[i], self.points[j]),
+                (head_a, head_b),
+            );
             flooded &= head_a > 0.0;
             if weight < 1.0 && (head_a > 0.0 || head_b > 0.0) {
                 let (f, d, l) = outflow::edge_integrals(head_a, head_b, self.rim.edges[i]);
@@ -295,17 +303,14 @@ impl Step<'_> {
             self.rim.centre
         };
         let (holes, through_holes) = self.holes_flow(s, lift, window.surface, drains, time);
-        let spread = if weights > 0.0 {
-            ((moment * wet).sqrt() / weights).max(1.0)
-        } else {
-            1.0
-        };
+        let spread = ((moment * wet).sqrt() / weights).max(1.0);
         Flow {
             spread,
             rate: weir.0 + orifice.0 + through_holes,
             weir,
             orifice,
             lip,
+            crest: (wet_ends, deepest),
             window: middle,
             holes,
         }
@@ -553,6 +558,15 @@ pub(crate) fn max_piece(from: &Pose, to: &Pose, centre: Vec3) -> f64 {
         .max(travel / TRAVEL_PER_PIECE)
         .ceil();
     1.0 / f64::from(pieces.clamp(1.0, MAX_PIECES as f32))
+}
+
+/// Where the surface crosses the rim edge `(a, b)` whose ends have heads `(ha, hb)`, into
+/// `ends`: `[0]` where the wet arc starts (dry to wet), `[1]` where it ends. (In `flow`, the
+/// spread's `max(1.0)` takes the 0/0 of no wet area as 1.)
+fn wet_end(ends: &mut [Vec3; 2], (a, b): (Vec3, Vec3), (ha, hb): (f64, f64)) {
+    if (ha > 0.0) != (hb > 0.0) {
+        ends[usize::from(ha > 0.0)] = a.lerp(b, (ha / (ha - hb)) as f32);
+    }
 }
 
 /// `∫ h² ds` over an edge of length `len` whose head goes linearly from `a` to `b`, where it is

@@ -33,12 +33,14 @@ mod billboards;
 mod radius;
 mod rings;
 mod rotation_minimizing_frames;
+mod sheet;
 mod spheres;
 mod tube;
 
 use glam::{Vec3, Vec4};
 
 pub use crate::mesh::MeshBuffers;
+pub use crate::outlet::Sheet;
 pub use billboards::billboards;
 pub use radius::{MIN_RADIUS, key_radii};
 pub use spheres::spheres;
@@ -93,6 +95,9 @@ pub struct Outlet {
     pub velocity: Vec3,
     /// Radius of the stream at the mouth, m: the flat disc that closes the tube there.
     pub radius: f32,
+    /// A lip's sheet: the tube leaves it as a flat sheet over the wetted crest, relaxing to
+    /// round downstream ([`Sheet`]); None (a tap) is round throughout.
+    pub sheet: Option<Sheet>,
 }
 
 /// How finely envelopes are meshed. Vertices per segment are at most

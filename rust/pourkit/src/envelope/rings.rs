@@ -19,6 +19,11 @@ pub(crate) struct Ring {
     /// d radius / d arc length along the tangent, for the normals.
     pub slope: f32,
     pub color: Vec4,
+    /// An ellipse of the circle's area: its semi-axes `radius · aspect` along `long_axis` (made
+    /// perpendicular to the tangent when the vertices are made) and `radius / aspect` across;
+    /// 1 is round (see [`super::sheet`]).
+    pub aspect: f32,
+    pub long_axis: Vec3,
 }
 
 impl Ring {
@@ -30,6 +35,8 @@ impl Ring {
             radius: knot.radius,
             slope: 0.0,
             color: knot.color,
+            aspect: 1.0,
+            long_axis: Vec3::ZERO,
         }
     }
 }
@@ -141,6 +148,8 @@ pub(super) struct Layout<'k> {
     /// With a tolerance (a fraction of the local radius), each span gets only as many of its
     /// `rings_between` rings as keep the drawn surface that close to the curve ([`rings_for`]).
     pub(super) tolerance: Option<f32>,
+    /// Every ring on the span to the outlet, whatever the tolerance: a sheet relaxes along it.
+    pub(super) full_outlet_span: bool,
     /// The head cap's control point, and the point beyond the last knot: the end spans'
     /// tangents where they are Catmull-Rom's.
     pub(super) ends: (Vec3, Vec3),
@@ -163,6 +172,7 @@ pub(super) fn tube_rings(layout: &Layout<'_>, rings: &mut Vec<Ring>) -> usize {
         key_spans,
         rings_between: rb,
         tolerance,
+        full_outlet_span,
         ends: (head_point, after),
         head_axis,
         polygon_scale,
@@ -194,11 +204,9 @@ pub(super) fn tube_rings(layout: &Layout<'_>, rings: &mut Vec<Ring>) -> usize {
     let mut last_key_ring = rings.len();
     for k in 0..knots.len() {
         let knot = knots[k];
-        last_key_ring = if k == key_spans {
-            rings.len()
-        } else {
-            last_key_ring
-        };
+        if k == key_spans {
+            last_key_ring = rings.len();
+        }
         let Some(next) = knots.get(k + 1).copied() else {
             // The last knot: the end of the last span.
             let tangent = last_span
@@ -226,6 +234,7 @@ pub(super) fn tube_rings(layout: &Layout<'_>, rings: &mut Vec<Ring>) -> usize {
             knots: (&knot, &next),
             linear_in_radius,
         };
+        let tolerance = tolerance.filter(|_| !(full_outlet_span && linear_in_radius));
         let count = rings_for(&on, rb, tolerance, polygon_scale);
         for j in 0..=count {
             let u = j as f32 / (count + 1) as f32;
@@ -249,6 +258,8 @@ pub(super) fn tube_rings(layout: &Layout<'_>, rings: &mut Vec<Ring>) -> usize {
                 radius,
                 slope: 0.0,
                 color: knot.color.lerp(next.color, u),
+                aspect: 1.0,
+                long_axis: Vec3::ZERO,
             });
         }
     }
@@ -341,7 +352,8 @@ impl On<'_> {
 /// `(t₁ + t₂)·d`). The frames are rotation-minimising, so that is the band the mesh draws, up
 /// to its polygons (of the circle's area) and their triangulation. On a straight stretch it is
 /// the frustum `π h (a² + ab + b²) / 3`. Neighbouring bands share their discs, so the sum is
-/// the tube. Each rounded end holds `2/3 π a³` ([`Shape`]'s cap length). With `outlet`, the last
+/// the tube (between a sheet's ellipses of equal area, the mixed term grows as the aspects
+/// differ). Each rounded end holds `2/3 π a³` ([`Shape`]'s cap length). With `outlet`, the last
 /// ring is the outlet's disc, which keeps its radius, and there is no tail cap.
 /// `polygon_scale` turns ring radii into circle radii.
 pub(super) fn held(rings: &[Ring], outlet: bool, polygon_scale: f32) -> [f64; 4] {
@@ -355,7 +367,12 @@ pub(super) fn held(rings: &[Ring], outlet: bool, polygon_scale: f32) -> [f64; 4]
         let third = |t: Vec3| PI * f64::from(d.dot(t)) / 3.0;
         let (h0, h1) = (third(w[0].tangent), third(w[1].tangent));
         let (a, b) = (circle(&w[0]), circle(&w[1]));
-        let (aa, ab, bb) = (a * a * h0, 0.5 * a * b * (h0 + h1), b * b * h1);
+        // Between ellipses of aspects k₁ and k₂ (a sheet's), the mixed term of the section's
+        // area grows by (k₁/k₂ + k₂/k₁)/2: the semi-axes interpolate, not the radius.
+        let (ka, kb) = (f64::from(w[0].aspect), f64::from(w[1].aspect));
+        let mixed = 0.5 * (ka / kb + kb / ka);
+        let mixed = if mixed.is_finite() { mixed } else { 1.0 };
+        let (aa, ab, bb) = (a * a * h0, 0.5 * a * b * (h0 + h1) * mixed, b * b * h1);
         if outlet && i + 1 == last {
             coefficients[1] += aa;
             coefficients[2] += ab;

@@ -246,6 +246,7 @@ fn finite_outlet(o: &Outlet) -> Option<Outlet> {
     o.position.is_finite().then(|| Outlet {
         position: o.position,
         velocity: finite_or_zero(o.velocity),
+        sheet: o.sheet.filter(super::Sheet::is_finite),
         radius: if o.radius.is_finite() {
             o.radius.max(MIN_RADIUS)
         } else {
@@ -327,8 +328,9 @@ fn tail_pole(
     tail_color: Vec4,
 ) -> Pole {
     match outlet_local {
-        Some(at) => Pole {
-            position: at,
+        // The outlet's disc: its centre where the last ring's is (lifted with a sheet).
+        Some(_) => Pole {
+            position: rings[rings.len() - 1].centre,
             normal: rings[rings.len() - 1].tangent,
             color: tail_color,
         },
@@ -340,6 +342,8 @@ fn tail_pole(
                     radius: rt * rho,
                     slope: -(rt / tail_length * tan).min(MAX_SLOPE),
                     color: tail_color,
+                    aspect: 1.0,
+                    long_axis: Vec3::ZERO,
                 });
             }
             Pole {
@@ -440,6 +444,8 @@ impl Skeleton {
             radius: 0.0,
             slope: 0.0,
             color: head_color,
+            aspect: 1.0,
+            long_axis: Vec3::ZERO,
         };
         rings.resize(caps, placeholder);
         let layout = Layout {
@@ -447,30 +453,27 @@ impl Skeleton {
             key_spans: n - 1,
             rings_between: shape.rings_between,
             tolerance: shape.tolerance,
+            full_outlet_span: outlet.is_some_and(|o| o.sheet.is_some()),
             ends: (head_point, after),
             head_axis,
             polygon_scale: scale,
         };
         let last_key_ring = tube_rings(&layout, &mut rings);
-        let tube = &mut rings[caps..];
-        if continuous {
-            let volume = points.iter().map(|p| p.volume).sum();
-            let k = radius::scale(held(tube, outlet.is_some(), scale), volume) as f32;
-            let scaled = tube.len() - usize::from(outlet.is_some());
-            for ring in &mut tube[..scaled] {
-                ring.radius = (ring.radius * k).clamp(MIN_RADIUS, f32::MAX);
-            }
-        }
-        set_slopes(tube);
-
+        let volume = continuous.then(|| points.iter().map(|p| p.volume).sum());
+        // Not on a straight tube (no rings between), which has none to relax a sheet over.
+        let sheet = outlet.and_then(|o| o.sheet.filter(|_| shape.rings_between > 0));
+        let tube = (&mut rings[caps..], outlet.is_some());
+        fill_tube(tube, sheet.as_ref(), volume, scale);
         // Head cap, from the pole side to the equator.
-        let r0 = rings[caps].radius;
-        let head_length = cap_length(r0);
-        for (ring, &(z, rho, tan)) in rings.iter_mut().zip(shape.cap.iter().rev()) {
-            ring.centre = first + head_axis * (head_length * z);
-            ring.radius = r0 * rho;
-            ring.slope = (r0 / head_length * tan).min(MAX_SLOPE);
-        }
+        let equator = rings[caps];
+        let head_length = cap_length(equator.radius);
+        let first = equator.centre;
+        head_cap(
+            &mut rings[..caps],
+            &equator,
+            (head_axis, head_length),
+            &shape.cap,
+        );
 
         let rt = rings[last_key_ring].radius;
         let tail_end = (last, tail_axis, cap_length(rt));
@@ -533,6 +536,19 @@ impl Skeleton {
             let (q1, q2, tilt) = (n1 * inverse, n2 * inverse, t * (slope * inverse));
             // `extend` from a slice's map knows its length: no capacity check per vertex.
             let circle = shape.circle.iter();
+            if let Some(ellipse) = super::sheet::Ellipse::of(ring) {
+                // The circle stretched along the long axis: the same vertices' angles, so no
+                // twist against the round rings; normals by the inverse transpose.
+                let (p1, p2) = (ellipse.stretch(p1), ellipse.stretch(p2));
+                let (q1, q2) = (ellipse.squeeze(q1), ellipse.squeeze(q2));
+                mesh.positions
+                    .extend(circle.clone().map(|&(c, s)| centre + p1 * c + p2 * s));
+                mesh.normals.extend(
+                    circle.map(|&(c, s)| (q1 * c + q2 * s - tilt).try_normalize().unwrap_or(t)),
+                );
+                mesh.colors.extend(core::iter::repeat_n(ring.color, sides));
+                continue;
+            }
             mesh.positions
                 .extend(circle.clone().map(|&(c, s)| centre + p1 * c + p2 * s));
             mesh.normals
@@ -567,6 +583,47 @@ impl Skeleton {
         for (j, k) in sides_round() {
             mesh.indices.push([last + j, last + k, tail]);
         }
+    }
+}
+
+/// The tube's rings (`tube`, the last the outlet's disc where `outlet`) made final: `sheet` laid
+/// on those by the outlet, then, for a continuous segment of `volume`, every radius but the
+/// outlet's scaled so the mesh holds it ([`held`], [`radius::scale`]; after the sheet, whose
+/// lifted rings are the centre line it sees), then the slopes.
+fn fill_tube(
+    (tube, outlet): (&mut [Ring], bool),
+    sheet: Option<&super::Sheet>,
+    volume: Option<f64>,
+    scale: f32,
+) {
+    if let Some(sheet) = sheet {
+        super::sheet::lay(tube, sheet, scale);
+    }
+    if let Some(volume) = volume {
+        let k = radius::scale(held(tube, outlet, scale), volume) as f32;
+        let scaled = tube.len() - usize::from(outlet);
+        for ring in &mut tube[..scaled] {
+            ring.radius = (ring.radius * k).clamp(MIN_RADIUS, f32::MAX);
+        }
+    }
+    set_slopes(tube);
+}
+
+/// The head cap's rings (`cap`, pole side first) from the profile `profile` closing `equator`
+/// along `axis` over `length`: a young segment's head within a sheet is as flat as the ring it
+/// closes (the same volume, an affine image of the round cap).
+fn head_cap(
+    cap: &mut [Ring],
+    equator: &Ring,
+    (axis, length): (Vec3, f32),
+    profile: &[(f32, f32, f32)],
+) {
+    let r0 = equator.radius;
+    for (ring, &(z, rho, tan)) in cap.iter_mut().zip(profile.iter().rev()) {
+        ring.centre = equator.centre + axis * (length * z);
+        ring.radius = r0 * rho;
+        ring.slope = (r0 / length * tan).min(MAX_SLOPE);
+        (ring.aspect, ring.long_axis) = (equator.aspect, equator.long_axis);
     }
 }
 
@@ -729,6 +786,7 @@ mod tests {
                 })
                 .collect();
             let outlet = rng.random_bool(0.5).then(|| Outlet {
+                sheet: None,
                 position: position + heading * rng.random_range(0.0..0.03),
                 velocity: -heading * rng.random_range(0.0..2.0),
                 radius: rng.random_range(1e-4..5e-3),
@@ -872,6 +930,7 @@ mod tests {
             for (name, points, tolerance) in &cases {
                 let what = format!("{name}, {params:?}");
                 let mouth = Outlet {
+                    sheet: None,
                     position: points.last().map_or(p0, |p| p.position) + Vec3::Y * 0.01,
                     velocity: down,
                     radius: 3e-3,
@@ -1012,6 +1071,7 @@ mod tests {
     fn a_continuous_stream_holds_its_volume_with_or_without_its_outlet() {
         let points = sideways_stream();
         let outlet = Outlet {
+            sheet: None,
             position: points[3].position,
             velocity: points[3].velocity,
             radius: (30e-6 / (PI * 0.5)).sqrt() as f32,
@@ -1159,6 +1219,7 @@ mod tests {
     fn outlet_end_is_a_flat_disc_of_the_outlet_radius() {
         let points = column(5, Vec3::new(0.0, 0.9, 0.0), 0.02, Vec3::NEG_Y, 1e-6);
         let outlet = Outlet {
+            sheet: None,
             position: Vec3::new(0.0, 0.91, 0.0),
             velocity: Vec3::new(0.0, -0.5, 0.0),
             radius: 4e-3,

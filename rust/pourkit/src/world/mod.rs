@@ -632,12 +632,8 @@ impl World {
     /// Every outlet that is flowing now, with the segment it feeds: (segment, position m,
     /// velocity m/s, stream radius m). The envelope of that segment hangs from the outlet.
     pub fn flowing_outlets(&self) -> impl Iterator<Item = (SegmentId, Vec3, Vec3, f32)> + '_ {
-        let taps = self.taps.values().map(|t| &t.outlet);
-        let lips = self.containers.values().flat_map(Container::outlets);
-        taps.chain(lips).filter_map(|o| {
-            let (position, velocity, radius) = o.mouth?;
-            Some((o.segment?, position, velocity, radius))
-        })
+        let outlets = self.outlets_for_meshes().into_iter();
+        outlets.map(|(id, o)| (id, o.position, o.velocity, o.radius))
     }
 
     /// Every segment of key particles, in a fixed order.

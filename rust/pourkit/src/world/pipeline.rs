@@ -39,6 +39,24 @@ impl Landed {
 }
 
 impl World {
+    /// [`World::flowing_outlets`] as the mesher hangs them, with the sheet over a lip's crest.
+    #[must_use]
+    pub fn outlets_for_meshes(&self) -> Vec<(crate::SegmentId, crate::envelope::Outlet)> {
+        let taps = self.taps.values().map(|t| &t.outlet);
+        let lips = self.containers.values().flat_map(crate::Container::outlets);
+        let outlet = |o: &crate::outlet::OutletState| {
+            let ((position, velocity, radius), sheet) = (o.mouth?, o.sheet);
+            let outlet = crate::envelope::Outlet {
+                position,
+                velocity,
+                radius,
+                sheet,
+            };
+            Some((o.segment?, outlet))
+        };
+        taps.chain(lips).filter_map(outlet).collect()
+    }
+
     /// Advances the world by `dt` seconds: falling liquid moves, liquid that reaches the
     /// ground is spilled, open taps emit.
     ///
@@ -260,6 +278,8 @@ impl World {
                     (h, now),
                     &mut self.rng,
                 );
+                outlet.sheet =
+                    crate::outlet::Sheet::over(out.crest, out.head, -self.params.gravity);
             }
             if rim.value() > 0.0 {
                 over_rim.push((id, rim.value()));

@@ -281,3 +281,124 @@ fn a_pour_from_a_tipping_cup_holds_its_volume() {
     eprintln!("tipping cup: {measured} envelopes, worst |enclosed / key volume - 1| {worst:.2e}");
     assert!(measured > 100, "{measured} envelopes measured");
 }
+
+/// Issue 18, the join at the lip: a cup tipped 70° pours over its lip, where the stream leaves
+/// as a sheet, not a round tube. Each frame from 1.5 s to 2.5 s, the envelope's ring at the lip
+/// (its outlet's): its lowest point (along the opening's normal, out of the cup) within 1.5 mm
+/// of the rim's plane, where a round tube of continuity's radius sinks by most of its radius;
+/// its width along the crest within 15 % of the wetted crest's, the chord where the held
+/// surface (its plane, from the container) meets the rim polygon; its area continuity's
+/// `Q / v = π r²` (the outlet's radius) within 0.5 %.
+#[test]
+fn the_stream_leaves_a_tipped_cup_as_a_sheet_on_the_rim() {
+    use pourkit::container::Cavity;
+    use pourkit::envelope::{Outlet, segment_envelopes};
+    use pourkit::glam::Quat;
+    let rate = 60.0;
+    let mut world = World::new(WorldParams::default()).expect("valid params");
+    let cup = std::sync::Arc::new(Cavity::cup(0.04, 0.1, 64).expect("cup"));
+    let at = Vec3::new(0.0, 1.0, 0.0);
+    let id = super::add(&mut world, cup, at, 300e-6);
+    let params = EnvelopeParams::default();
+    let sides = params.sides as usize;
+    let (mut measured, mut worst) = (0, (0.0_f32, 0.0_f32, 0.0_f64));
+    for frame in 0..(2.5 * rate) as usize {
+        let angle = (frame as f32 / rate as f32).min(1.0) * 70f32.to_radians();
+        world
+            .set_container_pose(id, at, Quat::from_rotation_z(angle))
+            .expect("pose");
+        world.step(1.0 / rate).expect("step");
+        if (frame as f64) < 1.5 * rate {
+            continue;
+        }
+        let c = world.container(id).expect("cup");
+        let rim: Vec<Vec3> = c.rim_in_world().collect();
+        let (_, normal) = c.cavity().opening_plane();
+        let normal = c.pose().vector_in_world(normal);
+        let rim_at = rim[0];
+        // The wetted crest: where the held surface's plane crosses the rim polygon.
+        let (s0, sn) = (c.surface_centre_in_world(), c.surface_normal_in_world());
+        let below = |p: Vec3| (p - s0).dot(sn);
+        let crossings: Vec<Vec3> = (0..rim.len())
+            .filter_map(|i| {
+                let (a, b) = (rim[i], rim[(i + 1) % rim.len()]);
+                let (ha, hb) = (below(a), below(b));
+                ((ha < 0.0) != (hb < 0.0)).then(|| a.lerp(b, ha / (ha - hb)))
+            })
+            .collect();
+        let [from, to] = crossings[..] else {
+            panic!(
+                "frame {frame}: the surface crosses the rim {} times",
+                crossings.len()
+            );
+        };
+        let crest = to - from;
+        let outlets = world.outlets_for_meshes();
+        let Some((segment, outlet)) = outlets.iter().find(|(_, o)| o.sheet.is_some()) else {
+            panic!("frame {frame}: no outlet hands a sheet");
+        };
+        let segments: Vec<_> = world
+            .segments()
+            .iter()
+            .filter(|s| s.id() == *segment)
+            .cloned()
+            .collect();
+        let velocity = |p: &pourkit::KeyParticle| world.key_particle_velocity(p);
+        let round = Outlet {
+            sheet: None,
+            ..*outlet
+        };
+        let lip_ring = |outlet: &Outlet| {
+            let meshes = segment_envelopes(&segments, &[(*segment, *outlet)], velocity, &params);
+            let mesh = &meshes[0].1;
+            let n = mesh.positions.len();
+            mesh.positions[n - 1 - sides..n - 1].to_vec()
+        };
+        let lowest = |ring: &[Vec3]| {
+            ring.iter()
+                .map(|p| (*p - rim_at).dot(normal))
+                .fold(f32::INFINITY, f32::min)
+        };
+        let (sheet, tube) = (lip_ring(outlet), lip_ring(&round));
+        let along = crest.normalize();
+        let (lo, hi) = sheet
+            .iter()
+            .fold((f32::INFINITY, f32::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(p.dot(along)), hi.max(p.dot(along)))
+            });
+        let width = (hi - lo) / crest.length();
+        let centre = sheet.iter().copied().sum::<Vec3>() / sides as f32;
+        let area: f32 = (0..sides)
+            .map(|i| (sheet[i] - centre).cross(sheet[(i + 1) % sides] - centre))
+            .sum::<Vec3>()
+            .length()
+            / 2.0;
+        let area = f64::from(area) / (PI * f64::from(outlet.radius).powi(2));
+        if frame % 15 == 0 {
+            eprintln!(
+                "frame {frame}: stream radius {:.1} mm, crest {:.1} mm, head {:.1} mm; lip ring's lowest point {:+.2} mm off the rim's plane (round: {:+.2} mm), width / crest {width:.3}, area / (Q/v) {area:.4}",
+                outlet.radius * 1e3,
+                crest.length() * 1e3,
+                outlet.sheet.map_or(0.0, |s| s.head) * 1e3,
+                lowest(&sheet) * 1e3,
+                lowest(&tube) * 1e3,
+            );
+        }
+        worst = (
+            worst.0.max(lowest(&sheet).abs()),
+            worst.1.max((width - 1.0).abs()),
+            worst.2.max((area - 1.0).abs()),
+        );
+        measured += 1;
+    }
+    eprintln!(
+        "sheet at the lip, {measured} frames: worst |lowest point - rim plane| {:.2} mm, |width / crest - 1| {:.3}, |area / (Q/v) - 1| {:.1e}",
+        worst.0 * 1e3,
+        worst.1,
+        worst.2
+    );
+    assert!(measured > 30, "{measured}");
+    assert!(worst.0 < 1.5e-3, "{:?}", worst);
+    assert!(worst.1 < 0.15, "{:?}", worst);
+    assert!(worst.2 < 0.005, "{:?}", worst);
+}

@@ -309,7 +309,10 @@ impl Container {
         let direction = (over * w + out * o).try_normalize().unwrap_or(over);
         let own = over * (weir.1 as f32 * w) + out * ((jet.1 * flow.spread) as f32 * o);
         let position = point + direction * LIP_MARGIN;
+        let ([from, to], head) = flow.crest;
         Poured {
+            crest: pose.vector_in_world(to - from),
+            head: head as f32,
             position,
             velocity: own + self.velocity_at(point),
             direction,
@@ -339,6 +342,8 @@ impl Container {
         let point = pose.point_in_world(hole.centre);
         let own = out * speed as f32;
         Poured {
+            crest: Vec3::ZERO,
+            head: 0.0,
             position: point + out * LIP_MARGIN,
             velocity: own + self.velocity_at(point),
             direction: out,
@@ -359,6 +364,11 @@ pub(crate) struct Poured {
     pub position: Vec3,
     pub velocity: Vec3,
     pub direction: Vec3,
+    /// The wetted crest's chord along the rim, world, m (zero where the rim is wet all round),
+    /// and the deepest head over it, m; both zero through a hole: for the sheet the mesher
+    /// draws over the lip.
+    pub crest: Vec3,
+    pub head: f32,
     pub volume: f64,
     pub rate: f64,
     pub speed: f32,
