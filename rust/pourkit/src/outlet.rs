@@ -63,6 +63,9 @@ pub struct Sheet {
     /// The wetted crest's chord along the rim, world, m: from where the surface meets the rim on
     /// one side of the lip to the other; the sheet's width is its length.
     pub crest: Vec3,
+    /// From the outlet (the lip) to the chord's middle, world, m: on a curved rim the chord
+    /// runs inside the lip, and the sheet there spans the crest from end to end.
+    pub middle: Vec3,
     /// The deepest head over the crest (the held surface's height over the rim), m.
     pub head: f32,
     /// World up (unit): the sheet lies above the rim.
@@ -70,12 +73,14 @@ pub struct Sheet {
 }
 
 impl Sheet {
-    /// The sheet over a crest of chord `crest` under `head`, with world up `up`; None where there
+    /// The sheet over a crest of chord `crest` (its middle `middle` from the lip) under `head`,
+    /// with world up `up`; None where there
     /// is no crest (the rim wet all round, or dry) or no head, or `up` is zero.
     #[must_use]
-    pub fn over(crest: Vec3, head: f32, up: Vec3) -> Option<Self> {
+    pub fn over((crest, middle): (Vec3, Vec3), head: f32, up: Vec3) -> Option<Self> {
         let sheet = Self {
             crest,
+            middle,
             head,
             up: up.try_normalize()?,
         };
@@ -85,6 +90,7 @@ impl Sheet {
     /// Whether every field is finite.
     #[must_use]
     pub fn is_finite(&self) -> bool {
-        self.crest.is_finite() && self.head.is_finite() && self.up.is_finite()
+        let vectors = self.crest.is_finite() && self.middle.is_finite() && self.up.is_finite();
+        vectors && self.head.is_finite()
     }
 }

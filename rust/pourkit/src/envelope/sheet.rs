@@ -5,8 +5,10 @@
 //! The tube's rings near the outlet become ellipses of the circle's area (semi-axes `a = k r`
 //! along the crest and `b = r / k` across, so `a b = r²` and continuity's section, hence the
 //! volume, is kept), `a` half the crest's chord, the sheet resting on the rim: each ring's
-//! centre is lifted along the short axis (towards world up) by its `b`, so its lower side is at
-//! the lip. Over [`RELAX_RADII`] outlet radii of arc length downstream, `k` and the lift relax
+//! centre is moved from the lip to the chord's middle (on a curved rim the chord runs inside
+//! the lip: the sheet's ends then meet the rim where the surface does, its middle under the
+//! held surface) and lifted along the short axis (towards world up) by its `b`, so its lower
+//! side is on the rim's plane. Over [`RELAX_RADII`] outlet radii of arc length downstream, `k` and the lift relax
 //! to round and none by a smoothstep, so the surface and its normals stay smooth. The ellipse is
 //! the round ring under a linear stretch in its plane, applied to the vertices at the same angles
 //! (no twist against the round rings), normals by the inverse transpose.
@@ -38,7 +40,6 @@ pub(super) fn lay(tube: &mut [Ring], sheet: &Sheet, polygon_scale: f32) {
     let length = RELAX_RADII * r;
     let mut along = 0.0_f32;
     let mut downstream = outlet.centre;
-    let mut laid = 0;
     for ring in tube.iter_mut().rev() {
         along += ring.centre.distance(downstream);
         downstream = ring.centre;
@@ -46,7 +47,6 @@ pub(super) fn lay(tube: &mut [Ring], sheet: &Sheet, polygon_scale: f32) {
         if w == 0.0 {
             break;
         }
-        laid += 1;
         let w = w * w * (3.0 - 2.0 * w);
         ring.aspect = 1.0 + (k0 - 1.0) * w;
         ring.long_axis = sheet.crest;
@@ -56,15 +56,7 @@ pub(super) fn lay(tube: &mut [Ring], sheet: &Sheet, polygon_scale: f32) {
             } else {
                 ellipse.across
             };
-            ring.centre += up * (ring.radius / ring.aspect * w);
-        }
-    }
-    // The lifted rings' tangents along the centre line they now make (central differences;
-    // the outlet's disc keeps its own), so the rings stay across it.
-    let n = tube.len();
-    for i in n.saturating_sub(laid + 1).max(1)..n - 1 {
-        if let Some(t) = unit(tube[i + 1].centre - tube[i - 1].centre) {
-            tube[i].tangent = t;
+            ring.centre += up * (ring.radius / ring.aspect * w) + sheet.middle * w;
         }
     }
 }

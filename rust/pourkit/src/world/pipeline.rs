@@ -278,8 +278,10 @@ impl World {
                     (h, now),
                     &mut self.rng,
                 );
-                outlet.sheet =
-                    crate::outlet::Sheet::over(out.crest, out.head, -self.params.gravity);
+                let [from, to] = out.crest;
+                let middle = (from + to) * 0.5 - out.position;
+                let up = -self.params.gravity;
+                outlet.sheet = crate::outlet::Sheet::over((to - from, middle), out.head, up);
             }
             if rim.value() > 0.0 {
                 over_rim.push((id, rim.value()));

@@ -311,7 +311,7 @@ impl Container {
         let position = point + direction * LIP_MARGIN;
         let ([from, to], head) = flow.crest;
         Poured {
-            crest: pose.vector_in_world(to - from),
+            crest: [pose.point_in_world(from), pose.point_in_world(to)],
             head: head as f32,
             position,
             velocity: own + self.velocity_at(point),
@@ -342,7 +342,7 @@ impl Container {
         let point = pose.point_in_world(hole.centre);
         let own = out * speed as f32;
         Poured {
-            crest: Vec3::ZERO,
+            crest: [Vec3::ZERO; 2],
             head: 0.0,
             position: point + out * LIP_MARGIN,
             velocity: own + self.velocity_at(point),
@@ -364,10 +364,10 @@ pub(crate) struct Poured {
     pub position: Vec3,
     pub velocity: Vec3,
     pub direction: Vec3,
-    /// The wetted crest's chord along the rim, world, m (zero where the rim is wet all round),
-    /// and the deepest head over it, m; both zero through a hole: for the sheet the mesher
-    /// draws over the lip.
-    pub crest: Vec3,
+    /// The wetted crest's ends on the rim, world, m (equal where the rim is wet all round), and
+    /// the deepest head over it, m; zero through a hole: for the sheet the mesher draws over
+    /// the lip.
+    pub crest: [Vec3; 2],
     pub head: f32,
     pub volume: f64,
     pub rate: f64,
