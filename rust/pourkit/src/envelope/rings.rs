@@ -370,7 +370,11 @@ pub(super) fn held(rings: &[Ring], outlet: bool, polygon_scale: f32) -> [f64; 4]
         // Between ellipses of aspects k₁ and k₂ (a sheet's), the mixed term of the section's
         // area grows by (k₁/k₂ + k₂/k₁)/2: the semi-axes interpolate, not the radius.
         let (ka, kb) = (f64::from(w[0].aspect), f64::from(w[1].aspect));
-        let mixed = 0.5 * (ka / kb + kb / ka);
+        let mixed = if ka == kb {
+            1.0
+        } else {
+            0.5 * (ka / kb + kb / ka)
+        };
         let mixed = if mixed.is_finite() { mixed } else { 1.0 };
         let (aa, ab, bb) = (a * a * h0, 0.5 * a * b * (h0 + h1) * mixed, b * b * h1);
         if outlet && i + 1 == last {

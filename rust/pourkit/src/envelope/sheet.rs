@@ -75,7 +75,7 @@ impl Ellipse {
     /// The ellipse of `ring`; None where it is round (or its long axis runs along its tangent).
     pub(super) fn of(ring: &Ring) -> Option<Self> {
         let aspect = ring.aspect;
-        if !(aspect.is_finite() && aspect > 0.0) || aspect == 1.0 {
+        if aspect == 1.0 || !(aspect.is_finite() && aspect > 0.0) {
             return None;
         }
         let t = ring.tangent;
