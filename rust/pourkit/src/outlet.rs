@@ -25,10 +25,10 @@ pub(crate) struct OutletState {
     /// envelope of the segment it feeds hangs from here.
     pub mouth: Option<(Vec3, Vec3, f32)>,
     /// A lip's: the sheet over its wetted crest (the crest's chord and head) as liquid last
-    /// left it, for the mesher. Not saved (drawing only): a loaded world draws its stream round
-    /// at the lip until its next step.
+    /// left it, for the mesher. Drawing only, not state ([`Drawn`]): a loaded world draws its
+    /// stream round at the lip until its next step.
     #[serde(skip)]
-    pub sheet: Option<Sheet>,
+    pub sheet: Drawn<Sheet>,
     /// Key particles: the emission time of the open end of the segment it feeds, s (see
     /// [`crate::stream`]'s generation rule).
     pub open_end: Option<f64>,
@@ -51,7 +51,7 @@ impl OutletState {
         self.flowed_last_step = false;
         self.segment = None;
         self.mouth = None;
-        self.sheet = None;
+        self.sheet = Drawn(None);
         self.open_end = None;
     }
 }
@@ -92,5 +92,22 @@ impl Sheet {
     pub fn is_finite(&self) -> bool {
         let vectors = self.crest.is_finite() && self.middle.is_finite() && self.up.is_finite();
         vectors && self.head.is_finite()
+    }
+}
+
+/// What an outlet shows the mesher beside its state: not saved, and not compared (two worlds in
+/// the same state are equal whatever their lips last drew, a loaded one included).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Drawn<T>(pub Option<T>);
+
+impl<T> Default for Drawn<T> {
+    fn default() -> Self {
+        Self(None)
+    }
+}
+
+impl<T> PartialEq for Drawn<T> {
+    fn eq(&self, _: &Self) -> bool {
+        true
     }
 }

@@ -45,7 +45,7 @@ impl World {
         let taps = self.taps.values().map(|t| &t.outlet);
         let lips = self.containers.values().flat_map(crate::Container::outlets);
         let outlet = |o: &crate::outlet::OutletState| {
-            let ((position, velocity, radius), sheet) = (o.mouth?, o.sheet);
+            let ((position, velocity, radius), sheet) = (o.mouth?, o.sheet.0);
             let outlet = crate::envelope::Outlet {
                 position,
                 velocity,
@@ -281,7 +281,8 @@ impl World {
                 let [from, to] = out.crest;
                 let middle = (from + to) * 0.5 - out.position;
                 let up = -self.params.gravity;
-                outlet.sheet = crate::outlet::Sheet::over((to - from, middle), out.head, up);
+                let sheet = crate::outlet::Sheet::over((to - from, middle), out.head, up);
+                outlet.sheet = crate::outlet::Drawn(sheet);
             }
             if rim.value() > 0.0 {
                 over_rim.push((id, rim.value()));
