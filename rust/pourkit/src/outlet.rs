@@ -24,6 +24,11 @@ pub(crate) struct OutletState {
     /// Where and how liquid last left it: (position m, velocity m/s, stream radius m). The
     /// envelope of the segment it feeds hangs from here.
     pub mouth: Option<(Vec3, Vec3, f32)>,
+    /// A lip's: the sheet over its wetted crest (the crest's chord and head) as liquid last
+    /// left it, for the mesher. Drawing only, not state ([`Drawn`]): a loaded world draws its
+    /// stream round at the lip until its next step.
+    #[serde(skip)]
+    pub sheet: Drawn<Sheet>,
     /// Key particles: the emission time of the open end of the segment it feeds, s (see
     /// [`crate::stream`]'s generation rule).
     pub open_end: Option<f64>,
@@ -46,6 +51,63 @@ impl OutletState {
         self.flowed_last_step = false;
         self.segment = None;
         self.mouth = None;
+        self.sheet = Drawn(None);
         self.open_end = None;
+    }
+}
+
+/// The sheet a lip hands the mesher (`envelope`'s sheet): what the outlet saw of its wetted
+/// crest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sheet {
+    /// The wetted crest's chord along the rim, world, m: from where the surface meets the rim on
+    /// one side of the lip to the other; the sheet's width is its length.
+    pub crest: Vec3,
+    /// From the outlet (the lip) to the chord's middle, world, m: on a curved rim the chord
+    /// runs inside the lip, and the sheet there spans the crest from end to end.
+    pub middle: Vec3,
+    /// The deepest head over the crest (the held surface's height over the rim), m.
+    pub head: f32,
+    /// World up (unit): the sheet lies above the rim.
+    pub up: Vec3,
+}
+
+impl Sheet {
+    /// The sheet over a crest of chord `crest` (its middle `middle` from the lip) under `head`,
+    /// with world up `up`; None where there
+    /// is no crest (the rim wet all round, or dry) or no head, or `up` is zero.
+    #[must_use]
+    pub fn over((crest, middle): (Vec3, Vec3), head: f32, up: Vec3) -> Option<Self> {
+        let sheet = Self {
+            crest,
+            middle,
+            head,
+            up: up.try_normalize()?,
+        };
+        (sheet.is_finite() && crest.length_squared() > 0.0 && head > 0.0).then_some(sheet)
+    }
+
+    /// Whether every field is finite.
+    #[must_use]
+    pub fn is_finite(&self) -> bool {
+        let vectors = self.crest.is_finite() && self.middle.is_finite() && self.up.is_finite();
+        vectors && self.head.is_finite()
+    }
+}
+
+/// What an outlet shows the mesher beside its state: not saved, and not compared (two worlds in
+/// the same state are equal whatever their lips last drew, a loaded one included).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Drawn<T>(pub Option<T>);
+
+impl<T> Default for Drawn<T> {
+    fn default() -> Self {
+        Self(None)
+    }
+}
+
+impl<T> PartialEq for Drawn<T> {
+    fn eq(&self, _: &Self) -> bool {
+        true
     }
 }

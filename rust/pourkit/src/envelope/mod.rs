@@ -33,12 +33,14 @@ mod billboards;
 mod radius;
 mod rings;
 mod rotation_minimizing_frames;
+mod sheet;
 mod spheres;
 mod tube;
 
 use glam::{Vec3, Vec4};
 
 pub use crate::mesh::MeshBuffers;
+pub use crate::outlet::Sheet;
 pub use billboards::billboards;
 pub use radius::{MIN_RADIUS, key_radii};
 pub use spheres::spheres;
@@ -93,10 +95,13 @@ pub struct Outlet {
     pub velocity: Vec3,
     /// Radius of the stream at the mouth, m: the flat disc that closes the tube there.
     pub radius: f32,
+    /// A lip's sheet: the tube leaves it as a flat sheet over the wetted crest, relaxing to
+    /// round downstream ([`Sheet`]); None (a tap) is round throughout.
+    pub sheet: Option<Sheet>,
 }
 
-/// How finely envelopes are meshed. Vertices per segment are about
-/// `sides × (key particles × (rings_between + 1) + 2 cap_rings)`.
+/// How finely envelopes are meshed. Vertices per segment are at most
+/// `sides × (key particles × (rings_between + 1) + 2 cap_rings)`, fewer with `adaptive`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct EnvelopeParams {
     /// S: sides of the tube's polygonal cross-section, in `[3, 256]`. Default 12.
@@ -109,7 +114,17 @@ pub struct EnvelopeParams {
     /// Rings in each rounded end cap; 0 = a single cone from the control point (the seed's
     /// look). At most 64. Default 3.
     pub cap_rings: u32,
+    /// Rings between key particles only where the curve's bend or the radius's change needs
+    /// them: on each stretch, as few of the `rings_between` as keep the drawn surface within
+    /// [`ADAPTIVE_TOLERANCE`] of the local radius of the surface with all of them (a straight
+    /// stretch of even radius gets none); false puts all `rings_between` on every stretch.
+    /// Default true.
+    pub adaptive: bool,
 }
+
+/// How far the surface with [adaptive](EnvelopeParams::adaptive) rings may stand off the one
+/// with every ring, as a fraction of the tube's local radius: 5 %.
+pub const ADAPTIVE_TOLERANCE: f32 = 0.05;
 
 impl Default for EnvelopeParams {
     fn default() -> Self {
@@ -117,6 +132,7 @@ impl Default for EnvelopeParams {
             sides: 12,
             rings_between: 4,
             cap_rings: 3,
+            adaptive: true,
         }
     }
 }
@@ -148,6 +164,7 @@ impl EnvelopeParams {
             sides: self.sides.clamp(3, MAX_SIDES),
             rings_between: self.rings_between.min(MAX_RINGS),
             cap_rings: self.cap_rings.min(MAX_RINGS),
+            adaptive: self.adaptive,
         }
     }
 }
@@ -155,7 +172,8 @@ impl EnvelopeParams {
 /// The envelope of each of `segments`, in order, each with its segment's id: every key
 /// particle's velocity from `velocity`; a segment that an outlet of `outlets` is still feeding
 /// hangs from that outlet (closed there by a disc of the stream's radius), every other end is
-/// rounded. [`scene::world_envelopes`](crate::scene::world_envelopes) gives it a world's.
+/// rounded. [`scene::world_envelopes`](crate::scene::world_envelopes) gives it a world's;
+/// [`segment_envelopes_into`] refills meshes kept from the last frame.
 #[must_use]
 pub fn segment_envelopes(
     segments: &[Segment],
@@ -163,24 +181,59 @@ pub fn segment_envelopes(
     velocity: impl Fn(&KeyParticle) -> Vec3,
     params: &EnvelopeParams,
 ) -> Vec<(SegmentId, MeshBuffers)> {
+    let mut meshes = Vec::with_capacity(segments.len());
+    segment_envelopes_into(segments, outlets, velocity, params, &mut meshes);
+    meshes
+}
+
+/// [`segment_envelopes`] into `meshes`, whose buffers (from the last frame) are cleared and
+/// refilled in order, so a renderer that hands its meshes back each frame allocates only where
+/// a mesh outgrows its buffers or there are more segments than before (meshes beyond the
+/// segments' number are dropped).
+///
+/// ```
+/// use pourkit::envelope::segment_envelopes_into;
+/// use pourkit::{EnvelopeParams, TapParams, World, WorldParams};
+/// let mut world = World::new(WorldParams::default())?;
+/// world.add_tap(TapParams::default())?;
+/// let mut meshes = Vec::new();
+/// for _ in 0..30 {
+///     world.step(1.0 / 60.0)?;
+///     let velocity = |p: &pourkit::KeyParticle| world.key_particle_velocity(p);
+///     segment_envelopes_into(world.segments(), &[], velocity, &EnvelopeParams::default(), &mut meshes);
+/// }
+/// assert_eq!(meshes.len(), world.segments().len());
+/// # Ok::<(), pourkit::PourError>(())
+/// ```
+pub fn segment_envelopes_into(
+    segments: &[Segment],
+    outlets: &[(SegmentId, Outlet)],
+    velocity: impl Fn(&KeyParticle) -> Vec3,
+    params: &EnvelopeParams,
+    meshes: &mut Vec<(SegmentId, MeshBuffers)>,
+) {
     let mut points = Vec::new();
-    segments
-        .iter()
-        .map(|segment| {
-            points.clear();
-            points.extend(
-                segment
-                    .particles()
-                    .iter()
-                    .map(|p| StreamPoint::of(p, velocity(p))),
-            );
-            let outlet = outlets
+    meshes.truncate(segments.len());
+    for (i, segment) in segments.iter().enumerate() {
+        points.clear();
+        points.extend(
+            segment
+                .particles()
                 .iter()
-                .find(|(id, _)| *id == segment.id())
-                .map(|(_, outlet)| outlet);
-            (segment.id(), segment_envelope(&points, outlet, params))
-        })
-        .collect()
+                .map(|p| StreamPoint::of(p, velocity(p))),
+        );
+        let outlet = outlets
+            .iter()
+            .find(|(id, _)| *id == segment.id())
+            .map(|(_, outlet)| outlet);
+        if i == meshes.len() {
+            meshes.push((segment.id(), MeshBuffers::default()));
+        }
+        let (id, mesh) = &mut meshes[i];
+        *id = segment.id();
+        mesh.clear();
+        append_segment_envelope(mesh, &points, outlet, params);
+    }
 }
 
 /// Every one of `droplets` as one mesh: each the envelope of a lone key particle, a closed
@@ -265,6 +318,30 @@ mod tests {
                 );
                 assert!((ratio - 1.0).abs() < 0.005, "{ratio}");
             }
+        }
+    }
+
+    #[test]
+    fn meshes_handed_back_are_refilled_in_place_as_fresh_ones() {
+        let world = steady_stream();
+        let params = EnvelopeParams::default();
+        let velocity = |p: &KeyParticle| world.key_particle_velocity(p);
+        let fresh = segment_envelopes(world.segments(), &[], velocity, &params);
+        // Kept from a frame with a spare mesh, which is dropped.
+        let mut kept = fresh.clone();
+        kept.push(kept[0].clone());
+        let buffers: Vec<*const Vec3> = kept.iter().map(|(_, m)| m.positions.as_ptr()).collect();
+        segment_envelopes_into(world.segments(), &[], velocity, &params, &mut kept);
+        assert_eq!(
+            kept,
+            segment_envelopes(world.segments(), &[], velocity, &params)
+        );
+        for ((_, mesh), before) in kept.iter().zip(&buffers) {
+            assert_eq!(
+                mesh.positions.as_ptr(),
+                *before,
+                "the same buffer, not a new one"
+            );
         }
     }
 

@@ -8,7 +8,12 @@
 //!    ([`Span::over_emission`]), rings at equal steps of emission time. Elsewhere (points
 //!    without flux, a stretch whose emission times do not increase, the stretch from an open
 //!    end to its outlet) it is straight or a centripetal Catmull-Rom curve
-//!    ([`crate::curve`]); `rings_between = 0` is straight throughout. Ahead of the head
+//!    ([`crate::curve`]); `rings_between = 0` is straight throughout. With
+//!    [`adaptive`](EnvelopeParams::adaptive) rings (the default) each stretch gets only as
+//!    many of its `rings_between` rings as its bend and the change of its radius need to stay
+//!    within [`ADAPTIVE_TOLERANCE`](super::ADAPTIVE_TOLERANCE) of the local radius of the
+//!    curve (`rings_for` in [`super::rings`]): a steady stream's straight lower stretches get
+//!    none, its slow, bent top a few. Ahead of the head
 //!    sits a control point along its velocity; behind the tail one against its velocity, or,
 //!    while the segment hangs from an outlet, the outlet itself, where a flat disc of the
 //!    outlet's radius closes the tube. A velocity more than 45° off the stream's own direction
@@ -140,7 +145,10 @@ pub fn append_segment_envelope(
 /// particle's ring in the envelope built with the default parameters and no outlet
 /// ([`MIN_RADIUS`] for a point without a finite position, which the envelope leaves out).
 pub(crate) fn key_ring_radii(points: &[StreamPoint]) -> Vec<f32> {
-    let shape = Shape::new(&EnvelopeParams::default());
+    let shape = Shape::new(&EnvelopeParams {
+        adaptive: false,
+        ..EnvelopeParams::default()
+    });
     let Some(skeleton) = Skeleton::new(points, None, &shape) else {
         return vec![MIN_RADIUS; points.len()];
     };
@@ -171,6 +179,8 @@ pub(crate) struct Shape {
     /// Cap length over the end's radius, for a cap mesh that holds `2/3 π r³`.
     cap_length: f32,
     rings_between: u32,
+    /// [`ADAPTIVE_TOLERANCE`](super::ADAPTIVE_TOLERANCE) where the rings between are adaptive.
+    tolerance: Option<f32>,
 }
 
 impl Shape {
@@ -213,6 +223,7 @@ impl Shape {
             cap,
             cap_length: (2.0 / 3.0 / fill) as f32,
             rings_between: params.rings_between,
+            tolerance: params.adaptive.then_some(super::ADAPTIVE_TOLERANCE),
         }
     }
 
@@ -235,6 +246,7 @@ fn finite_outlet(o: &Outlet) -> Option<Outlet> {
     o.position.is_finite().then(|| Outlet {
         position: o.position,
         velocity: finite_or_zero(o.velocity),
+        sheet: o.sheet.filter(super::Sheet::is_finite),
         radius: if o.radius.is_finite() {
             o.radius.max(MIN_RADIUS)
         } else {
@@ -316,8 +328,9 @@ fn tail_pole(
     tail_color: Vec4,
 ) -> Pole {
     match outlet_local {
-        Some(at) => Pole {
-            position: at,
+        // The outlet's disc: its centre where the last ring's is (lifted with a sheet).
+        Some(_) => Pole {
+            position: rings[rings.len() - 1].centre,
             normal: rings[rings.len() - 1].tangent,
             color: tail_color,
         },
@@ -329,6 +342,8 @@ fn tail_pole(
                     radius: rt * rho,
                     slope: -(rt / tail_length * tan).min(MAX_SLOPE),
                     color: tail_color,
+                    aspect: 1.0,
+                    long_axis: Vec3::ZERO,
                 });
             }
             Pole {
@@ -429,38 +444,38 @@ impl Skeleton {
             radius: 0.0,
             slope: 0.0,
             color: head_color,
+            aspect: 1.0,
+            long_axis: Vec3::ZERO,
         };
         rings.resize(caps, placeholder);
         let layout = Layout {
             knots: &knots,
             key_spans: n - 1,
             rings_between: shape.rings_between,
+            tolerance: shape.tolerance,
+            full_outlet_span: outlet.is_some_and(|o| o.sheet.is_some()),
             ends: (head_point, after),
             head_axis,
             polygon_scale: scale,
         };
-        tube_rings(&layout, &mut rings);
-        let tube = &mut rings[caps..];
-        if continuous {
-            let volume = points.iter().map(|p| p.volume).sum();
-            let k = radius::scale(held(tube, outlet.is_some(), scale), volume) as f32;
-            let scaled = tube.len() - usize::from(outlet.is_some());
-            for ring in &mut tube[..scaled] {
-                ring.radius = (ring.radius * k).clamp(MIN_RADIUS, f32::MAX);
-            }
-        }
-        set_slopes(tube);
-
+        let last_key_ring = tube_rings(&layout, &mut rings);
+        let volume = continuous.then(|| points.iter().map(|p| p.volume).sum());
+        // Not on a straight tube (no rings between), which has none to relax a sheet over.
+        let sheet = outlet.and_then(|o| o.sheet.filter(|_| shape.rings_between > 0));
+        let tube = (&mut rings[caps..], outlet.is_some());
+        fill_tube(tube, sheet.as_ref(), volume, scale);
         // Head cap, from the pole side to the equator.
-        let r0 = rings[caps].radius;
-        let head_length = cap_length(r0);
-        for (ring, &(z, rho, tan)) in rings.iter_mut().zip(shape.cap.iter().rev()) {
-            ring.centre = first + head_axis * (head_length * z);
-            ring.radius = r0 * rho;
-            ring.slope = (r0 / head_length * tan).min(MAX_SLOPE);
-        }
+        let equator = rings[caps];
+        let head_length = cap_length(equator.radius);
+        let first = equator.centre;
+        head_cap(
+            &mut rings[..caps],
+            &equator,
+            (head_axis, head_length),
+            &shape.cap,
+        );
 
-        let rt = rings[caps + (n - 1) * step].radius;
+        let rt = rings[last_key_ring].radius;
         let tail_end = (last, tail_axis, cap_length(rt));
         let tail = tail_pole(
             outlet_local,
@@ -521,6 +536,19 @@ impl Skeleton {
             let (q1, q2, tilt) = (n1 * inverse, n2 * inverse, t * (slope * inverse));
             // `extend` from a slice's map knows its length: no capacity check per vertex.
             let circle = shape.circle.iter();
+            if let Some(ellipse) = super::sheet::Ellipse::of(ring) {
+                // The circle stretched along the long axis: the same vertices' angles, so no
+                // twist against the round rings; normals by the inverse transpose.
+                let (p1, p2) = (ellipse.stretch(p1), ellipse.stretch(p2));
+                let (q1, q2) = (ellipse.squeeze(q1), ellipse.squeeze(q2));
+                mesh.positions
+                    .extend(circle.clone().map(|&(c, s)| centre + p1 * c + p2 * s));
+                mesh.normals.extend(
+                    circle.map(|&(c, s)| (q1 * c + q2 * s - tilt).try_normalize().unwrap_or(t)),
+                );
+                mesh.colors.extend(core::iter::repeat_n(ring.color, sides));
+                continue;
+            }
             mesh.positions
                 .extend(circle.clone().map(|&(c, s)| centre + p1 * c + p2 * s));
             mesh.normals
@@ -555,6 +583,47 @@ impl Skeleton {
         for (j, k) in sides_round() {
             mesh.indices.push([last + j, last + k, tail]);
         }
+    }
+}
+
+/// The tube's rings (`tube`, the last the outlet's disc where `outlet`) made final: `sheet` laid
+/// on those by the outlet, then, for a continuous segment of `volume`, every radius but the
+/// outlet's scaled so the mesh holds it ([`held`], [`radius::scale`]; after the sheet, whose
+/// lifted rings are the centre line it sees), then the slopes.
+fn fill_tube(
+    (tube, outlet): (&mut [Ring], bool),
+    sheet: Option<&super::Sheet>,
+    volume: Option<f64>,
+    scale: f32,
+) {
+    if let Some(sheet) = sheet {
+        super::sheet::lay(tube, sheet, scale);
+    }
+    if let Some(volume) = volume {
+        let k = radius::scale(held(tube, outlet, scale), volume) as f32;
+        let scaled = tube.len() - usize::from(outlet);
+        for ring in &mut tube[..scaled] {
+            ring.radius = (ring.radius * k).clamp(MIN_RADIUS, f32::MAX);
+        }
+    }
+    set_slopes(tube);
+}
+
+/// The head cap's rings (`cap`, pole side first) from the profile `profile` closing `equator`
+/// along `axis` over `length`: a young segment's head within a sheet is as flat as the ring it
+/// closes (the same volume, an affine image of the round cap).
+fn head_cap(
+    cap: &mut [Ring],
+    equator: &Ring,
+    (axis, length): (Vec3, f32),
+    profile: &[(f32, f32, f32)],
+) {
+    let r0 = equator.radius;
+    for (ring, &(z, rho, tan)) in cap.iter_mut().zip(profile.iter().rev()) {
+        ring.centre = equator.centre + axis * (length * z);
+        ring.radius = r0 * rho;
+        ring.slope = (r0 / length * tan).min(MAX_SLOPE);
+        (ring.aspect, ring.long_axis) = (equator.aspect, equator.long_axis);
     }
 }
 
@@ -717,6 +786,7 @@ mod tests {
                 })
                 .collect();
             let outlet = rng.random_bool(0.5).then(|| Outlet {
+                sheet: None,
                 position: position + heading * rng.random_range(0.0..0.03),
                 velocity: -heading * rng.random_range(0.0..2.0),
                 radius: rng.random_range(1e-4..5e-3),
@@ -729,6 +799,7 @@ mod tests {
                     rng.random_range(1..=6)
                 },
                 cap_rings: rng.random_range(0..=4),
+                adaptive: rng.random_bool(0.5),
             };
             let mesh = segment_envelope(&points, outlet.as_ref(), &params);
             let what = format!(
@@ -853,11 +924,13 @@ mod tests {
                 rings_between: 0,
                 cap_rings: 0,
                 sides: 3,
+                adaptive: false,
             },
         ] {
             for (name, points, tolerance) in &cases {
                 let what = format!("{name}, {params:?}");
                 let mouth = Outlet {
+                    sheet: None,
                     position: points.last().map_or(p0, |p| p.position) + Vec3::Y * 0.01,
                     velocity: down,
                     radius: 3e-3,
@@ -998,6 +1071,7 @@ mod tests {
     fn a_continuous_stream_holds_its_volume_with_or_without_its_outlet() {
         let points = sideways_stream();
         let outlet = Outlet {
+            sheet: None,
             position: points[3].position,
             velocity: points[3].velocity,
             radius: (30e-6 / (PI * 0.5)).sqrt() as f32,
@@ -1008,6 +1082,7 @@ mod tests {
                 sides: 5,
                 rings_between: 0,
                 cap_rings: 0,
+                adaptive: false,
             },
         ] {
             for outlet in [None, Some(&outlet)] {
@@ -1021,12 +1096,111 @@ mod tests {
         }
     }
 
+    /// Each vertex of `from` (made from `skeleton` by `shape`) to the surface of `to`, over
+    /// the local radius (its ring's; in a cap, the cap's equator's): the largest.
+    fn farthest_over_radius(
+        from: &MeshBuffers,
+        (skeleton, shape): (&Skeleton, &Shape),
+        to: &MeshBuffers,
+    ) -> f32 {
+        use parry3d::query::PointQuery;
+        let surface = parry3d::shape::TriMesh::new(to.positions.clone(), to.indices.clone())
+            .expect("a mesh parry takes");
+        let (caps, rings) = (shape.cap.len(), skeleton.rings.len());
+        let radius = |i: usize| {
+            let ring = ((i - 1) / shape.sides()).clamp(caps, rings - 1 - caps);
+            skeleton.rings[ring].radius
+        };
+        (1..from.positions.len() - 1)
+            .map(|i| {
+                let p = from.positions[i];
+                let on = surface.project_local_point(p, false).point;
+                p.distance(on) / radius(i)
+            })
+            .fold(0.0, f32::max)
+    }
+
+    #[test]
+    fn adaptive_rings_stay_within_their_tolerance_of_every_ring() {
+        // The reference is the tube with all `rings_between` rings on every stretch, which the
+        // adaptive mesher does not build; the distance is measured both ways, vertex to
+        // surface, over the tube's local radius.
+        let bench: Vec<StreamPoint> = (0..50)
+            .rev()
+            .map(|i| {
+                let tau = i as f32 / 60.0;
+                StreamPoint {
+                    flux: 30e-6,
+                    emitted: -f64::from(tau),
+                    ..point(
+                        Vec3::new(0.5 * tau, 1.0 - 0.5 * 9.81 * tau * tau, 0.0),
+                        Vec3::new(0.5, -9.81 * tau, 0.0),
+                        30e-6 / 60.0,
+                    )
+                }
+            })
+            .collect();
+        let lumped: Vec<StreamPoint> = bench
+            .iter()
+            .map(|p| StreamPoint { flux: 0.0, ..*p })
+            .collect();
+        let helix: Vec<StreamPoint> = (0..40)
+            .map(|i| {
+                let a = i as f32 / 40.0 * 2.0 * TAU;
+                let p = Vec3::new(0.05 * a.cos(), -0.1 * a / TAU, 0.05 * a.sin());
+                point(
+                    p,
+                    Vec3::new(0.05 * a.sin(), 0.1 / TAU, -0.05 * a.cos()),
+                    2e-7,
+                )
+            })
+            .rev()
+            .collect();
+        for (name, points) in [
+            ("bench stream", &bench),
+            ("lumped", &lumped),
+            ("sideways", &sideways_stream()),
+            ("helix", &helix),
+        ] {
+            let dense = EnvelopeParams {
+                adaptive: false,
+                ..EnvelopeParams::default()
+            };
+            let adaptive = EnvelopeParams::default();
+            let (dense_shape, shape) = (Shape::new(&dense), Shape::new(&adaptive));
+            let reference = Skeleton::new(points, None, &dense_shape).expect("finite");
+            let drawn = Skeleton::new(points, None, &shape).expect("finite");
+            let (mut a, mut b) = (MeshBuffers::default(), MeshBuffers::default());
+            reference.append_to(&mut a, &dense_shape);
+            drawn.append_to(&mut b, &shape);
+            assert_sound(&b, name);
+            let out = farthest_over_radius(&b, (&drawn, &shape), &a);
+            let back = farthest_over_radius(&a, (&reference, &dense_shape), &b);
+            let ratio = b.enclosed_volume() / a.enclosed_volume();
+            eprintln!(
+                "{name}: {} of {} vertices; farthest off the every-ring surface {out:.4} r, of it from the adaptive one {back:.4} r; volume ratio {ratio:.6}",
+                b.positions.len(),
+                a.positions.len()
+            );
+            assert!(b.positions.len() <= a.positions.len(), "{name}");
+            assert!(
+                out.max(back) <= super::super::ADAPTIVE_TOLERANCE,
+                "{name}: {out}, {back}"
+            );
+            assert!((ratio - 1.0).abs() < 0.005, "{name}: {ratio}");
+        }
+    }
+
     #[test]
     fn colours_are_interpolated_between_key_particles() {
         let mut points = column(2, Vec3::Y, 0.1, Vec3::NEG_Y, 1e-6);
         points[0].color = Vec4::new(1.0, 0.0, 0.0, 1.0);
         points[1].color = Vec4::new(0.0, 0.0, 1.0, 1.0);
-        let mesh = segment_envelope(&points, None, &EnvelopeParams::default());
+        let every_ring = EnvelopeParams {
+            adaptive: false,
+            ..EnvelopeParams::default()
+        };
+        let mesh = segment_envelope(&points, None, &every_ring);
         let blended = mesh
             .colors
             .iter()
@@ -1045,6 +1219,7 @@ mod tests {
     fn outlet_end_is_a_flat_disc_of_the_outlet_radius() {
         let points = column(5, Vec3::new(0.0, 0.9, 0.0), 0.02, Vec3::NEG_Y, 1e-6);
         let outlet = Outlet {
+            sheet: None,
             position: Vec3::new(0.0, 0.91, 0.0),
             velocity: Vec3::new(0.0, -0.5, 0.0),
             radius: 4e-3,

@@ -39,6 +39,24 @@ impl Landed {
 }
 
 impl World {
+    /// [`World::flowing_outlets`] as the mesher hangs them, with the sheet over a lip's crest.
+    #[must_use]
+    pub fn outlets_for_meshes(&self) -> Vec<(crate::SegmentId, crate::envelope::Outlet)> {
+        let taps = self.taps.values().map(|t| &t.outlet);
+        let lips = self.containers.values().flat_map(crate::Container::outlets);
+        let outlet = |o: &crate::outlet::OutletState| {
+            let ((position, velocity, radius), sheet) = (o.mouth?, o.sheet.0);
+            let outlet = crate::envelope::Outlet {
+                position,
+                velocity,
+                radius,
+                sheet,
+            };
+            Some((o.segment?, outlet))
+        };
+        taps.chain(lips).filter_map(outlet).collect()
+    }
+
     /// Advances the world by `dt` seconds: falling liquid moves, liquid that reaches the
     /// ground is spilled, open taps emit.
     ///
@@ -260,6 +278,11 @@ impl World {
                     (h, now),
                     &mut self.rng,
                 );
+                let [from, to] = out.crest;
+                let middle = (from + to) * 0.5 - out.position;
+                let up = -self.params.gravity;
+                let sheet = crate::outlet::Sheet::over((to - from, middle), out.head, up);
+                outlet.sheet = crate::outlet::Drawn(sheet);
             }
             if rim.value() > 0.0 {
                 over_rim.push((id, rim.value()));
