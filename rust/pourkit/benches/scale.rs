@@ -1,7 +1,9 @@
 //! Many independent streams and containers in one world: N taps on a grid 0.2 m apart, each
 //! pouring 30 mL/s from 0.35 m into its own cup standing on the ground under it, run to a
-//! steady state (2 s at 60 Hz); the cost of one `World::step(1/60)` for N = 1, 10, 100, 1000
-//! (key particles) and N = 1, 10, 100 (dense particles, 20 per mL). Throughput is N, so
+//! steady state (2 s at 60 Hz); the cost of one `World::step(1/60)` for N = 1, 10, 100, 1000,
+//! 10000 (key particles, with the defaults and with every feature of living liquid off: no
+//! slosh, swirl, colour spread, splashes or break-up) and N = 1, 10, 100 (dense particles, 20 per
+//! mL). Throughput is N, so
 //! criterion also reports the cost per stream. Before benchmarking, each world's heap use is
 //! printed, counted by a global allocator that tracks live bytes.
 //!
@@ -33,12 +35,17 @@ fn live_bytes() -> isize {
 
 /// `n` taps on a square grid 0.2 m apart, each 0.35 m up pouring 30 mL/s into its own cup
 /// (radius 4 cm, 10 cm tall) on the ground below it, run for 2 s.
-fn steady_world(model: FallingModel, n: usize) -> World {
-    let params = WorldParams {
+fn steady_world((model, lively): (FallingModel, bool), n: usize) -> World {
+    let mut params = WorldParams {
         model,
         particles_per_ml: 20.0,
         ..WorldParams::default()
     };
+    if !lively {
+        let liquid = &mut params.liquid;
+        (liquid.slosh, liquid.swirl, liquid.color_spread) = (false, false, false);
+        (params.splash.enabled, params.break_up.enabled) = (false, false);
+    }
     let mut world = World::new(params).expect("valid params");
     let cup = Arc::new(Cavity::cup(0.04, 0.1, 64).expect("cup"));
     let side = (1..).find(|s| s * s >= n).expect("a grid side");
@@ -69,12 +76,17 @@ fn scale(c: &mut Criterion) {
     let cases = [
         (
             "key_particles",
-            FallingModel::KeyParticles,
-            &[1, 10, 100, 1000][..],
+            (FallingModel::KeyParticles, true),
+            &[1, 10, 100, 1000, 10000][..],
+        ),
+        (
+            "key_particles_all_off",
+            (FallingModel::KeyParticles, false),
+            &[1, 10, 100, 1000, 10000][..],
         ),
         (
             "dense_20_per_mL",
-            FallingModel::DenseParticles,
+            (FallingModel::DenseParticles, true),
             &[1, 10, 100][..],
         ),
     ];
@@ -96,13 +108,18 @@ fn scale(c: &mut Criterion) {
                 caught * 1e6,
             );
             group.throughput(Throughput::Elements(n as u64));
+            // Ten thousand streams take about a tenth of a second a step, and each clone holds
+            // the whole world: fewer samples, and fewer clones made at a time.
+            let big = n >= 10_000;
+            group.sample_size(if big { 10 } else { 100 });
+            let batch = if big { 4 } else { 64 };
             group.bench_with_input(BenchmarkId::new(name, n), &world, |b, world| {
                 // A fresh clone each step, so the cups never fill past steady state; it is
                 // made and dropped outside the timing, a bounded batch at a time.
                 b.iter_batched_ref(
                     || world.clone(),
                     |w| w.step(FRAME).expect("valid step"),
-                    BatchSize::NumIterations(64),
+                    BatchSize::NumIterations(batch),
                 );
             });
         }
