@@ -536,23 +536,23 @@ impl Skeleton {
             let (q1, q2, tilt) = (n1 * inverse, n2 * inverse, t * (slope * inverse));
             // `extend` from a slice's map knows its length: no capacity check per vertex.
             let circle = shape.circle.iter();
-            if let Some(ellipse) = super::sheet::Ellipse::of(ring) {
-                // The circle stretched along the long axis: the same vertices' angles, so no
-                // twist against the round rings; normals by the inverse transpose.
-                let (p1, p2) = (ellipse.stretch(p1), ellipse.stretch(p2));
-                let (q1, q2) = (ellipse.squeeze(q1), ellipse.squeeze(q2));
-                mesh.positions
-                    .extend(circle.clone().map(|&(c, s)| centre + p1 * c + p2 * s));
-                mesh.normals.extend(
-                    circle.map(|&(c, s)| (q1 * c + q2 * s - tilt).try_normalize().unwrap_or(t)),
-                );
-                mesh.colors.extend(core::iter::repeat_n(ring.color, sides));
-                continue;
-            }
+            // A sheet's ring is the circle stretched along the long axis: the same vertices'
+            // angles, so no twist against the round rings; normals by the inverse transpose,
+            // which leaves them to be made unit again.
+            let ellipse = super::sheet::Ellipse::of(ring);
+            let (p1, p2, q1, q2) = match &ellipse {
+                Some(e) => (e.stretch(p1), e.stretch(p2), e.squeeze(q1), e.squeeze(q2)),
+                None => (p1, p2, q1, q2),
+            };
             mesh.positions
                 .extend(circle.clone().map(|&(c, s)| centre + p1 * c + p2 * s));
-            mesh.normals
-                .extend(circle.map(|&(c, s)| q1 * c + q2 * s - tilt));
+            let normal = |&(c, s): &(f32, f32)| q1 * c + q2 * s - tilt;
+            if ellipse.is_some() {
+                let unit = |n: Vec3| n.try_normalize().unwrap_or(t);
+                mesh.normals.extend(circle.map(|cs| unit(normal(cs))));
+            } else {
+                mesh.normals.extend(circle.map(normal));
+            }
             mesh.colors.extend(core::iter::repeat_n(ring.color, sides));
         }
         pole(mesh, &self.tail);
