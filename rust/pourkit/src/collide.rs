@@ -301,19 +301,18 @@ impl Column {
         clear: (Vec3, Vec3),
         faces: &[(Vec3, Vec3)],
         (opening, normals): (&[bool], &[Vec3]),
-        corners: impl Iterator<Item = Vec3> + Clone,
+        mut corners: impl Iterator<Item = Vec3>,
         margin: f32,
     ) -> Option<Self> {
         let first = opening.iter().position(|&o| o)?;
         let normal = normals[first];
-        let point = faces[first].0;
+        // A corner of the first opening face: on the plane, as its bounds' corner need not be.
+        let point = corners.next()?;
         let flat = opening
             .iter()
             .zip(normals)
             .all(|(&o, n)| !o || n.dot(normal) > 1.0 - 1e-6)
-            && corners
-                .clone()
-                .all(|c| (c - point).dot(normal).abs() <= margin * 1e-2);
+            && corners.all(|c| (c - point).dot(normal).abs() <= margin * 1e-2);
         let (lo, hi) = (clear.0, Vec3::new(clear.1.x, f32::MAX, clear.1.z));
         let walls_apart = faces.iter().zip(opening).all(|(&(a, b), &o)| {
             o || (a - Vec3::splat(margin)).cmpgt(hi).any()
@@ -403,15 +402,16 @@ impl CavityCollider {
                 (a.min(b).min(c), a.max(b).max(c))
             })
             .collect();
-        let clear = clear_box(&faces, (lo, hi), 1e-4 * (hi - lo).max_element());
+        let clearance = 1e-4 * (hi - lo).max_element();
+        let clear = clear_box(&faces, (lo, hi), clearance);
         let opening_corners = triangles
             .iter()
             .zip(&opening)
             .filter(|&(_, &o)| o)
             .flat_map(|(t, _)| t.map(|i| vertices[i as usize]));
         let column = clear.and_then(|clear| {
-            let margin = 1e-4 * (hi - lo).max_element();
-            Column::new(clear, &faces, (&opening, &normals), opening_corners, margin)
+            let opening = (opening.as_slice(), normals.as_slice());
+            Column::new(clear, &faces, opening, opening_corners, clearance)
         });
         // Oriented: parry keeps pseudo-normals, so it can tell a point inside the cavity.
         let mesh =
@@ -646,10 +646,9 @@ impl Grid {
         };
         let mut listed = 0usize;
         for &(lo, hi) in swept {
-            let ((i0, i1), (k0, k1)) = grid.cells(lo, hi);
-            listed += (i1 - i0 + 1) * (k1 - k0 + 1);
-            for c in (k0..=k1).flat_map(|k| (i0..=i1).map(move |i| k * columns + i)) {
+            for c in grid.listing(lo, hi) {
                 grid.starts[c + 1] += 1;
+                listed += 1;
             }
         }
         if listed > swept.len() * ENTRIES_PER_CONTAINER {
@@ -661,13 +660,19 @@ impl Grid {
         let mut next = grid.starts.clone();
         grid.entries = vec![0; listed];
         for (index, &(lo, hi)) in swept.iter().enumerate() {
-            let ((i0, i1), (k0, k1)) = grid.cells(lo, hi);
-            for c in (k0..=k1).flat_map(|k| (i0..=i1).map(move |i| k * columns + i)) {
+            for c in grid.listing(lo, hi) {
                 grid.entries[next[c] as usize] = index as u32;
                 next[c] += 1;
             }
         }
         Some(grid)
+    }
+
+    /// The cells that list a container of bounds `lo..hi`: those its box touches, row by row.
+    fn listing(&self, lo: Vec3, hi: Vec3) -> impl Iterator<Item = usize> + use<> {
+        let ((i0, i1), (k0, k1)) = self.cells(lo, hi);
+        let columns = self.columns;
+        (k0..=k1).flat_map(move |k| (i0..=i1).map(move |i| k * columns + i))
     }
 
     /// The columns and rows (first and last, inclusive) that the box `lo..hi` touches, clamped
